@@ -1,0 +1,1 @@
+"""The SDF models of the scene, shipped as package data (`package://tooluse/...`)."""

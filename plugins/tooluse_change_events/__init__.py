@@ -1,0 +1,55 @@
+"""Built-in IM-event detectors: a change of the toy's image classified as N, E, W, S or T.
+
+The shift of the toy's image, back-projected onto the table, gives the direction: N/S away
+from / towards the robot, E/W to its right / left. T ("jerk on the spot", a hit from the top):
+the image changed but not by a translation, either because the shift is tiny or because the toy
+tipped or wobbled. Registered
+through the `tooluse` entry-point group like any third-party plugin.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli import hookimpl
+from tooluse_cli.perception.change import ChangeObservation
+
+__version__ = "0.1.0"
+EVENT_CLASSES = ("N", "E", "W", "S", "T")
+# A change counts as a translation when the shift explains at least this share of it.
+TRANSLATION_SHARE = 0.5
+
+
+def classify(change: ChangeObservation, jerk_shift: float) -> str | None:
+    """The event class of a change, or None when nothing changed (or the toy left the view).
+    jerk_shift: table-plane shift (m) below which a change is a jerk on the spot."""
+    if not change.changed or not np.all(np.isfinite(change.shift_m)):
+        return None
+    if np.hypot(*change.shift_m) < jerk_shift or change.residual > TRANSLATION_SHARE * change.distance:
+        return "T"
+    east, north = change.shift_m
+    if abs(north) >= abs(east):
+        return "N" if north > 0 else "S"
+    return "E" if east > 0 else "W"
+
+
+@dataclass(frozen=True)
+class ChangeEventDetector:
+    """Detects one event class; the skill it drives carries the same name."""
+    name: str
+    jerk_shift: float
+
+    @property
+    def description(self) -> str:
+        return {"N": "toy moved away from the robot", "S": "toy moved towards the robot",
+                "E": "toy moved to the robot's right", "W": "toy moved to the robot's left",
+                "T": "toy jerked on the spot (hit from the top)"}[self.name]
+
+    def detect(self, change: ChangeObservation) -> bool:
+        return classify(change, self.jerk_shift) == self.name
+
+
+@hookimpl
+def tooluse_event_detectors(config):
+    return [ChangeEventDetector(name, config.perception.jerk_shift) for name in EVENT_CLASSES]

@@ -1,0 +1,209 @@
+"""The one typed configuration schema, its named profiles and `--set key=value` overrides.
+
+Precedence: schema defaults < profile < config file (TOML) < --set overrides. Every section
+forbids unknown keys, so a misspelt setting is an error that names it, never silently ignored.
+"""
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from tooluse_cli.errors import ConfigError
+from tooluse_cli.sim import kinematics as kin
+
+Vec2 = tuple[float, float]
+Vec3 = tuple[float, float, float]
+Joints = tuple[float, float, float, float, float, float, float]
+Positive = Annotated[float, Field(gt=0)]
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PhysicsConfig(_Section):
+    time_step: Annotated[float, Field(gt=0, le=0.02)] = 0.005
+    contact_model: Literal["point", "hydroelastic"] = "point"
+    discrete_solver: Literal["lagged", "sap", "similar"] = "lagged"
+    # Plant PD gains per joint (N m/rad, N m s/rad): ~10 Hz tracking for the inertia each moves.
+    kp: Joints = (200.0, 200.0, 100.0, 60.0, 20.0, 20.0, 20.0)
+    kd: Joints = (6.0, 6.0, 3.0, 2.0, 0.6, 0.6, 0.6)
+    # How often the tool-tip and toy paths are sampled during a trial (s).
+    record_period: Annotated[float, Field(gt=0, le=1.0)] = 0.05
+
+
+class CameraConfig(_Section):
+    """The right-eye camera. iCub's simulator uses 320x240 with fx = fy = 257.34; smaller renders
+    keep that field of view."""
+    width: Annotated[int, Field(ge=16, le=1280)] = 160
+    height: Annotated[int, Field(ge=12, le=960)] = 120
+    fx_at_320: Positive = 257.34
+    eye: Vec3 = (0.07, -0.034, 0.47)
+    look_at: Vec3 = (0.50, -0.29, 0.0)
+    overview_width: Annotated[int, Field(ge=64, le=2048)] = 640
+    overview_height: Annotated[int, Field(ge=48, le=1536)] = 480
+    overview_eye: Vec3 = (0.95, 0.30, 0.55)
+    overview_look_at: Vec3 = (0.30, -0.25, 0.05)
+
+
+class SceneConfig(_Section):
+    area_centre: Vec2 = (0.44, -0.30)
+    area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.08
+
+
+class HsvRange(_Section):
+    """OpenCV HSV bounds (H 0-179, S and V 0-255); hue may wrap (lower > upper)."""
+    hue: tuple[int, int]
+    saturation_min: Annotated[int, Field(ge=0, le=255)] = 120
+    value_min: Annotated[int, Field(ge=0, le=255)] = 40
+
+
+class PerceptionConfig(_Section):
+    toy: HsvRange = HsvRange(hue=(170, 8))
+    tip: HsvRange = HsvRange(hue=(45, 75))
+    area: HsvRange = HsvRange(hue=(105, 130))
+    # The abstraction: each mask downsampled to this grid (rows, cols).
+    abstraction_shape: tuple[Annotated[int, Field(ge=2)], Annotated[int, Field(ge=2)]] = (24, 32)
+    # Change distance (Euclidean, on toy masks in [0, 1]) above which the world "changed".
+    change_threshold: Positive = 4.0
+    # Toy shift on the table (m) below which a change is a jerk on the spot (T).
+    jerk_shift: Positive = 0.01
+
+
+class ConditionConfig(_Section):
+    """An initial condition: arm posture (degrees, Table I order) and toy position on the table."""
+    posture_deg: Joints
+    toy_xy: Vec2
+
+    @field_validator("posture_deg")
+    @classmethod
+    def _inside_table_i(cls, v: Joints) -> Joints:
+        for i, (x, lo, hi) in enumerate(zip(v, kin.TABLE_I_MIN_DEG, kin.TABLE_I_MAX_DEG)):
+            if not lo <= x <= hi:
+                raise ValueError(f"J{i + 1} = {x} deg is outside Table I [{lo:g}, {hi:g}]")
+        return v
+
+
+def _default_conditions() -> dict[str, ConditionConfig]:
+    """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 9 mm
+    behind (north of) the toy on the table; `far_near_above` 3 cm above the toy's near half;
+    `far_above` 11 cm away towards the robot's right, raised; `far_side` 13 cm to the left,
+    raised. The toy lies at the same place in all four, as in the paper's Fig. 5."""
+    toy = (0.55, -0.28)
+    postures = {
+        "close": (-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9),
+        "far_near_above": (-12.6, 32.1, 32.8, 36.1, 7.0, -48.8, -18.8),
+        "far_above": (-0.9, 33.5, 24.0, 34.5, 12.9, -56.4, -20.0),
+        "far_side": (-0.9, 33.1, 40.0, 60.0, 4.5, -50.7, -20.0),
+    }
+    return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, q in postures.items()}
+
+
+class TrialConfig(_Section):
+    duration: Annotated[float, Field(gt=0, le=20)] = 5.0
+
+
+class Config(_Section):
+    seed: Annotated[int, Field(ge=0)] = 0
+    physics: PhysicsConfig = PhysicsConfig()
+    camera: CameraConfig = CameraConfig()
+    scene: SceneConfig = SceneConfig()
+    perception: PerceptionConfig = PerceptionConfig()
+    trial: TrialConfig = TrialConfig()
+    conditions: dict[str, ConditionConfig] = Field(default_factory=_default_conditions)
+    # Which condition the lab calls `far` (the paper uses the fourth posture).
+    lab_far_condition: str = "far_side"
+
+    @field_validator("conditions")
+    @classmethod
+    def _four_conditions(cls, v: dict[str, ConditionConfig]) -> dict[str, ConditionConfig]:
+        if "close" not in v or len(v) < 2:
+            raise ValueError("needs `close` and at least one far condition")
+        return v
+
+
+# ------------------------------------------------------------------ loading --
+
+def profiles() -> dict[str, dict[str, Any]]:
+    """The named profiles shipped with the package (`profiles.toml`)."""
+    text = resources.files("tooluse_cli").joinpath("profiles.toml").read_text()
+    return tomllib.loads(text)
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """`a.b=value` -> (["a", "b"], value); the value is read as TOML, else taken as a string."""
+    key, sep, raw = item.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError(f"--set {item!r}: expected key=value")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return [k.strip() for k in key.split(".")], value
+
+
+def _merge(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in extra.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def _nest(path: list[str], value: Any) -> dict[str, Any]:
+    for key in reversed(path):
+        value = {key: value}
+    return value
+
+
+def _describe(err: ValidationError, data: dict[str, Any]) -> str:
+    """One line for the first schema violation: the dotted key and what is allowed."""
+    e = err.errors()[0]
+    loc = ".".join(str(p) for p in e["loc"])
+    if e["type"] == "extra_forbidden":
+        section: Any = Config
+        for part in e["loc"][:-1]:
+            field = section.model_fields.get(str(part)) if isinstance(section, type) else None
+            section = field.annotation if field is not None else None
+        allowed = sorted(section.model_fields) if isinstance(section, type) and issubclass(
+            section, BaseModel) else []
+        hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
+        return f"config: unknown key `{loc}`{hint}"
+    msg = e["msg"].removeprefix("Value error, ")
+    return f"config: `{loc}`: {msg} (got {e.get('input')!r})"
+
+
+def load_config(profile: str | None = None, config_file: Path | None = None,
+                overrides: list[str] | tuple[str, ...] = ()) -> Config:
+    """Resolve defaults < profile < file < overrides into a validated `Config`."""
+    data: dict[str, Any] = {}
+    if profile is not None:
+        known = profiles()
+        if profile not in known:
+            raise ConfigError(f"unknown profile {profile!r} (known: {', '.join(sorted(known))})")
+        data = _merge(data, known[profile])
+    if config_file is not None:
+        try:
+            data = _merge(data, tomllib.loads(Path(config_file).read_text()))
+        except OSError as exc:
+            raise ConfigError(f"config file {config_file}: {exc.strerror or exc}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError(f"config file {config_file}: not valid TOML ({exc})") from None
+    for item in overrides:
+        path, value = parse_override(item)
+        data = _merge(data, _nest(path, value))
+    if "conditions" in data:  # a partial condition table refines the defaults, not replaces them
+        defaults = {k: v.model_dump() for k, v in _default_conditions().items()}
+        data["conditions"] = _merge(defaults, data["conditions"])
+    try:
+        return Config.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(_describe(err, data)) from None
+
+
+def config_to_dict(cfg: Config) -> dict[str, Any]:
+    """The resolved config as plain JSON-able data (recorded with every result)."""
+    return cfg.model_dump(mode="json")

@@ -1,0 +1,9 @@
+"""Errors a user can cause. The CLI turns each into one line on stderr and exit code 2."""
+
+
+class UserError(Exception):
+    """Bad input: a config, a name, a path. The message is the whole story, no traceback."""
+
+
+class ConfigError(UserError):
+    """A config file, profile or --set override that does not fit the schema."""

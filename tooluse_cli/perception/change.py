@@ -1,0 +1,66 @@
+"""Change between two change images (arm and rake out of the scene): the pixel distance of the
+toy masks, whether the world changed, and how the toy's image moved."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli.config import CameraConfig, PerceptionConfig
+from tooluse_cli.perception.filters import colour_masks
+from tooluse_cli.perception.geometry import pixel_to_table
+
+
+@dataclass(frozen=True)
+class ChangeObservation:
+    """Input of every IM-event detector.
+
+    distance: Euclidean distance between the toy masks (each pixel 0 or 1).
+    shift_px: toy-mask centroid shift (right, down) in image pixels; NaN when a mask is empty.
+    shift_m: the same shift back-projected onto the table, as (East, North) in metres: the
+        robot's own directions (North = away from it, East = to its right).
+    residual: distance that remains after undoing the pixel shift (the change a translation
+        does not explain: the toy tipped or wobbled).
+    """
+    before: np.ndarray
+    after: np.ndarray
+    distance: float
+    shift_px: np.ndarray
+    shift_m: np.ndarray
+    residual: float
+    changed: bool
+
+
+def _centroid(mask: np.ndarray) -> np.ndarray:
+    ys, xs = np.nonzero(mask)
+    return np.array([xs.mean(), ys.mean()]) if len(xs) else np.array([np.nan, np.nan])
+
+
+def _shifted(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:
+    """mask translated by (dx, dy) pixels (right, down), zero-filled."""
+    out = np.zeros_like(mask)
+    h, w = mask.shape
+    ys, xs = slice(max(dy, 0), h + min(dy, 0)), slice(max(dx, 0), w + min(dx, 0))
+    src_y, src_x = slice(max(-dy, 0), h - max(dy, 0)), slice(max(-dx, 0), w - max(dx, 0))
+    out[ys, xs] = mask[src_y, src_x]
+    return out
+
+
+def observe_change(change_before: np.ndarray, change_after: np.ndarray, cfg: PerceptionConfig,
+                   camera: CameraConfig, toy_height: float) -> ChangeObservation:
+    """Compare two change images (RGB) through the toy filter."""
+    before = colour_masks(change_before, cfg).toy
+    after = colour_masks(change_after, cfg).toy
+    distance = float(np.sqrt(np.count_nonzero(before ^ after)))
+    c0, c1 = _centroid(before), _centroid(after)
+    d = c1 - c0
+    if np.all(np.isfinite(d)):
+        undone = _shifted(after, -int(round(d[0])), -int(round(d[1])))
+        residual = float(np.sqrt(np.count_nonzero(before ^ undone)))
+        # The mask centroid sees roughly the toy's middle: back-project at half its height.
+        xy = pixel_to_table(camera, c1, toy_height / 2) - pixel_to_table(camera, c0, toy_height / 2)
+        shift_m = np.array([-xy[1], xy[0]])      # world -y is East, +x is North
+    else:
+        residual, shift_m = distance, np.array([np.nan, np.nan])
+    return ChangeObservation(before, after, distance, d, shift_m, residual,
+                             changed=distance > cfg.change_threshold)

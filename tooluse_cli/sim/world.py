@@ -1,0 +1,149 @@
+"""The simulated world of one process: built once, reset between trials.
+
+`World.run_trial` takes a 7 x T joint trajectory (clipped into Table I) and a start state, lets the
+arm's PD actuators track it in the physics diagram, and returns what the rest of the model sees.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+
+from tooluse_cli.config import Config
+from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.sim.camera import Cameras
+from tooluse_cli.sim.scene import add_scene
+
+
+@dataclass(frozen=True)
+class ToyPose:
+    """Toy pose in the world: position (m) and orientation quaternion (w, x, y, z)."""
+    xyz: np.ndarray
+    quat_wxyz: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+
+    def as_transform(self) -> RigidTransform:
+        return RigidTransform(Quaternion(self.quat_wxyz / np.linalg.norm(self.quat_wxyz)), self.xyz)
+
+    def upright_cos(self) -> float:
+        """cos of the angle between the toy's axis and the vertical (1 = standing)."""
+        return float(self.as_transform().rotation().matrix()[2, 2])
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """What a trial starts from: arm posture (rad, (7,)) at rest and the toy's pose."""
+    posture: np.ndarray
+    toy: ToyPose
+
+
+@dataclass(frozen=True)
+class TrialImages:
+    """RGB images (H x W x 3, uint8): the full view, and the change view without arm and rake."""
+    before: np.ndarray
+    after: np.ndarray
+    change_before: np.ndarray
+    change_after: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrialOutcome:
+    start: WorldState
+    end: WorldState
+    tip_path: np.ndarray        # (K, 3) blade-centre positions, sampled every record_period
+    toy_path: np.ndarray        # (K, 3)
+    images: TrialImages | None
+
+    @property
+    def toy_displacement(self) -> np.ndarray:
+        return self.end.toy.xyz - self.start.toy.xyz
+
+
+class World:
+    """One physics diagram and its render scenes. Not thread-safe; one per process."""
+
+    def __init__(self, cfg: Config):
+        self.cfg = cfg
+        builder = DiagramBuilder()
+        self.scene = add_scene(builder, cfg, robot=True)
+        plant = self.scene.plant
+        self._duration = cfg.trial.duration
+        hold = np.tile(kin.Q_HOME[:, None], (1, 2))
+        self._source = builder.AddSystem(TrajectorySource(
+            self._desired(hold), output_derivative_order=1, zero_derivatives_beyond_limits=True))
+        builder.Connect(self._source.get_output_port(),
+                        plant.get_desired_state_input_port(self.scene.arm))
+        self.diagram = builder.Build()
+        self.simulator = Simulator(self.diagram)
+        self.context = self.simulator.get_mutable_context()
+        self._plant_context = plant.GetMyMutableContextFromRoot(self.context)
+        self._default = self.diagram.CreateDefaultContext()
+        self.cameras = Cameras(cfg)
+
+    # ------------------------------------------------------------------ states --
+    def toy_rest_pose(self, xy) -> ToyPose:
+        """The toy standing upright at `xy` on the table top."""
+        return ToyPose(np.array([xy[0], xy[1], self.scene.toy_height / 2]))
+
+    def condition_state(self, name: str) -> WorldState:
+        c = self.cfg.conditions[name]
+        return WorldState(np.deg2rad(np.array(c.posture_deg)), self.toy_rest_pose(c.toy_xy))
+
+    def tip_position(self, posture: np.ndarray) -> np.ndarray:
+        """World position of the blade centre for a posture (forward kinematics)."""
+        return kin.rake_in_world(posture)[:3, :3] @ self._tip_in_rake() + kin.rake_in_world(
+            posture)[:3, 3]
+
+    def _tip_in_rake(self) -> np.ndarray:
+        return self.scene.tip_frame.GetFixedPoseInBodyFrame().translation()
+
+    # ------------------------------------------------------------------- trial --
+    def _desired(self, q: np.ndarray) -> PiecewisePolynomial:
+        t = np.linspace(0.0, self._duration, q.shape[1])
+        zeros = np.zeros(7)
+        return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q, zeros, zeros)
+
+    def run_trial(self, trajectory: np.ndarray, start: WorldState, *, images: bool = True
+                  ) -> TrialOutcome:
+        """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`."""
+        q = kin.clip_to_range(np.asarray(trajectory, float))
+        if q.ndim != 2 or q.shape[0] != 7 or q.shape[1] < 2:
+            raise ValueError(f"trajectory must be 7 x T with T >= 2, got {q.shape}")
+        plant, pc = self.scene.plant, self._plant_context
+        self.context.SetTimeStateAndParametersFrom(self._default)
+        self._source.UpdateTrajectory(self._desired(q))
+        plant.SetPositions(pc, self.scene.arm, kin.clip_to_range(start.posture))
+        plant.SetVelocities(pc, self.scene.arm, np.zeros(7))
+        plant.SetFreeBodyPose(pc, self.scene.toy, start.toy.as_transform())
+        plant.SetFreeBodySpatialVelocity(pc, self.scene.toy, SpatialVelocity.Zero())
+        before = self._pictures(start) if images else None
+        self.simulator.Initialize()
+        period = self.cfg.physics.record_period
+        times = np.arange(0.0, self._duration + 1e-9, period)
+        tips, toys = [], []
+        for t in times:
+            if t > 0:
+                self.simulator.AdvanceTo(t)
+            tips.append(self.scene.tip_frame.CalcPoseInWorld(pc).translation())
+            toys.append(plant.EvalBodyPoseInWorld(pc, self.scene.toy).translation())
+        if times[-1] < self._duration:
+            self.simulator.AdvanceTo(self._duration)
+        end = self.current_state()
+        after = self._pictures(end) if images else None
+        imgs = TrialImages(before[0], after[0], before[1], after[1]) if images else None
+        return TrialOutcome(start, end, np.array(tips), np.array(toys), imgs)
+
+    def current_state(self) -> WorldState:
+        plant, pc = self.scene.plant, self._plant_context
+        X = plant.EvalBodyPoseInWorld(pc, self.scene.toy)
+        toy = ToyPose(X.translation().copy(), X.rotation().ToQuaternion().wxyz())
+        return WorldState(plant.GetPositions(pc, self.scene.arm).copy(), toy)
+
+    def _pictures(self, state: WorldState) -> tuple[np.ndarray, np.ndarray]:
+        return self.cameras.eye(state), self.cameras.change(state)
