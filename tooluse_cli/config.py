@@ -71,7 +71,7 @@ class PerceptionConfig(_Section):
     # Change distance (Euclidean, on toy masks in [0, 1]) above which the world "changed".
     change_threshold: Positive = 4.0
     # Toy shift on the table (m) below which a change is a jerk on the spot (T).
-    jerk_shift: Positive = 0.01
+    jerk_shift: Positive = 0.015
 
 
 class ConditionConfig(_Section):

@@ -70,3 +70,25 @@ def blade_path(ik: BladeIK, start_posture: np.ndarray, waypoints, samples: int =
     s = np.linspace(0.0, 1.0, samples)
     Q = np.array(postures)
     return np.array([np.interp(s, knots, Q[:, j]) for j in range(7)])
+
+
+# Blade waypoints relative to the toy's (x, y), from the `close` posture: lift clear of the toy
+# first, come down beside it, push through it. T lands on the top's far edge and drags it 1.5 cm:
+# the toy jerks on the spot (pressing straight down moves nothing the camera can see).
+_UP, _DOWN = 0.09, 0.017
+SCRIPTED_ACTIONS = {
+    "S": [(0.04, 0, _DOWN), (-0.02, 0, _DOWN), (-0.08, 0, _DOWN)],
+    "N": [(0.045, 0, _UP), (-0.05, 0, _UP), (-0.05, 0, _DOWN), (-0.01, 0, _DOWN), (0.03, 0, _DOWN)],
+    "W": [(0.045, 0, _UP), (0, -0.08, _UP), (0, -0.08, _DOWN), (0, -0.03, _DOWN), (0, 0.03, _DOWN)],
+    "E": [(0.045, 0, _UP), (0, 0.08, _UP), (0, 0.08, _DOWN), (0, 0.04, _DOWN), (0, 0.0, _DOWN)],
+    "T": [(0.045, 0, _UP), (0.02, 0, _UP), (0.015, 0, 0.045), (0.0, 0, 0.045), (0.0, 0, _UP)],
+    "miss": [(0.045, 0, _UP), (-0.1, -0.15, 0.08), (-0.05, -0.2, 0.1)],
+}
+
+
+def scripted_action(ik: BladeIK, start_posture: np.ndarray, toy_xy, kind: str, samples: int = 101
+                    ) -> np.ndarray:
+    """A known push (N, E, W, S), top strike (T) or miss, as a 7 x samples trajectory."""
+    x, y = toy_xy
+    waypoints = [(x + dx, y + dy, z) for dx, dy, z in SCRIPTED_ACTIONS[kind]]
+    return blade_path(ik, start_posture, waypoints, samples, tilt_deg=40.0, yaw_deg=45.0)

@@ -112,9 +112,10 @@ class World:
     def run_trial(self, trajectory: np.ndarray, start: WorldState, *, images: bool = True
                   ) -> TrialOutcome:
         """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`."""
-        q = kin.clip_to_range(np.asarray(trajectory, float))
+        q = np.asarray(trajectory, float)
         if q.ndim != 2 or q.shape[0] != 7 or q.shape[1] < 2:
             raise ValueError(f"trajectory must be 7 x T with T >= 2, got {q.shape}")
+        q = kin.clip_to_range(q)
         plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
         self._source.UpdateTrajectory(self._desired(q))

@@ -1,0 +1,55 @@
+"""The typed config: profiles, files, --set overrides and the one-line errors."""
+import pytest
+
+from tooluse_cli.config import load_config, parse_override, profiles
+from tooluse_cli.errors import ConfigError
+
+
+def test_defaults_validate_and_profiles_exist():
+    cfg = load_config()
+    assert set(cfg.conditions) == {"close", "far_near_above", "far_above", "far_side"}
+    assert {"quick", "paper"} <= set(profiles())
+    for name in profiles():
+        load_config(name)
+
+
+def test_precedence_profile_file_then_set(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text("seed = 5\n[physics]\ntime_step = 0.002\n")
+    cfg = load_config("paper", f, ["physics.time_step=0.001"])
+    assert cfg.seed == 5 and cfg.physics.time_step == 0.001
+
+
+def test_override_values_are_toml_typed():
+    assert parse_override("a.b=3") == (["a", "b"], 3)
+    assert parse_override("a=[1, 2]") == (["a"], [1, 2])
+    assert parse_override("a=lagged") == (["a"], "lagged")
+
+
+def test_partial_condition_refines_defaults():
+    cfg = load_config(overrides=["conditions.close.toy_xy=[0.56, -0.28]"])
+    assert cfg.conditions["close"].toy_xy == (0.56, -0.28)
+    assert len(cfg.conditions["close"].posture_deg) == 7
+
+
+@pytest.mark.parametrize("override, message", [
+    ("physics.time_stepp=1", r"unknown key `physics.time_stepp` \(allowed: .*time_step"),
+    ("physics.time_step=-1", r"`physics.time_step`: Input should be greater than 0 \(got -1\)"),
+    ("physics.contact_model=soft", r"`physics.contact_model`: Input should be 'point' or 'hydroelastic'"),
+    ("conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]", r"J1 = 10.0 deg is outside Table I"),
+    ("nonsense", r"expected key=value"),
+])
+def test_bad_values_name_the_key(override, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config(overrides=[override])
+
+
+def test_bad_files_and_profiles(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("seed = = 1\n")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(config_file=bad)
+    with pytest.raises(ConfigError, match="No such file"):
+        load_config(config_file=tmp_path / "missing.toml")
+    with pytest.raises(ConfigError, match=r"unknown profile 'fast' \(known: paper, quick\)"):
+        load_config("fast")

@@ -1,0 +1,83 @@
+"""Physics sanity of the real Drake scene: rest, pushes, strikes, range clipping, determinism."""
+import numpy as np
+import pytest
+
+from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.sim.scripted import scripted_action
+
+DIRECTIONS = {"N": (1, 0), "S": (-1, 0), "E": (0, -1), "W": (0, 1)}   # world (x, y) unit vectors
+
+
+@pytest.fixture(scope="module")
+def outcomes(world, ik, cfg):
+    """One trial of every scripted action from `close` (shared by the tests below)."""
+    start = world.condition_state("close")
+    xy = cfg.conditions["close"].toy_xy
+    return {kind: world.run_trial(scripted_action(ik, start.posture, xy, kind), start)
+            for kind in ("N", "E", "W", "S", "T", "miss")}
+
+
+def hold(state, samples=11):
+    return np.tile(state.posture[:, None], (1, samples))
+
+
+def test_toy_at_rest_moves_less_than_a_millimetre(world):
+    start = world.condition_state("far_above")
+    out = world.run_trial(hold(start), start, images=False)
+    assert np.linalg.norm(out.toy_path - start.toy.xyz, axis=1).max() < 1e-3
+    assert out.end.toy.upright_cos() > 0.9999
+
+
+@pytest.mark.parametrize("kind", list(DIRECTIONS))
+def test_rake_push_moves_the_toy_that_way(outcomes, kind):
+    d = outcomes[kind].toy_displacement[:2]
+    along = d @ np.array(DIRECTIONS[kind])
+    assert along > 0.02, f"{kind}: toy moved {np.round(d, 3)}"
+    assert along > abs(d @ np.array(DIRECTIONS[kind])[::-1]), f"{kind}: mostly sideways {d}"
+
+
+def test_hit_from_above_changes_the_image_not_the_toys_place(outcomes, cfg):
+    from tooluse_cli.perception.change import observe_change
+    out = outcomes["T"]
+    change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
+                            cfg.camera, 0.05)
+    assert change.changed
+    moved = np.linalg.norm(out.toy_displacement[:2])
+    assert moved < cfg.perception.jerk_shift or out.end.toy.upright_cos() < 0.9
+
+
+def test_a_miss_leaves_the_toy(outcomes):
+    assert np.linalg.norm(outcomes["miss"].toy_displacement) < 0.005
+
+
+def test_trajectory_outside_table_i_is_clipped(world):
+    start = world.condition_state("far_above")
+    wild = np.tile((kin.Q_MAX + 0.5)[:, None], (1, 21))
+    out = world.run_trial(wild, start, images=False)
+    assert np.all(out.end.posture <= kin.Q_MAX + np.deg2rad(2))
+    np.testing.assert_allclose(out.end.posture, kin.Q_MAX, atol=np.deg2rad(3))
+
+
+def test_bad_trajectory_shape_is_an_error(world):
+    with pytest.raises(ValueError, match="7 x T"):
+        world.run_trial(np.zeros((6, 10)), world.condition_state("close"))
+
+
+def test_same_trial_twice_is_bit_identical(world, ik, cfg):
+    start = world.condition_state("close")
+    q = scripted_action(ik, start.posture, cfg.conditions["close"].toy_xy, "S")
+    a = world.run_trial(q, start)
+    world.run_trial(hold(start), world.condition_state("far_side"))   # something in between
+    b = world.run_trial(q, start)
+    assert np.array_equal(a.tip_path, b.tip_path) and np.array_equal(a.toy_path, b.toy_path)
+    assert np.array_equal(a.end.posture, b.end.posture)
+    assert np.array_equal(a.images.after, b.images.after)
+    assert np.array_equal(a.images.change_after, b.images.change_after)
+
+
+def test_outcome_reports_paths_and_images(outcomes, cfg):
+    out = outcomes["S"]
+    k = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
+    assert out.tip_path.shape == (k, 3) and out.toy_path.shape == (k, 3)
+    for img in (out.images.before, out.images.after, out.images.change_before, out.images.change_after):
+        assert img.shape == (cfg.camera.height, cfg.camera.width, 3) and img.dtype == np.uint8

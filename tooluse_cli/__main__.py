@@ -1,0 +1,3 @@
+from tooluse_cli.cli import main
+
+main()
