@@ -159,7 +159,7 @@ def _nest(path: list[str], value: Any) -> dict[str, Any]:
     return value
 
 
-def _describe(err: ValidationError, data: dict[str, Any]) -> str:
+def _describe(err: ValidationError) -> str:
     """One line for the first schema violation: the dotted key and what is allowed."""
     e = err.errors()[0]
     loc = ".".join(str(p) for p in e["loc"])
@@ -201,7 +201,7 @@ def load_config(profile: str | None = None, config_file: Path | None = None,
     try:
         return Config.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(_describe(err, data)) from None
+        raise ConfigError(_describe(err)) from None
 
 
 def config_to_dict(cfg: Config) -> dict[str, Any]:

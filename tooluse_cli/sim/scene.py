@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.geometry import (
     Box, CollisionFilterDeclaration, GeometrySet, MakeRenderEngineVtk, RenderEngineVtkParams,
-    Role, SceneGraph,
+    SceneGraph,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
@@ -47,8 +47,7 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
         discrete_contact_approximation=pc.discrete_solver,
     )
     plant, scene_graph = AddMultibodyPlant(plant_config, builder)
-    parser = Parser(plant)
-    parser.package_map().Add("tooluse", str(models_dir()))
+    parser = make_parser(plant)
     table = parser.AddModels(url="package://tooluse/table.sdf")[0]
     toy_instance = parser.AddModels(url="package://tooluse/toy.sdf")[0]
     toy = plant.GetBodyByName("toy", toy_instance)
@@ -58,12 +57,7 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
         Box(2 * half, 2 * half, 0.001), "retrieval_area", AREA_RGBA)
     arm = tip = None
     if robot:
-        arm = parser.AddModels(url="package://tooluse/icub_right_arm.sdf")[0]
-        rake = parser.AddModels(url="package://tooluse/rake.sdf")[0]
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root", arm),
-                         RigidTransform(kin.root_in_world()))
-        plant.WeldFrames(plant.GetFrameByName("hand", arm), plant.GetFrameByName("rake", rake),
-                         RigidTransform(kin.rake_mount()))
+        arm, rake = add_arm_with_rake(plant, parser)
         tip = plant.GetFrameByName("tip", rake)
         # The robot's own gravity compensation: the PD actuators only track the trajectory.
         plant.set_gravity_enabled(arm, False)
@@ -78,6 +72,23 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
     inspector = scene_graph.model_inspector()
     shape = inspector.GetShape(plant.GetCollisionGeometriesForBody(toy)[0])
     return SceneHandles(plant, scene_graph, toy, arm, tip, float(shape.length()))
+
+
+def make_parser(plant: MultibodyPlant) -> Parser:
+    parser = Parser(plant)
+    parser.package_map().Add("tooluse", str(models_dir()))
+    return parser
+
+
+def add_arm_with_rake(plant: MultibodyPlant, parser: Parser):
+    """The arm welded at iCub's root pose, the rake welded to its palm: (arm, rake) instances."""
+    arm = parser.AddModels(url="package://tooluse/icub_right_arm.sdf")[0]
+    rake = parser.AddModels(url="package://tooluse/rake.sdf")[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root", arm),
+                     RigidTransform(kin.root_in_world()))
+    plant.WeldFrames(plant.GetFrameByName("hand", arm), plant.GetFrameByName("rake", rake),
+                     RigidTransform(kin.rake_mount()))
+    return arm, rake
 
 
 def _filter_toy_body_vs_table(plant, scene_graph, toy, table) -> None:
@@ -99,7 +110,3 @@ def add_renderer(scene_graph: SceneGraph) -> None:
     params = RenderEngineVtkParams()
     params.default_clear_color = [0.92, 0.93, 0.95]
     scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(params))
-
-
-def has_perception(scene_graph: SceneGraph, geometry_id) -> bool:
-    return scene_graph.model_inspector().GetProperties(geometry_id, Role.kPerception) is not None

@@ -6,14 +6,12 @@ benchmarks, and to solve initial-condition postures.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.math import RigidTransform
 from pydrake.multibody.inverse_kinematics import InverseKinematics
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.solvers import Solve
 
 from tooluse_cli.sim import kinematics as kin
-from tooluse_cli.sim.assets import models_dir
+from tooluse_cli.sim.scene import add_arm_with_rake, make_parser
 
 
 class BladeIK:
@@ -21,14 +19,7 @@ class BladeIK:
 
     def __init__(self):
         plant = MultibodyPlant(0.0)
-        parser = Parser(plant)
-        parser.package_map().Add("tooluse", str(models_dir()))
-        arm = parser.AddModels(url="package://tooluse/icub_right_arm.sdf")[0]
-        rake = parser.AddModels(url="package://tooluse/rake.sdf")[0]
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root", arm),
-                         RigidTransform(kin.root_in_world()))
-        plant.WeldFrames(plant.GetFrameByName("hand", arm), plant.GetFrameByName("rake", rake),
-                         RigidTransform(kin.rake_mount()))
+        _, rake = add_arm_with_rake(plant, make_parser(plant))
         plant.Finalize()
         self.plant, self.context = plant, plant.CreateDefaultContext()
         self.tip = plant.GetFrameByName("tip", rake)

@@ -97,11 +97,8 @@ class World:
 
     def tip_position(self, posture: np.ndarray) -> np.ndarray:
         """World position of the blade centre for a posture (forward kinematics)."""
-        return kin.rake_in_world(posture)[:3, :3] @ self._tip_in_rake() + kin.rake_in_world(
-            posture)[:3, 3]
-
-    def _tip_in_rake(self) -> np.ndarray:
-        return self.scene.tip_frame.GetFixedPoseInBodyFrame().translation()
+        X = kin.rake_in_world(posture)
+        return X[:3, :3] @ self.scene.tip_frame.GetFixedPoseInBodyFrame().translation() + X[:3, 3]
 
     # ------------------------------------------------------------------- trial --
     def _desired(self, q: np.ndarray) -> PiecewisePolynomial:
