@@ -53,3 +53,7 @@ def test_bare_hand_never_reaches_the_toy(cfg):
             radial = np.hypot(pts[0] - tx, pts[1] - ty) - modelgen.TOY_RADIUS
             closest = min(closest, radial.min())
     assert closest > 0.05, f"the bare hand came within {closest:.3f} m of the toy"
+
+
+def test_toy_height_constant_is_the_models(world):
+    assert world.scene.toy_height == modelgen.TOY_HEIGHT

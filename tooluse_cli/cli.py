@@ -76,10 +76,65 @@ def _not_yet(command: str, issue: int) -> None:
     raise UserError(f"`tooluse {command}` is not yet available (tracked in issue {issue})")
 
 
-@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
-def explore() -> None:
-    """Free play: discover and learn skills driven by IM events (not yet available)."""
-    _not_yet("explore", 3)
+StoreOpt = Annotated[Path, typer.Option("--store", help="Run store directory.",
+                                         rich_help_panel="Execution")]
+WorkersOpt = Annotated[Optional[int], typer.Option("--workers", min=1,
+                                                   help="Worker processes (default: all cores).",
+                                                   rich_help_panel="Execution")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")]
+
+
+def _executor_factory(cfg, workers):
+    from tooluse_cli.executors import LocalExecutor
+    return lambda: LocalExecutor(cfg, workers)
+
+
+@app.command()
+def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant's seed.")] = 0,
+            detectors: Annotated[Optional[str], typer.Option(
+                "--detectors", help="Comma-separated IM-event detectors (default: all installed).")] = None,
+            out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json and figures.")] = None,
+            json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+            profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
+    """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
+    learn R and P, then affordances and forward models. Reuses a stored library when there."""
+    import json
+
+    from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+    from tooluse_cli.progress import free_play_progress
+    from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure
+    from tooluse_cli.store import RunStore
+
+    cfg = load_config(profile, config, set_ or [])
+    names = [n.strip() for n in detectors.split(",") if n.strip()] if detectors is not None else None
+    chosen = resolve_detectors(cfg, names)
+    out_dir = _output_dir(out) if out is not None else None
+    run_store = RunStore(store)
+    err = Console(stderr=True)
+    with free_play_progress(err, cfg.learning.explore_trials, f"infant {seed}") as progress:
+        library, reused = get_or_learn_library(cfg, seed, chosen, run_store,
+                                               _executor_factory(cfg, workers), progress)
+    summary = explore_summary(library)
+    summary["reused_from_store"] = reused
+    if out_dir is not None:
+        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        exploration_figure(cfg, library.exploration_tips, out_dir / "fig5_exploration")
+        affordance_figure(library, out_dir / "fig6_affordances")
+    if json_out:
+        print(json.dumps(summary, indent=2))
+        return
+    table = Table(title=f"Infant {seed}: skills ({library.trials} trials, {library.wall_s:.0f} s"
+                        f"{', from the store' if reused else ''})")
+    conds = list(cfg.conditions)
+    for col in ("skill", "discovered at", *conds):
+        table.add_column(col)
+    for name, s in library.skills.items():
+        cells = [f"{s.success[c]:.2f}{' *' if s.afforded[c] else ''}" for c in conds]
+        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial), *cells)
+    console.print(table)
+    console.print("success under motor noise per condition; * = afforded there")
+    if library.missing:
+        console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
 
 @app.command("test-lab", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})

@@ -103,6 +103,35 @@ def _default_conditions() -> dict[str, ConditionConfig]:
     return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, q in postures.items()}
 
 
+class LearningConfig(_Section):
+    """Free play: exploration, PI^BB, affordances and forward models (docs/model.md)."""
+    n_basis: Annotated[int, Field(ge=2, le=50)] = 10
+    dmp_samples: Annotated[int, Field(ge=11, le=1001)] = 101
+    # Exploration: goal = current posture + N(0, goal_sigma) rad, weights ~ N(0, weight_sigma).
+    explore_trials: Annotated[int, Field(ge=0)] = 600
+    explore_weight_sigma: Positive = 0.5
+    explore_goal_sigma: Positive = 0.4
+    explore_batch: Annotated[int, Field(ge=1, le=256)] = 8
+    # PI^BB on each skill: K samples per update, each run from every condition.
+    pibb_samples: Annotated[int, Field(ge=2)] = 8
+    pibb_updates: Annotated[int, Field(ge=0)] = 6
+    pibb_h: Positive = 10.0
+    pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
+    pibb_weight_sigma: Positive = 0.25
+    pibb_goal_sigma: Positive = 0.15
+    # R and P (extrinsic) get their own budget of updates: every infant practises them.
+    extrinsic_updates: Annotated[int, Field(ge=0)] = 10
+    # Motor noise of the executions that train affordances and forward models.
+    motor_noise_weight: Annotated[float, Field(ge=0)] = 0.05
+    motor_noise_goal: Annotated[float, Field(ge=0)] = 0.03
+    affordance_repeats: Annotated[int, Field(ge=1)] = 3
+    affordance_threshold: Annotated[float, Field(gt=0, lt=1)] = 0.5
+    # Gaussian-kernel width on the abstraction (Euclidean distance of the (2, 24, 32) images).
+    kernel_bandwidth: Positive = 0.5
+    # A directional event skill must move the toy at least this far along its direction (m).
+    event_min_shift: Positive = 0.02
+
+
 class TrialConfig(_Section):
     duration: Annotated[float, Field(gt=0, le=20)] = 5.0
 
@@ -114,6 +143,7 @@ class Config(_Section):
     scene: SceneConfig = SceneConfig()
     perception: PerceptionConfig = PerceptionConfig()
     trial: TrialConfig = TrialConfig()
+    learning: LearningConfig = LearningConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=_default_conditions)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"

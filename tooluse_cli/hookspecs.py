@@ -20,6 +20,8 @@ def tooluse_event_detectors(config):
     ``description``, and ``detect(change) -> bool`` taking a
     `tooluse_cli.perception.change.ChangeObservation` (the toy masks of the change images
     before and after an action, their distance, the centroid shift and the residual). ``config``
-    is the resolved `tooluse_cli.config.Config`. An infant detects the events of the detectors
-    it is given; a detected, not yet learned event makes it focus and learn that skill.
+    is the resolved `tooluse_cli.config.Config`. Optionally ``score(change) -> float`` (higher
+    is better) shapes the cost PI^BB minimises while the skill is learned; without it the change
+    distance is used. An infant detects the events of the detectors it is given; a detected,
+    not yet learned event makes it focus and learn that skill.
     """

@@ -49,6 +49,18 @@ class ChangeEventDetector:
     def detect(self, change: ChangeObservation) -> bool:
         return classify(change, self.jerk_shift) == self.name
 
+    def score(self, change: ChangeObservation) -> float:
+        """Shaping for learning the skill (higher is better, ~metres): the toy's shift along
+        this direction minus half the sideways shift; for T, change without displacement."""
+        if not change.changed or not np.all(np.isfinite(change.shift_m)):
+            return 0.0
+        east, north = change.shift_m
+        if self.name == "T":
+            return 0.03 * min(change.distance / 12.0, 1.0) - max(0.0, np.hypot(east, north) - self.jerk_shift)
+        along, across = {"N": (north, east), "S": (-north, east), "E": (east, north),
+                         "W": (-east, north)}[self.name]
+        return float(np.clip(along, -0.1, 0.1) - 0.5 * min(abs(across), 0.1))
+
 
 @hookimpl
 def tooluse_event_detectors(config):

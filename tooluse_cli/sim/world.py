@@ -19,6 +19,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from tooluse_cli.config import Config
 from tooluse_cli.sim import kinematics as kin
 from tooluse_cli.sim.camera import Cameras
+from tooluse_cli.sim.modelgen import TOY_HEIGHT
 from tooluse_cli.sim.scene import add_scene
 
 
@@ -65,6 +66,17 @@ class TrialOutcome:
         return self.end.toy.xyz - self.start.toy.xyz
 
 
+def toy_rest_pose(xy) -> ToyPose:
+    """The toy standing upright at `xy` on the table top."""
+    return ToyPose(np.array([xy[0], xy[1], TOY_HEIGHT / 2]))
+
+
+def condition_state(cfg: Config, name: str) -> WorldState:
+    """The start state of an initial condition (no World needed)."""
+    c = cfg.conditions[name]
+    return WorldState(np.deg2rad(np.array(c.posture_deg)), toy_rest_pose(c.toy_xy))
+
+
 class World:
     """One physics diagram and its render scenes. Not thread-safe; one per process."""
 
@@ -87,13 +99,8 @@ class World:
         self.cameras = Cameras(cfg)
 
     # ------------------------------------------------------------------ states --
-    def toy_rest_pose(self, xy) -> ToyPose:
-        """The toy standing upright at `xy` on the table top."""
-        return ToyPose(np.array([xy[0], xy[1], self.scene.toy_height / 2]))
-
     def condition_state(self, name: str) -> WorldState:
-        c = self.cfg.conditions[name]
-        return WorldState(np.deg2rad(np.array(c.posture_deg)), self.toy_rest_pose(c.toy_xy))
+        return condition_state(self.cfg, name)
 
     def tip_position(self, posture: np.ndarray) -> np.ndarray:
         """World position of the blade centre for a posture (forward kinematics)."""

@@ -1,0 +1,95 @@
+"""A real (tiny) free-play infant: exploration in Drake, PI^BB, affordances; determinism
+across executors; the explore command with its store and figures."""
+import json
+
+import numpy as np
+import pytest
+
+from tooluse_cli.config import load_config
+from tooluse_cli.executors import LocalExecutor, SerialExecutor
+from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+from tests.test_cli import tooluse
+
+TINY = ["learning.explore_trials=24", "learning.pibb_samples=2", "learning.pibb_updates=1",
+        "learning.extrinsic_updates=1", "learning.affordance_repeats=1", "learning.explore_batch=4"]
+
+
+@pytest.fixture(scope="module")
+def tiny_cfg():
+    return load_config(overrides=TINY)
+
+
+@pytest.fixture(scope="module")
+def serial_library(tiny_cfg):
+    with SerialExecutor(tiny_cfg) as ex:
+        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()
+
+
+def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_library, tiny_cfg):
+    lib = serial_library
+    assert {"R", "P"} <= set(lib.skills)
+    assert set(lib.skills) - {"R", "P"} | set(lib.missing) == {"W", "T"}
+    for name in set(lib.skills) - {"R", "P"}:
+        s = lib.skills[name]
+        assert s.discovered_at_trial is not None and 1 <= s.discovered_at_trial <= 24
+        assert any(name in e["events"] for e in lib.event_log)
+    for s in lib.skills.values():
+        assert set(s.success) == set(tiny_cfg.conditions) and all(0 <= v <= 1 for v in s.success.values())
+        assert s.affordance.inputs.shape[1] == 2 * 24 * 32
+    assert lib.trials > 24 and set(lib.condition_images) == set(tiny_cfg.conditions)
+
+
+def test_two_workers_learn_the_same_infant(serial_library, tiny_cfg):
+    with LocalExecutor(tiny_cfg, workers=2) as ex:
+        other = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()
+    assert other.trials == serial_library.trials and other.event_log == serial_library.event_log
+    for name, s in serial_library.skills.items():
+        np.testing.assert_array_equal(other.skills[name].theta, s.theta)
+        assert other.skills[name].success == s.success and other.skills[name].afforded == s.afforded
+
+
+def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
+    args = ["explore", "--seed", "1", "--detectors", "T", "--store", str(tmp_path / "store"),
+            "--out", str(tmp_path / "out"), "--workers", "2"]
+    for item in TINY:
+        args += ["--set", item]
+    first = tooluse(*args, "--json")
+    assert first.returncode == 0, first.stderr
+    summary = json.loads(first.stdout)
+    assert summary["seed"] == 1 and summary["detectors"] == ["T"] and not summary["reused_from_store"]
+    assert {"R", "P"} <= set(summary["skills"])
+    for s in summary["skills"].values():
+        assert {"discovered_at_trial", "success", "afforded"} <= set(s)
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["trials"] == summary["trials"]
+    for fig in ("fig5_exploration", "fig6_affordances"):
+        assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 5000
+        assert (tmp_path / "out" / f"{fig}.svg").exists()
+    again = tooluse(*args, "--json")
+    assert again.returncode == 0 and json.loads(again.stdout)["reused_from_store"]
+    assert {k: v for k, v in json.loads(again.stdout).items() if k != "reused_from_store"} == \
+        {k: v for k, v in summary.items() if k != "reused_from_store"}
+
+
+@pytest.mark.parametrize("args, message", [
+    (("explore", "--detectors", "N,X"), "unknown IM-event detector 'X' (installed: E, N, S, T, W)"),
+    (("explore", "--profile", "slow"), "unknown profile 'slow'"),
+])
+def test_explore_bad_input(args, message, tmp_path):
+    out = tooluse(*args, "--store", str(tmp_path / "s"))
+    assert out.returncode == 2 and message in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
+    from tooluse_cli.store import RunStore, library_key
+    cfg = load_config(overrides=TINY)
+    store = RunStore(tmp_path / "s")
+    key = library_key(cfg, 2, ["T"])
+    store.library_dir(key).mkdir(parents=True)
+    (store.library_dir(key) / "library.json").write_text("{")
+    store._db.execute("INSERT INTO libraries VALUES (?, 2, 'T', 'now', 'x')", (key,))
+    store._db.commit()
+    args = ["explore", "--seed", "2", "--detectors", "T", "--store", str(tmp_path / "s")]
+    for item in TINY:
+        args += ["--set", item]
+    out = tooluse(*args)
+    assert out.returncode == 2 and "is corrupt" in out.stderr

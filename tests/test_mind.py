@@ -1,0 +1,83 @@
+"""Kernel regressor, skill-library files and the run store."""
+import json
+
+import numpy as np
+import pytest
+
+from tooluse_cli.config import load_config
+from tooluse_cli.errors import UserError
+from tooluse_cli.mind.kernel import KernelRegressor
+from tooluse_cli.mind.library import Skill, SkillLibrary
+from tooluse_cli.store import RunStore, library_key
+
+
+def test_kernel_regressor_interpolates_and_never_nans():
+    X = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    Y = np.array([[0.0], [1.0], [2.0]])
+    k = KernelRegressor.fit(X, Y, bandwidth=0.1)
+    np.testing.assert_allclose(k.predict(X), Y, atol=1e-6)
+    far = k.predict(np.array([100.0, 0.0]))            # nearest neighbour far away
+    assert np.isfinite(far).all() and far[0] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="matching non-empty"):
+        KernelRegressor.fit(X, Y[:2], 0.1)
+
+
+def _library():
+    rng = np.random.default_rng(0)
+    aff = KernelRegressor.fit(rng.random((3, 8)), [[1.0], [0.0], [1.0]], 0.5)
+    fm = KernelRegressor.fit(rng.random((3, 8)), rng.random((3, 8)), 0.5)
+    skills = {"S": Skill("S", rng.random(77), "event", 12, {"close": 1.0}, {"close": True}, aff, fm),
+              "R": Skill("R", rng.random(77), "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm)}
+    return SkillLibrary(3, ["S"], skills, [], [{"trial": 12, "condition": "close", "events": ["S"],
+                                                "novel": ["S"]}], 40, 1.5,
+                        {"close": rng.random((2, 2, 4))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
+
+
+def test_library_round_trip(tmp_path):
+    lib = _library()
+    lib.save(tmp_path / "lib")
+    back = SkillLibrary.load(tmp_path / "lib")
+    assert back.skills.keys() == lib.skills.keys() and back.event_log == lib.event_log
+    np.testing.assert_array_equal(back.skills["S"].theta, lib.skills["S"].theta)
+    np.testing.assert_array_equal(back.skills["R"].forward_model.targets, lib.skills["R"].forward_model.targets)
+    np.testing.assert_array_equal(back.exploration_tips["close"], lib.exploration_tips["close"])
+    assert back.skills["R"].discovered_at_trial is None
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda d: (d / "library.json").write_text("{not json"), "is corrupt"),
+    (lambda d: (d / "arrays.npz").write_bytes(b"garbage"), "is corrupt"),
+    (lambda d: (d / "library.json").write_text(json.dumps({"schema": "other/9"})), "has schema 'other/9'"),
+    (lambda d: (d / "arrays.npz").unlink(), "no skill library"),
+])
+def test_damaged_library_is_a_clear_error(tmp_path, damage, message):
+    _library().save(tmp_path / "lib")
+    damage(tmp_path / "lib")
+    with pytest.raises(UserError, match=message):
+        SkillLibrary.load(tmp_path / "lib")
+
+
+def test_store_keys_and_reuse(tmp_path):
+    cfg = load_config()
+    key = library_key(cfg, 3, ["S"])
+    assert key != library_key(cfg, 4, ["S"]) and key != library_key(cfg, 3, ["S", "N"])
+    assert key == library_key(load_config(overrides=["seed=9"]), 3, ["S"])   # seed field is not free play's
+    assert key != library_key(load_config(overrides=["learning.pibb_updates=2"]), 3, ["S"])
+    store = RunStore(tmp_path / "store")
+    assert store.get_library(key) is None
+    store.put_library(key, _library())
+    assert RunStore(tmp_path / "store").get_library(key).seed == 3
+
+
+def test_store_from_another_schema_or_corrupt_is_refused(tmp_path):
+    import sqlite3
+    RunStore(tmp_path / "s")
+    db = sqlite3.connect(tmp_path / "s" / "index.sqlite")
+    db.execute("UPDATE meta SET value='99' WHERE key='schema'")
+    db.commit()
+    with pytest.raises(UserError, match="has schema 99"):
+        RunStore(tmp_path / "s")
+    (tmp_path / "t").mkdir()
+    (tmp_path / "t" / "index.sqlite").write_bytes(b"this is not sqlite at all" * 100)
+    with pytest.raises(UserError, match="unreadable"):
+        RunStore(tmp_path / "t")

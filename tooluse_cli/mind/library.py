@@ -1,0 +1,106 @@
+"""The skill library: what one infant learned in free play, saved as plain data.
+
+`library.json` holds the scalars and tables, `arrays.npz` (no pickles) the arrays. Loading
+validates both, so a corrupt or foreign file is an error that says what is wrong."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tooluse_cli.errors import UserError
+from tooluse_cli.mind.kernel import KernelRegressor
+
+SCHEMA = "tooluse.skill_library/1"
+
+
+@dataclass
+class Skill:
+    name: str
+    theta: np.ndarray
+    origin: str                          # "event" (IM) or "extrinsic" (R, P)
+    discovered_at_trial: int | None
+    success: dict[str, float]            # condition -> rate under motor noise
+    afforded: dict[str, bool]
+    affordance: KernelRegressor | None = None
+    forward_model: KernelRegressor | None = None
+
+
+@dataclass
+class SkillLibrary:
+    seed: int
+    detectors: list[str]
+    skills: dict[str, Skill]
+    missing: list[str]                   # detected events never found within the budget
+    event_log: list[dict[str, Any]]
+    trials: int
+    wall_s: float
+    condition_images: dict[str, np.ndarray]     # abstraction of each initial condition
+    exploration_tips: dict[str, np.ndarray]     # condition -> (n, K, 3) tool-tip paths
+    provenance: dict[str, Any] = field(default_factory=dict)
+
+    # ------------------------------------------------------------------- I/O --
+    def save(self, directory: Path) -> None:
+        directory.mkdir(parents=True, exist_ok=True)
+        arrays: dict[str, np.ndarray] = {}
+        skills = {}
+        for name, s in self.skills.items():
+            arrays[f"theta/{name}"] = s.theta
+            for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
+                if model is not None:
+                    arrays[f"{kind}/{name}/inputs"] = model.inputs
+                    arrays[f"{kind}/{name}/targets"] = model.targets
+            skills[name] = {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
+                            "success": s.success, "afforded": s.afforded,
+                            "bandwidth": s.affordance.bandwidth if s.affordance else None}
+        for c, img in self.condition_images.items():
+            arrays[f"condition_image/{c}"] = img
+        for c, tips in self.exploration_tips.items():
+            arrays[f"exploration_tips/{c}"] = tips
+        meta = {"schema": SCHEMA, "seed": self.seed, "detectors": self.detectors,
+                "skills": skills, "missing": self.missing, "event_log": self.event_log,
+                "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance}
+        tmp_npz, tmp_json = directory / "arrays.tmp.npz", directory / "library.tmp.json"
+        np.savez_compressed(tmp_npz, **arrays)
+        tmp_json.write_text(json.dumps(meta, indent=1) + "\n")
+        tmp_npz.replace(directory / "arrays.npz")      # the json last: it marks completeness
+        tmp_json.replace(directory / "library.json")
+
+    @classmethod
+    def load(cls, directory: Path) -> "SkillLibrary":
+        try:
+            meta = json.loads((directory / "library.json").read_text())
+            with np.load(directory / "arrays.npz", allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+        except FileNotFoundError:
+            raise UserError(f"no skill library at {directory}") from None
+        except (OSError, ValueError, json.JSONDecodeError) as exc:
+            raise UserError(f"skill library at {directory} is corrupt: {exc}") from None
+        if not isinstance(meta, dict) or meta.get("schema") != SCHEMA:
+            raise UserError(f"skill library at {directory} has schema {meta.get('schema') if isinstance(meta, dict) else None!r}, expected {SCHEMA!r}")
+        try:
+            return cls._from(meta, arrays)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise UserError(f"skill library at {directory} is corrupt: missing or bad {exc}") from None
+
+    @classmethod
+    def _from(cls, meta: dict, arrays: dict) -> "SkillLibrary":
+        def model(kind, name, bw):
+            key = f"{kind}/{name}/inputs"
+            return KernelRegressor(arrays[key], arrays[f"{kind}/{name}/targets"], bw) if key in arrays else None
+
+        skills = {}
+        for name, s in meta["skills"].items():
+            bw = s["bandwidth"]
+            skills[name] = Skill(name, arrays[f"theta/{name}"], s["origin"], s["discovered_at_trial"],
+                                 dict(s["success"]), dict(s["afforded"]),
+                                 model("affordance", name, bw), model("forward_model", name, bw))
+        prefix = "condition_image/", "exploration_tips/"
+        return cls(int(meta["seed"]), list(meta["detectors"]), skills, list(meta["missing"]),
+                   list(meta["event_log"]), int(meta["trials"]), float(meta["wall_s"]),
+                   {k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
+                   {k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
+                   dict(meta.get("provenance", {})))

@@ -1,0 +1,73 @@
+"""Tasks: what each skill is for, as a success test and a shaped cost of one rollout.
+
+Event skills (N, E, W, S, T, or a plugin's) succeed when their detector fires; the cost is the
+detector's `score` (shaping) if it has one. R and P are extrinsic: the experimenter's reward
+for the toy (R) or the tool tip without the toy (P) inside the retrieval area.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli.config import Config
+
+EXTRINSIC = ("P", "R")
+
+
+def _in_area(cfg: Config, xy) -> bool:
+    centre, half = np.asarray(cfg.scene.area_centre), cfg.scene.area_size / 2
+    return bool(np.all(np.abs(np.asarray(xy)[:2] - centre) <= half))
+
+
+def _area_distance(cfg: Config, xy) -> float:
+    return float(np.linalg.norm(np.asarray(xy)[:2] - np.asarray(cfg.scene.area_centre)))
+
+
+@dataclass(frozen=True)
+class EventTask:
+    name: str
+    detector: object
+
+    def success(self, r) -> bool:
+        return bool(self.detector.detect(r.change))
+
+    def cost(self, r) -> float:
+        score = getattr(self.detector, "score", None)
+        shaping = float(score(r.change)) if score is not None else 0.01 * r.change.distance
+        # The success bonus outweighs extra shaping, so PI^BB prefers working from one more
+        # condition over pushing further from one.
+        return -(shaping + 0.2 * self.success(r))
+
+
+@dataclass(frozen=True)
+class RetrieveTask:
+    """R: the toy's centre brought into the retrieval area."""
+    cfg: Config
+    name: str = "R"
+
+    def success(self, r) -> bool:
+        return _in_area(self.cfg, r.end.toy.xyz)
+
+    def cost(self, r) -> float:
+        return _area_distance(self.cfg, r.end.toy.xyz) - 0.1 * self.success(r)
+
+
+@dataclass(frozen=True)
+class PullTask:
+    """P: the tool tip brought into the retrieval area without the toy."""
+    cfg: Config
+    name: str = "P"
+
+    def success(self, r) -> bool:
+        return _in_area(self.cfg, r.tip_end) and not _in_area(self.cfg, r.end.toy.xyz)
+
+    def cost(self, r) -> float:
+        toy_in = _in_area(self.cfg, r.end.toy.xyz)
+        return _area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * toy_in
+
+
+def make_tasks(cfg: Config, detectors: dict) -> dict:
+    tasks = {name: EventTask(name, det) for name, det in detectors.items()}
+    tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
+    return tasks

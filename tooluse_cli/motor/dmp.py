@@ -1,0 +1,60 @@
+"""Discrete DMP for the 7 joints; a whole batch of rollouts is integrated at once."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli.sim import kinematics as kin
+
+
+@dataclass(frozen=True)
+class DMP:
+    n_basis: int = 10
+    samples: int = 101          # trajectory samples over the duration (incl. both ends)
+    substeps: int = 4           # Euler steps per sample
+    alpha_z: float = 25.0
+    alpha_x: float = 4.6        # x(end) = exp(-4.6) ~ 0.01
+
+    @property
+    def n_params(self) -> int:
+        return 7 * self.n_basis + 7
+
+    def split(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """theta (..., n_params) -> weights (..., 7, n_basis), goal (..., 7)."""
+        theta = np.asarray(theta, float)
+        w = theta[..., : 7 * self.n_basis].reshape(*theta.shape[:-1], 7, self.n_basis)
+        return w, theta[..., 7 * self.n_basis:]
+
+    def join(self, weights: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        return np.concatenate([np.reshape(weights, (*np.shape(goal)[:-1], -1)), goal], axis=-1)
+
+    def _basis(self, x: np.ndarray) -> np.ndarray:
+        """Normalised Gaussian activations (..., n_basis) at phase x."""
+        c = np.exp(-self.alpha_x * np.linspace(0.0, 1.0, self.n_basis))
+        h = 1.0 / np.r_[np.diff(c), np.diff(c)[-1]] ** 2
+        psi = np.exp(-h * (x[..., None] - c) ** 2)
+        return psi / (psi.sum(-1, keepdims=True) + 1e-12)
+
+    def rollout(self, theta: np.ndarray, y0: np.ndarray) -> np.ndarray:
+        """Joint trajectories for theta (n_params,) or (K, n_params) from y0 (7,):
+        (7, samples) or (K, 7, samples), clipped into Table I (the goal too)."""
+        theta = np.asarray(theta, float)
+        single = theta.ndim == 1
+        w, g = self.split(np.atleast_2d(theta))
+        g = kin.clip_to_range(g.T).T
+        beta_z = self.alpha_z / 4.0
+        y = np.broadcast_to(np.asarray(y0, float), g.shape).copy()
+        z = np.zeros_like(y)
+        n_steps = (self.samples - 1) * self.substeps
+        ds = 1.0 / n_steps
+        out = np.empty((*g.shape, self.samples))
+        out[..., 0] = y
+        for k in range(n_steps):
+            x = np.exp(-self.alpha_x * k * ds)
+            f = self.alpha_z * beta_z * x * np.einsum("kjb,b->kj", w, self._basis(np.array(x)))
+            z += ds * (self.alpha_z * (beta_z * (g - y) - z) + f)
+            y = np.clip(y + ds * z, kin.Q_MIN, kin.Q_MAX)
+            if (k + 1) % self.substeps == 0:
+                out[..., (k + 1) // self.substeps] = y
+        return out[0] if single else out

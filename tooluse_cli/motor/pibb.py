@@ -1,0 +1,41 @@
+"""PI^BB (Stulp & Sigaud 2012): black-box policy improvement with reward-weighted averaging.
+
+Generic: it knows parameter vectors and costs, nothing about what a rollout does (the *task*
+turns outcomes into costs; the caller performs the rollouts)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+class PIBB:
+    """Sample K perturbations theta_k = theta + eps_k, eps_k ~ N(0, diag(sigma^2)); weight them
+    by P_k ~ exp(-h (J_k - min J) / (max J - min J)); theta <- sum_k P_k theta_k; sigma decays."""
+
+    def __init__(self, theta: np.ndarray, sigma: np.ndarray | float, rng: np.random.Generator, *,
+                 n_samples: int = 8, h: float = 10.0, decay: float = 0.9):
+        self.theta = np.asarray(theta, float).copy()
+        self.sigma = np.broadcast_to(np.asarray(sigma, float), self.theta.shape).copy()
+        self.rng, self.n_samples, self.h, self.decay = rng, n_samples, h, decay
+        self.best_theta, self.best_cost = self.theta.copy(), np.inf
+        self._samples: np.ndarray | None = None
+
+    def ask(self) -> np.ndarray:
+        """The K parameter vectors to evaluate next, (K, D)."""
+        eps = self.rng.standard_normal((self.n_samples, self.theta.size)) * self.sigma
+        self._samples = self.theta + eps
+        return self._samples
+
+    def tell(self, costs: np.ndarray) -> None:
+        """Update from the costs (K,) of the last `ask()`."""
+        if self._samples is None:
+            raise RuntimeError("tell() without ask()")
+        costs = np.asarray(costs, float)
+        span = costs.max() - costs.min()
+        p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
+        p /= p.sum()
+        k = int(np.argmin(costs))
+        if costs[k] < self.best_cost:
+            self.best_cost, self.best_theta = float(costs[k]), self._samples[k].copy()
+        self.theta = p @ self._samples
+        self.sigma *= self.decay
+        self._samples = None

@@ -1,0 +1,232 @@
+"""The intrinsic-motivation phase (free play): an infant explores with random DMPs, focuses on
+novel events its detectors signal and learns their skills with PI^BB, learns R and P from
+extrinsic rewards, then learns affordances and forward models from noisy executions.
+
+Exploratory actions are independent of what was learned, so they are drawn in order from the
+infant's random stream and run in batches on the executor; processing them in order gives the
+same infant whatever the number of workers."""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+import numpy as np
+
+from tooluse_cli.config import Config
+from tooluse_cli.mind.kernel import KernelRegressor
+from tooluse_cli.mind.library import Skill, SkillLibrary
+from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
+from tooluse_cli.motor import PIBB
+from tooluse_cli.phases.rollouts import dmp_of, run_dmp
+from tooluse_cli.provenance import provenance
+from tooluse_cli.sim.world import condition_state
+
+Progress = Callable[..., None]
+TIPS_PER_CONDITION = 25
+
+
+class FreePlay:
+    def __init__(self, cfg: Config, seed: int, detectors: dict, executor,
+                 progress: Progress | None = None):
+        self.cfg, self.L, self.seed = cfg, cfg.learning, seed
+        self.detectors = dict(sorted(detectors.items()))
+        self.tasks = make_tasks(cfg, self.detectors)
+        self.ex = executor
+        self.progress = progress or (lambda *a, **k: None)
+        self.rng = np.random.default_rng([seed, 0x1AB])
+        self.dmp = dmp_of(cfg)
+        self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
+        self.trials = 0
+
+    # ---------------------------------------------------------------- helpers --
+    def _run(self, thetas_and_states, return_arm=False) -> list:
+        jobs = [(th, st, return_arm) for th, st in thetas_and_states]
+        self.trials += len(jobs)
+        return self.ex.map(run_dmp, jobs)
+
+    def _sigma(self, w: float, g: float) -> np.ndarray:
+        return np.r_[np.full(7 * self.L.n_basis, w), np.full(7, g)]
+
+    def _random_action(self) -> tuple[np.ndarray, str]:
+        names = list(self.states)
+        c = names[self.rng.integers(len(names))]
+        goal = self.states[c].posture + self.rng.normal(0.0, self.L.explore_goal_sigma, 7)
+        w = self.rng.normal(0.0, self.L.explore_weight_sigma, 7 * self.L.n_basis)
+        return np.r_[w, goal], c
+
+    def _evaluate(self, task, thetas: np.ndarray, conditions: list[str]) -> np.ndarray:
+        """Mean cost of each theta over the conditions."""
+        rs = self._run([(th, self.states[c]) for th in thetas for c in conditions],
+                       return_arm=task.name in EXTRINSIC)
+        return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
+
+    def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int
+              ) -> np.ndarray:
+        """PI^BB from the best of `starts`; returns the best parameters evaluated."""
+        start_costs = self._evaluate(task, np.array(starts), conditions)
+        k = int(np.argmin(start_costs))
+        best_cost, best = float(start_costs[k]), np.asarray(starts[k])
+        opt = PIBB(best, self._sigma(self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), self.rng,
+                   n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
+        for u in range(updates):
+            self.progress("learning", skill=task.name, update=u + 1, updates=updates,
+                          trials=self.trials)
+            thetas = opt.ask()
+            costs = self._evaluate(task, thetas, conditions)
+            opt.tell(costs)
+            k = int(np.argmin(costs))
+            if costs[k] < best_cost:
+                best_cost, best = float(costs[k]), thetas[k].copy()
+        return best
+
+    # ------------------------------------------------------------------ phases --
+    def explore(self):
+        """Random actions until every detected event is learned or the budget is spent."""
+        learned: dict[str, tuple[np.ndarray, int]] = {}
+        log, tips = [], {c: [] for c in self.states}
+        extrinsic_start = {"R": (np.inf, None), "P": (np.inf, None)}
+        explored = 0
+        while explored < self.L.explore_trials and len(learned) < len(self.detectors):
+            batch = [self._random_action() for _ in range(min(self.L.explore_batch,
+                                                              self.L.explore_trials - explored))]
+            rollouts = self._run([(th, self.states[c]) for th, c in batch])
+            for (theta, c), r in zip(batch, rollouts):
+                explored += 1
+                if len(tips[c]) < TIPS_PER_CONDITION:
+                    tips[c].append(r.tip_path)
+                for name in EXTRINSIC:   # the best random start for R (from close) and P
+                    if name == "R" and c != "close":
+                        continue
+                    cost = self.tasks[name].cost(r)
+                    if cost < extrinsic_start[name][0]:
+                        extrinsic_start[name] = (cost, theta)
+                fired = [n for n, det in self.detectors.items() if det.detect(r.change)]
+                if fired:
+                    log.append({"trial": explored, "condition": c, "events": fired,
+                                "novel": [n for n in fired if n not in learned]})
+                for name in fired:
+                    if name not in learned:
+                        self.progress("event", skill=name, trial=explored, trials=self.trials)
+                        theta_skill = self.learn(self.tasks[name], [theta], list(self.states),
+                                                 self.L.pibb_updates)
+                        learned[name] = (theta_skill, explored)
+                self.progress("explore", explored=explored, budget=self.L.explore_trials,
+                              found=sorted(learned), trials=self.trials)
+                if len(learned) == len(self.detectors):
+                    break
+        return learned, log, tips, extrinsic_start, explored
+
+    def _noisy(self, theta: np.ndarray) -> np.ndarray:
+        return theta + self.rng.normal(0, 1, theta.shape) * self._sigma(
+            self.L.motor_noise_weight, self.L.motor_noise_goal)
+
+    def affordance_data(self, thetas: dict[str, np.ndarray]):
+        """Noisy executions of every skill from every condition, and from the states the
+        event skills lead to (two-step data: the lab chains skills)."""
+        data = {name: [] for name in thetas}
+        first = [(name, c) for name in thetas for c in self.states
+                 for _ in range(self.L.affordance_repeats)]
+        rs = self._run_skills([(n, self.states[c]) for n, c in first], thetas)
+        for (name, c), r in zip(first, rs):
+            data[name].append(r)
+        successes = {name: {c: [] for c in self.states} for name in thetas}
+        for (name, c), r in zip(first, rs):
+            successes[name][c].append(self.tasks[name].success(r))
+        self.progress("affordances", trials=self.trials)
+        seen = set()
+        second_starts = []
+        for (name, c), r in zip(first, rs):
+            if name not in EXTRINSIC and (name, c) not in seen:
+                seen.add((name, c))
+                second_starts.append(r.end)
+        second = [(n, s) for s in second_starts for n in thetas]
+        for (name, _), r in zip(second, self._run_skills(second, thetas)):
+            data[name].append(r)
+        return data, successes
+
+    def _run_skills(self, pairs, thetas) -> list:
+        """Run (skill, start) pairs with motor noise; P and R return the arm."""
+        out = [None] * len(pairs)
+        for returning in (False, True):
+            idx = [i for i, (n, _) in enumerate(pairs) if (n in EXTRINSIC) == returning]
+            rs = self._run([(self._noisy(thetas[pairs[i][0]]), pairs[i][1]) for i in idx], returning)
+            for i, r in zip(idx, rs):
+                out[i] = r
+        return out
+
+    def run(self) -> SkillLibrary:
+        t0 = time.perf_counter()
+        learned, log, tips, extrinsic_start, explored = self.explore()
+        thetas = {n: th for n, (th, _) in learned.items()}
+        # R is rewarded with the toy at the tool tip (close); P, pulling the tool in, when the
+        # tool is away from the toy (the far conditions), as the paper's young infants do. Each
+        # starts from the best random action or skill the infant already has, then practises.
+        far = [c for c in self.states if c != "close"]
+        for name, conditions in (("R", ["close"]), ("P", far)):
+            starts = list(thetas.values())
+            if extrinsic_start[name][1] is not None:
+                starts.append(extrinsic_start[name][1])
+            if not starts:
+                starts.append(self._random_action()[0])
+            self.progress("event", skill=name, trial=explored, trials=self.trials)
+            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
+        data, successes = self.affordance_data(thetas)
+        bw = self.L.kernel_bandwidth
+        skills = {}
+        images = {c: self._condition_image(c, data) for c in self.states}
+        for name, theta in thetas.items():
+            rs = data[name]
+            aff = KernelRegressor.fit([r.image_before for r in rs],
+                                      [[self.tasks[name].success(r)] for r in rs], bw)
+            fm = KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs], bw)
+            skills[name] = Skill(
+                name, theta, "extrinsic" if name in EXTRINSIC else "event",
+                learned[name][1] if name in learned else None,
+                {c: float(np.mean(v)) for c, v in successes[name].items()},
+                {c: bool(aff.predict(images[c].ravel())[0] > self.L.affordance_threshold)
+                 for c in self.states}, aff, fm)
+        shape = (0, self.cfg.trial.duration, 3)
+        return SkillLibrary(
+            self.seed, list(self.detectors), skills,
+            sorted(set(self.detectors) - set(learned)), log, self.trials,
+            round(time.perf_counter() - t0, 2), images,
+            {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
+            provenance(self.cfg))
+
+    def _condition_image(self, c: str, data) -> np.ndarray:
+        for rs in data.values():
+            for r in rs:
+                if np.array_equal(r.start.posture, self.states[c].posture) and \
+                        np.array_equal(r.start.toy.xyz, self.states[c].toy.xyz):
+                    return r.image_before
+        raise RuntimeError(f"no execution started from {c}")
+
+
+def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:
+    """The installed detectors, or the named subset of them (unknown names are an error)."""
+    from tooluse_cli.errors import UserError
+    from tooluse_cli.plugins import event_detectors
+
+    installed = event_detectors(cfg)
+    if names is None:
+        return installed
+    unknown = [n for n in names if n not in installed]
+    if unknown:
+        raise UserError(f"unknown IM-event detector {unknown[0]!r} "
+                        f"(installed: {', '.join(sorted(installed)) or 'none'})")
+    return {n: installed[n] for n in names}
+
+
+def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_executor,
+                         progress: Progress | None = None) -> tuple[SkillLibrary, bool]:
+    """The infant's library from the store, else learned now and stored. -> (library, reused)"""
+    from tooluse_cli.store import library_key
+
+    key = library_key(cfg, seed, detectors)
+    found = store.get_library(key)
+    if found is not None:
+        return found, True
+    with make_executor() as ex:
+        library = FreePlay(cfg, seed, detectors, ex, progress).run()
+    store.put_library(key, library)
+    return library, False

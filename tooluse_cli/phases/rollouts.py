@@ -1,0 +1,56 @@
+"""Running one DMP from one state in a worker's World, summarised for the learners.
+
+The summary is what the rest of the model may know: what the camera saw (change observation,
+abstraction images) plus the experimenter's ground truth for the extrinsic rewards (toy and
+tool-tip positions, for R and P)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli.executors import worker_world
+from tooluse_cli.motor import DMP
+from tooluse_cli.perception.change import ChangeObservation, observe_change
+from tooluse_cli.perception.filters import abstraction
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """What one action did. `start`/`end` are sim.world.WorldState."""
+    start: object
+    end: object
+    change: ChangeObservation
+    image_before: np.ndarray     # abstraction (2, rows, cols)
+    image_after: np.ndarray
+    tip_path: np.ndarray         # (K, 3)
+    tip_end: np.ndarray          # (3,)
+
+    @property
+    def toy_displacement(self) -> np.ndarray:
+        return self.end.toy.xyz - self.start.toy.xyz
+
+
+def dmp_of(cfg) -> DMP:
+    return DMP(n_basis=cfg.learning.n_basis, samples=cfg.learning.dmp_samples)
+
+
+def run_dmp(job) -> Rollout:
+    """job = (theta, start WorldState, return_arm). Runs in an executor worker. With return_arm
+    (after P and R) the arm goes back to its start posture and the toy stays: `end` and the
+    after-image are of that state."""
+    theta, start, return_arm = job
+    world = worker_world()
+    cfg = world.cfg
+    out = world.run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
+    if return_arm:
+        end = type(out.end)(start.posture, out.end.toy)
+        out = type(out)(out.start, end, out.tip_path, out.toy_path,
+                        type(out.images)(out.images.before, world.cameras.eye(end),
+                                         out.images.change_before, out.images.change_after))
+    change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
+                            cfg.camera, world.scene.toy_height)
+    return Rollout(out.start, out.end, change,
+                   abstraction(out.images.before, cfg.perception),
+                   abstraction(out.images.after, cfg.perception),
+                   out.tip_path, out.tip_path[-1])

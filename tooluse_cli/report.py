@@ -1,0 +1,103 @@
+"""Figures people would rather look at than tables (matplotlib, Agg; PNG and SVG)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+from tooluse_cli.config import Config  # noqa: E402
+from tooluse_cli.sim.modelgen import TOY_RADIUS  # noqa: E402
+
+SKILL_ORDER = ("P", "R", "T", "N", "E", "W", "S")
+
+
+def _save(fig, path: Path) -> list[Path]:
+    out = []
+    for ext in (".png", ".svg"):
+        p = path.with_suffix(ext)
+        fig.savefig(p, dpi=130, bbox_inches="tight")
+        out.append(p)
+    plt.close(fig)
+    return out
+
+
+def exploration_figure(cfg: Config, tips: dict[str, np.ndarray], path: Path) -> list[Path]:
+    """Paper Fig. 5: tool-tip paths of exploratory actions from each initial condition, seen
+    from above (East right, North up)."""
+    names = list(cfg.conditions)
+    fig, axes = plt.subplots(1, len(names), figsize=(3.2 * len(names), 3.4), sharey=True)
+    cx, cy = cfg.scene.area_centre
+    half = cfg.scene.area_size / 2
+    for ax, name in zip(np.atleast_1d(axes), names):
+        for path_xyz in tips.get(name, []):
+            ax.plot(-path_xyz[:, 1], path_xyz[:, 0], lw=0.7, alpha=0.6)
+            ax.plot(-path_xyz[0, 1], path_xyz[0, 0], "k.", ms=4)
+        tx, ty = cfg.conditions[name].toy_xy
+        ax.add_patch(Circle((-ty, tx), TOY_RADIUS, color="red"))
+        ax.add_patch(Rectangle((-cy - half, cx - half), 2 * half, 2 * half, color="blue", alpha=0.5))
+        ax.set_title(f"{name} ({len(tips.get(name, []))} actions)", fontsize=9)
+        ax.set_xlabel("East (m)")
+        ax.set_aspect("equal")
+        ax.set_xlim(-0.15, 0.65)
+        ax.set_ylim(0.15, 0.75)
+    np.atleast_1d(axes)[0].set_ylabel("North (m)")
+    fig.suptitle("Exploration: tool-tip trajectories from the four initial conditions")
+    return _save(fig, path)
+
+
+def abstraction_rgb(image: np.ndarray) -> np.ndarray:
+    """(2, rows, cols) abstraction -> an RGB picture (toy red, tip green)."""
+    rgb = np.zeros((*image.shape[1:], 3))
+    rgb[..., 0], rgb[..., 1] = image[0], image[1]
+    return np.clip(rgb * 1.5, 0, 1)
+
+
+def affordance_figure(library, path: Path) -> list[Path]:
+    """Paper Fig. 6 (thin links): which skills each condition's image affords, with the
+    affordance probability on the link."""
+    conditions = list(library.condition_images)
+    skills = [s for s in SKILL_ORDER if s in library.skills] + \
+        [s for s in library.skills if s not in SKILL_ORDER]
+    fig = plt.figure(figsize=(7, 1.6 * len(conditions)))
+    ax = fig.add_axes([0.28, 0.02, 0.7, 0.96])
+    ax.set_xlim(0, 1)
+    ax.set_ylim(-0.5, max(len(conditions), len(skills)) - 0.5)
+    ax.axis("off")
+    ys_c = np.linspace(len(skills) - 1, 0, len(conditions)) if len(conditions) > 1 else [0]
+    ys_s = np.arange(len(skills))[::-1]
+    for c, yc in zip(conditions, ys_c):
+        img_ax = fig.add_axes([0.02, 0.02 + 0.96 * (yc + 0.5) / len(skills) - 0.09, 0.24, 0.18])
+        img_ax.imshow(abstraction_rgb(library.condition_images[c]), interpolation="nearest")
+        img_ax.set_title(c, fontsize=8)
+        img_ax.axis("off")
+        for s, ys in zip(skills, ys_s):
+            sk = library.skills[s]
+            p = float(sk.affordance.predict(library.condition_images[c].ravel())[0]) if sk.affordance else 0.0
+            if sk.afforded.get(c):
+                ax.plot([0.02, 0.8], [yc, ys], color="0.3", lw=0.8)
+                ax.text(0.5, yc + (ys - yc) * 0.6, f"{p:.2f}", fontsize=6, color="0.3")
+    for s, ys in zip(skills, ys_s):
+        ax.add_patch(Circle((0.85, ys), 0.035, color="tab:orange"))
+        ax.text(0.9, ys, s, va="center", fontsize=11)
+    fig.suptitle("Affordances learned in free play (links: afforded)", fontsize=10)
+    return _save(fig, path)
+
+
+def explore_summary(library) -> dict:
+    """The explore command's summary.json content."""
+    return {
+        "seed": library.seed,
+        "detectors": library.detectors,
+        "skills": {name: {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
+                          "success": s.success, "afforded": s.afforded}
+                   for name, s in library.skills.items()},
+        "missing": library.missing,
+        "trials": library.trials,
+        "wall_s": library.wall_s,
+        "events": len(library.event_log),
+    }
