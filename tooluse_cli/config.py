@@ -51,8 +51,9 @@ class CameraConfig(_Section):
 
 
 class SceneConfig(_Section):
-    area_centre: Vec2 = (0.44, -0.30)
-    area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.08
+    # Where the tool tip can reach at table height (IK grid), out of the toy's start.
+    area_centre: Vec2 = (0.46, -0.35)
+    area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.09
 
 
 class HsvRange(_Section):
