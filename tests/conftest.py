@@ -21,3 +21,18 @@ def world(cfg):
 def ik():
     from tooluse_cli.sim.scripted import BladeIK
     return BladeIK()
+
+
+@pytest.fixture(scope="session")
+def tiny_cfg():
+    from tests.settings import TINY
+    return load_config(overrides=TINY)
+
+
+@pytest.fixture(scope="session")
+def tiny_library(tiny_cfg):
+    """A real free-play infant (seed 0, detectors W and T) on tiny budgets."""
+    from tooluse_cli.executors import SerialExecutor
+    from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    with SerialExecutor(tiny_cfg) as ex:
+        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()

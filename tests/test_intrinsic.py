@@ -6,23 +6,15 @@ import numpy as np
 import pytest
 
 from tooluse_cli.config import load_config
-from tooluse_cli.executors import LocalExecutor, SerialExecutor
+from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+from tests.settings import TINY
 from tests.test_cli import tooluse
 
-TINY = ["learning.explore_trials=24", "learning.pibb_samples=2", "learning.pibb_updates=1",
-        "learning.extrinsic_updates=1", "learning.affordance_repeats=1", "learning.explore_batch=4"]
-
 
 @pytest.fixture(scope="module")
-def tiny_cfg():
-    return load_config(overrides=TINY)
-
-
-@pytest.fixture(scope="module")
-def serial_library(tiny_cfg):
-    with SerialExecutor(tiny_cfg) as ex:
-        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()
+def serial_library(tiny_library):
+    return tiny_library
 
 
 def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_library, tiny_cfg):

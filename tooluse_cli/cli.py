@@ -137,10 +137,94 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
 
-@app.command("test-lab", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
-def test_lab() -> None:
-    """The lab: retrieve the toy by planning or trial and error (not yet available)."""
-    _not_yet("test-lab", 4)
+def _load_library(cfg, library: Optional[str], seed: Optional[int], store: Path, workers, err):
+    """--library DIR|KEY, or --seed S (from the store, learned first when absent)."""
+    from tooluse_cli.mind.library import SkillLibrary
+    from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+    from tooluse_cli.progress import free_play_progress
+    from tooluse_cli.store import RunStore
+
+    if (library is None) == (seed is None):
+        raise UserError("give exactly one of --library RUN or --seed S")
+    if library is not None:
+        path = Path(library)
+        if not path.exists():
+            path = RunStore(store).library_dir(library)
+        return SkillLibrary.load(path)
+    with free_play_progress(err, cfg.learning.explore_trials, f"infant {seed} (free play)") as progress:
+        lib, _ = get_or_learn_library(cfg, seed, resolve_detectors(cfg, None), RunStore(store),
+                                      _executor_factory(cfg, workers), progress)
+    return lib
+
+
+@app.command("test-lab")
+def test_lab(
+        library: Annotated[Optional[str], typer.Option("--library", help="A skill library: its directory or store key.")] = None,
+        seed: Annotated[Optional[int], typer.Option("--seed", min=0, help="The infant's seed (library from the store).")] = None,
+        condition: Annotated[str, typer.Option("--condition", help="close, far or both.")] = "both",
+        strategy: Annotated[str, typer.Option("--strategy", help="planning, trial-and-error or a plugin's.")] = "planning",
+        sequences: Annotated[int, typer.Option("--sequences", min=0, help="Planning or learning sequences.")] = 50,
+        tests: Annotated[Optional[int], typer.Option("--tests", min=1, help="Test sequences per condition.")] = None,
+        skills: Annotated[Optional[str], typer.Option("--skills", help="Restrict the infant to these skills, e.g. P,R,T.")] = None,
+        out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json.")] = None,
+        json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
+    """The lab: bring the toy into the area with at most five skills, chosen by a softmax over
+    the afforded ones; the strategy learns Q first (planning in imagination, or trial and error)."""
+    import json
+
+    import numpy as np
+
+    from tooluse_cli.phases.lab import Lab, run_condition
+    from tooluse_cli.plugins import lab_strategies
+
+    cfg = load_config(profile, config, set_ or [])
+    strategies = lab_strategies(cfg)
+    if strategy not in strategies:
+        raise UserError(f"unknown lab strategy {strategy!r} (installed: {', '.join(sorted(strategies))})")
+    names = {"close": ["close"], "far": [cfg.lab_far_condition],
+             "both": ["close", cfg.lab_far_condition]}.get(condition)
+    if names is None:
+        raise UserError(f"unknown condition {condition!r} (choose close, far or both)")
+    out_dir = _output_dir(out) if out is not None else None
+    err = Console(stderr=True)
+    lib = _load_library(cfg, library, seed, store, workers, err)
+    chosen = [s.strip() for s in skills.split(",") if s.strip()] if skills else sorted(lib.skills)
+    n_tests = tests or cfg.lab.tests
+    results = {}
+    with _executor_factory(cfg, workers)() as ex:
+        for c in names:
+            rng = np.random.default_rng([lib.seed, sequences, len(results), 0x1AB5])
+            lab = Lab(cfg, lib, chosen, ex, rng)
+            with err.status(f"{strategy}: {c} ({sequences} sequences, {n_tests} tests)"):
+                results[c] = run_condition(lab, strategies[strategy], c, sequences, n_tests)
+    label = {"close": "close", cfg.lab_far_condition: "far"}
+    summary = {"seed": lib.seed, "strategy": strategy, "sequences": sequences, "tests": n_tests,
+               "skills": chosen,
+               "success": {label[c]: r["success"] for c, r in results.items()},
+               "mean_actions_to_success": {label[c]: r["mean_actions_to_success"] for c, r in results.items()},
+               "traces": {label[c]: r["traces"] for c, r in results.items()},
+               "conditions": {label[c]: c for c in results}}
+    if out_dir is not None:
+        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if json_out:
+        print(json.dumps(summary, indent=2))
+        return
+    table = Table(title=f"Lab: infant {lib.seed}, {strategy}, {sequences} sequences, skills {','.join(chosen)}")
+    for col in ("condition", "success", "mean actions to success"):
+        table.add_column(col)
+    for c, r in results.items():
+        m = r["mean_actions_to_success"]
+        table.add_row(f"{label[c]} ({c})", f"{r['success']:.2f}", "-" if m is None else f"{m:.1f}")
+    console.print(table)
+    for c, r in results.items():
+        trace = Table(title=f"Example test sequence, {label[c]}")
+        for col in ("step", "afforded", "selection probabilities", "chosen", "reward"):
+            trace.add_column(col)
+        for k, step in enumerate(r["traces"][0], 1):
+            probs = " ".join(f"{a}:{p:.2f}" for a, p in step["probabilities"].items())
+            trace.add_row(str(k), ",".join(step["afforded"]), probs, step["chosen"], f"{step['reward']:g}")
+        console.print(trace)
 
 
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})

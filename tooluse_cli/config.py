@@ -133,6 +133,22 @@ class LearningConfig(_Section):
     event_min_shift: Positive = 0.02
 
 
+class LabConfig(_Section):
+    """The lab test (docs/model.md): sequences, action selection, Q-learning."""
+    max_actions: Annotated[int, Field(ge=1, le=20)] = 5
+    tests: Annotated[int, Field(ge=1)] = 10
+    # Softmax preferences: beta_affordance * affordance + beta_q * Q over the afforded skills.
+    beta_affordance: float = 2.0
+    beta_q: float = 8.0
+    alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
+    gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
+    # The imagined image matches the goal when this share of its toy lies in the area's cells.
+    goal_share: Annotated[float, Field(gt=0, le=1)] = 0.5
+    motor_noise: bool = True
+    # Real sequences run side by side (trial and error learns from each batch in order).
+    batch_sequences: Annotated[int, Field(ge=1)] = 2
+
+
 class TrialConfig(_Section):
     duration: Annotated[float, Field(gt=0, le=20)] = 5.0
 
@@ -145,6 +161,7 @@ class Config(_Section):
     perception: PerceptionConfig = PerceptionConfig()
     trial: TrialConfig = TrialConfig()
     learning: LearningConfig = LearningConfig()
+    lab: LabConfig = LabConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=_default_conditions)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"

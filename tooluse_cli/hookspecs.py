@@ -25,3 +25,22 @@ def tooluse_event_detectors(config):
     distance is used. An infant detects the events of the detectors it is given; a detected,
     not yet learned event makes it focus and learn that skill.
     """
+
+
+@hookspec
+def tooluse_lab_strategies(config):
+    """Return the lab strategies this plugin contributes (a list).
+
+    A strategy has a unique ``name`` (what ``tooluse test-lab --strategy`` takes), a one-line
+    ``description``, and ``learn(lab, condition, sequences, q)``, called before the test
+    sequences of one condition: it may fill the Q-values ``q`` (a
+    `tooluse_cli.mind.qlearning.LinearQ`; ``q.update(image, skill, reward, next_image,
+    next_skills, done)``) using ``sequences`` learning sequences. ``lab`` is a
+    `tooluse_cli.phases.lab.Lab`: ``lab.skills``, ``lab.max_actions``,
+    ``lab.library.condition_images[condition]``, ``lab.afforded(image)``,
+    ``lab.affordances(image)``, ``lab.choose(image, q)`` (the softmax rule), ``lab.imagine(image,
+    skill)`` (forward model), ``lab.imagined_goal(image)``, and
+    ``lab.run_sequences(condition, q, n, learn=True)`` (real sequences in the simulator). The
+    test then selects actions by the softmax over afforded skills with affordance and Q
+    preferences; a strategy that leaves ``q`` at zero chooses from affordances alone.
+    """

@@ -60,13 +60,22 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
     return sorted(infos, key=lambda i: i.name)
 
 
-def event_detectors(config, pm: pluggy.PluginManager | None = None) -> dict:
-    """All installed detectors by name; two plugins giving one name is an error."""
-    pm = pm or manager()
+def _collect(results, what: str) -> dict:
+    """Named things from every plugin's hook result; one name from two plugins is an error."""
     found: dict = {}
-    for impl_result in pm.hook.tooluse_event_detectors(config=config):
-        for det in impl_result:
-            if det.name in found:
-                raise UserError(f"two plugins provide the IM-event detector {det.name!r}")
-            found[det.name] = det
+    for impl_result in results:
+        for item in impl_result:
+            if item.name in found:
+                raise UserError(f"two plugins provide the {what} {item.name!r}")
+            found[item.name] = item
     return found
+
+
+def event_detectors(config, pm: pluggy.PluginManager | None = None) -> dict:
+    """All installed IM-event detectors by name."""
+    return _collect((pm or manager()).hook.tooluse_event_detectors(config=config), "IM-event detector")
+
+
+def lab_strategies(config, pm: pluggy.PluginManager | None = None) -> dict:
+    """All installed lab strategies by name."""
+    return _collect((pm or manager()).hook.tooluse_lab_strategies(config=config), "lab strategy")

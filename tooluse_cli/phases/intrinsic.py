@@ -17,7 +17,7 @@ from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB
-from tooluse_cli.phases.rollouts import dmp_of, run_dmp
+from tooluse_cli.phases.rollouts import area_cells, dmp_of, run_dmp
 from tooluse_cli.provenance import provenance
 from tooluse_cli.sim.world import condition_state
 
@@ -40,7 +40,9 @@ class FreePlay:
 
     # ---------------------------------------------------------------- helpers --
     def _run(self, thetas_and_states, return_arm=False) -> list:
-        jobs = [(th, st, return_arm) for th, st in thetas_and_states]
+        """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
+        the chain, which here is always a condition's posture."""
+        jobs = [(th, st, st.posture if return_arm else None) for th, st in thetas_and_states]
         self.trials += len(jobs)
         return self.ex.map(run_dmp, jobs)
 
@@ -126,7 +128,7 @@ class FreePlay:
         data = {name: [] for name in thetas}
         first = [(name, c) for name in thetas for c in self.states
                  for _ in range(self.L.affordance_repeats)]
-        rs = self._run_skills([(n, self.states[c]) for n, c in first], thetas)
+        rs = self._run_skills([(n, self.states[c], c) for n, c in first], thetas)
         for (name, c), r in zip(first, rs):
             data[name].append(r)
         successes = {name: {c: [] for c in self.states} for name in thetas}
@@ -134,25 +136,22 @@ class FreePlay:
             successes[name][c].append(self.tasks[name].success(r))
         self.progress("affordances", trials=self.trials)
         seen = set()
-        second_starts = []
+        second = []
         for (name, c), r in zip(first, rs):
             if name not in EXTRINSIC and (name, c) not in seen:
                 seen.add((name, c))
-                second_starts.append(r.end)
-        second = [(n, s) for s in second_starts for n in thetas]
-        for (name, _), r in zip(second, self._run_skills(second, thetas)):
+                second += [(n, r.end, c) for n in thetas]
+        for (name, _, _), r in zip(second, self._run_skills(second, thetas)):
             data[name].append(r)
         return data, successes
 
-    def _run_skills(self, pairs, thetas) -> list:
-        """Run (skill, start) pairs with motor noise; P and R return the arm."""
-        out = [None] * len(pairs)
-        for returning in (False, True):
-            idx = [i for i, (n, _) in enumerate(pairs) if (n in EXTRINSIC) == returning]
-            rs = self._run([(self._noisy(thetas[pairs[i][0]]), pairs[i][1]) for i in idx], returning)
-            for i, r in zip(idx, rs):
-                out[i] = r
-        return out
+    def _run_skills(self, items, thetas) -> list:
+        """Run (skill, start, condition) items with motor noise; P and R return the arm to the
+        condition's posture, as in the lab."""
+        jobs = [(self._noisy(thetas[name]), start,
+                 self.states[c].posture if name in EXTRINSIC else None) for name, start, c in items]
+        self.trials += len(jobs)
+        return self.ex.map(run_dmp, jobs)
 
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
@@ -191,7 +190,7 @@ class FreePlay:
             sorted(set(self.detectors) - set(learned)), log, self.trials,
             round(time.perf_counter() - t0, 2), images,
             {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
-            provenance(self.cfg))
+            self.ex.map(area_cells, [None])[0], provenance(self.cfg))
 
     def _condition_image(self, c: str, data) -> np.ndarray:
         for rs in data.values():

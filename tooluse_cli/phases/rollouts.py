@@ -36,15 +36,15 @@ def dmp_of(cfg) -> DMP:
 
 
 def run_dmp(job) -> Rollout:
-    """job = (theta, start WorldState, return_arm). Runs in an executor worker. With return_arm
-    (after P and R) the arm goes back to its start posture and the toy stays: `end` and the
-    after-image are of that state."""
-    theta, start, return_arm = job
+    """job = (theta, start WorldState, return_to). Runs in an executor worker. With a posture
+    in return_to (after P and R: the condition's) the arm goes back there and the toy stays:
+    `end` and the after-image are of that state."""
+    theta, start, return_to = job
     world = worker_world()
     cfg = world.cfg
     out = world.run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
-    if return_arm:
-        end = type(out.end)(start.posture, out.end.toy)
+    if return_to is not None:
+        end = type(out.end)(np.asarray(return_to, float), out.end.toy)
         out = type(out)(out.start, end, out.tip_path, out.toy_path,
                         type(out.images)(out.images.before, world.cameras.eye(end),
                                          out.images.change_before, out.images.change_after))
@@ -54,3 +54,15 @@ def run_dmp(job) -> Rollout:
                    abstraction(out.images.before, cfg.perception),
                    abstraction(out.images.after, cfg.perception),
                    out.tip_path, out.tip_path[-1])
+
+
+def area_cells(_=None) -> np.ndarray:
+    """Cells of the abstraction grid that show the retrieval area (the goal region), from the
+    eye's change view (no arm to hide the area). Runs in an executor worker."""
+    from tooluse_cli.perception.filters import colour_masks, downsample
+    from tooluse_cli.sim.world import condition_state
+
+    world = worker_world()
+    cfg = world.cfg
+    masks = colour_masks(world.cameras.change(condition_state(cfg, "close")), cfg.perception)
+    return downsample(masks.area, cfg.perception.abstraction_shape) > 0.3

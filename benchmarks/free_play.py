@@ -1,0 +1,78 @@
+"""Free play across infants: the paper's Fig. 6 claims checked per infant, and wall time.
+
+    python benchmarks/free_play.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+
+Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
+so this re-reads rather than re-learns what explore already computed; `wall_s` is the time the
+library took when it was learned. Writes benchmarks/results/free_play_<profile>.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from tooluse_cli.config import load_config
+from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+from tooluse_cli.provenance import provenance
+from tooluse_cli.store import RunStore
+
+SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
+
+
+def criteria(lib, far: list[str]) -> dict:
+    skills = lib.skills
+    learned = set(skills)
+    reliable = {n: max(s.success.values()) >= 0.8 for n, s in skills.items()}
+    close = {n for n, s in skills.items() if s.afforded.get("close")}
+    far_afforded = {c: {n for n, s in skills.items() if s.afforded.get(c)} for c in far}
+    return {
+        "all_seven": SEVEN <= learned,
+        "every_skill_reliable_somewhere": all(reliable.values()),
+        "unreliable": sorted(n for n, ok in reliable.items() if not ok),
+        "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
+        "far_afford_hook_not_R": all(({"W", "S"} & a) and "R" not in a for a in far_afforded.values()),
+        "afforded": {"close": sorted(close), **{c: sorted(a) for c, a in far_afforded.items()}},
+        "missing": lib.missing, "trials": lib.trials, "wall_s": lib.wall_s,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--profile", default="paper")
+    ap.add_argument("--seeds", default="0-9")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--store", type=Path, default=Path("tooluse-runs"))
+    args = ap.parse_args()
+    lo, _, hi = args.seeds.partition("-")
+    seeds = list(range(int(lo), int(hi or lo) + 1))
+    cfg = load_config(args.profile)
+    detectors = resolve_detectors(cfg, None)
+    store = RunStore(args.store)
+    far = [c for c in cfg.conditions if c != "close"]
+    per_seed = {}
+    for seed in seeds:
+        t0 = time.perf_counter()
+        lib, reused = get_or_learn_library(cfg, seed, detectors, store,
+                                           lambda: LocalExecutor(cfg, args.workers))
+        per_seed[seed] = {**criteria(lib, far), "reused": reused,
+                          "this_run_s": round(time.perf_counter() - t0, 1)}
+        print(seed, json.dumps(per_seed[seed]), flush=True)
+    keys = ("all_seven", "every_skill_reliable_somewhere", "close_affords_R_not_N_P",
+            "far_afford_hook_not_R")
+    totals = {k: sum(bool(v[k]) for v in per_seed.values()) for k in keys}
+    walls = [v["wall_s"] for v in per_seed.values()]
+    result = {"benchmark": "free_play", "profile": args.profile, "seeds": seeds,
+              "workers_when_learned": args.workers, "infants_meeting": totals,
+              "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
+              "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
+              "per_seed": per_seed, **provenance(cfg)}
+    out = Path(__file__).parent / "results" / f"free_play_{args.profile}.json"
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps({"infants_meeting": totals, "of": len(seeds)}))
+
+
+if __name__ == "__main__":
+    main()

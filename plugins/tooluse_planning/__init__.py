@@ -1,0 +1,36 @@
+"""Built-in lab strategy `planning`: Dyna-style planning through the forward models.
+
+Before acting, `sequences` imagined sequences start from the condition's image; each step
+chooses a skill by the lab's softmax rule on the imagined image, imagines its outcome with the
+skill's forward model, gets reward 1 when the imagined image matches the goal (the toy in the
+area) and updates Q on the imagined transition. No simulation: imagination is free of motor
+noise, which is why it learns faster than trial and error (paper Section III-B)."""
+from __future__ import annotations
+
+from tooluse_cli import hookimpl
+
+__version__ = "0.1.0"
+
+
+class Planning:
+    name = "planning"
+    description = "imagined sequences through the forward models, Q-learning on them"
+
+    def learn(self, lab, condition, sequences, q):
+        start = lab.library.condition_images[condition]
+        for _ in range(sequences):
+            image = start
+            for t in range(lab.max_actions):
+                skill, _, _ = lab.choose(image, q)
+                imagined = lab.imagine(image, skill)
+                reward = 1.0 if lab.imagined_goal(imagined) else 0.0
+                done = reward > 0 or t == lab.max_actions - 1
+                q.update(image, skill, reward, imagined, lab.afforded(imagined), done)
+                if reward > 0:
+                    break
+                image = imagined
+
+
+@hookimpl
+def tooluse_lab_strategies(config):
+    return [Planning()]

@@ -1,0 +1,3 @@
+"""Small settings under which the real code paths run fast in tests."""
+TINY = ["learning.explore_trials=24", "learning.pibb_samples=2", "learning.pibb_updates=1",
+        "learning.extrinsic_updates=1", "learning.affordance_repeats=1", "learning.explore_batch=4"]

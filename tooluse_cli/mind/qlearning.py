@@ -1,0 +1,37 @@
+"""Q-values linear in the abstraction (the paper's "Q-learning connections")."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def features(image: np.ndarray) -> np.ndarray:
+    """Unit-norm abstraction plus a bias: step sizes then mean the same for every image."""
+    x = np.asarray(image, float).ravel()
+    n = np.linalg.norm(x)
+    return np.r_[x / n if n > 0 else x, 1.0]
+
+
+class LinearQ:
+    """Q(s, a) = w_a . phi(s), one weight vector per skill, learned by Q-learning."""
+
+    def __init__(self, skills, dim: int, alpha: float, gamma: float):
+        self.skills = list(skills)
+        self.w = {a: np.zeros(dim + 1) for a in self.skills}
+        self.alpha, self.gamma = alpha, gamma
+
+    def value(self, image, skill: str) -> float:
+        return float(self.w[skill] @ features(image))
+
+    def values(self, image) -> dict[str, float]:
+        phi = features(image)
+        return {a: float(w @ phi) for a, w in self.w.items()}
+
+    def update(self, image, skill: str, reward: float, next_image, next_skills, done: bool) -> float:
+        """One Q-learning step; returns the TD error."""
+        target = reward
+        if not done and next_skills:
+            target += self.gamma * max(self.value(next_image, b) for b in next_skills)
+        phi = features(image)
+        delta = target - float(self.w[skill] @ phi)
+        self.w[skill] += self.alpha * delta * phi
+        return delta

@@ -1,0 +1,151 @@
+"""The lab: bring the toy into the retrieval area with a sequence of at most `max_actions`
+skills (paper Sections II-B, III-A, III-D).
+
+A sequence ends early when the toy's centre is in the area. After P or R the arm returns to the
+condition's posture and the toy stays; other skills start where the last ended. Each action is
+chosen by a softmax over the afforded skills with preferences beta_aff * affordance + beta_q *
+Q; a strategy plugin decides how Q is learned before the test (planning through the forward
+models, trial and error in the simulator, or anything a plugin does)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tooluse_cli.config import Config
+from tooluse_cli.errors import UserError
+from tooluse_cli.mind.library import SkillLibrary
+from tooluse_cli.mind.qlearning import LinearQ
+from tooluse_cli.mind.tasks import EXTRINSIC
+from tooluse_cli.phases.rollouts import run_dmp
+from tooluse_cli.sim.world import condition_state
+
+
+@dataclass
+class Step:
+    afforded: list[str]
+    probabilities: dict[str, float]
+    chosen: str
+    reward: float
+
+    def as_dict(self) -> dict:
+        return {"afforded": self.afforded, "probabilities": self.probabilities,
+                "chosen": self.chosen, "reward": self.reward}
+
+
+class Lab:
+    """What a strategy may use: the infant's skills, affordances and forward models, the
+    action-selection rule, imagination, and real execution in the simulator."""
+
+    def __init__(self, cfg: Config, library: SkillLibrary, skills: list[str], executor,
+                 rng: np.random.Generator):
+        missing = [s for s in skills if s not in library.skills]
+        if missing:
+            raise UserError(f"the skill library (infant {library.seed}) lacks skill {missing[0]!r} "
+                            f"(it has: {', '.join(sorted(library.skills))})")
+        self.cfg, self.L, self.library, self.skills = cfg, cfg.lab, library, list(skills)
+        self.ex, self.rng = executor, rng
+        self.max_actions = self.L.max_actions
+        self._area_cells = library.area_cells
+
+    # ---------------------------------------------------------------- knowledge --
+    def affordances(self, image) -> dict[str, float]:
+        x = np.asarray(image).ravel()
+        return {a: float(self.library.skills[a].affordance.predict(x)[0]) for a in self.skills}
+
+    def afforded(self, image) -> list[str]:
+        """Afforded skills; when the image affords none, every skill is a candidate."""
+        aff = self.affordances(image)
+        chosen = [a for a, p in aff.items() if p > self.cfg.learning.affordance_threshold]
+        return chosen or list(self.skills)
+
+    def imagine(self, image, skill: str) -> np.ndarray:
+        fm = self.library.skills[skill].forward_model
+        return fm.predict(np.asarray(image).ravel()).reshape(np.shape(image))
+
+    def imagined_goal(self, image) -> bool:
+        """The imagined image matches the goal image: the toy lies in the area's cells."""
+        toy = np.asarray(image)[0]
+        total = toy.sum()
+        return bool(total > 0 and toy[self._area_cells].sum() / total >= self.L.goal_share)
+
+    def new_q(self) -> LinearQ:
+        dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))
+        return LinearQ(self.skills, dim, self.L.alpha, self.L.gamma)
+
+    def choose(self, image, q: LinearQ | None) -> tuple[str, list[str], dict[str, float]]:
+        cands = self.afforded(image)
+        aff = self.affordances(image)
+        qv = q.values(image) if q is not None else {}
+        prefs = np.array([self.L.beta_affordance * aff[a] + self.L.beta_q * qv.get(a, 0.0) for a in cands])
+        p = np.exp(prefs - prefs.max())
+        p /= p.sum()
+        k = int(self.rng.choice(len(cands), p=p))
+        return cands[k], cands, {a: round(float(pk), 4) for a, pk in zip(cands, p)}
+
+    # ----------------------------------------------------------------- acting --
+    def _noisy(self, theta):
+        if not self.L.motor_noise:
+            return theta
+        L = self.cfg.learning
+        sigma = np.r_[np.full(7 * L.n_basis, L.motor_noise_weight), np.full(7, L.motor_noise_goal)]
+        return theta + self.rng.normal(0, 1, theta.shape) * sigma
+
+    def execute(self, starts: list, skills: list[str], condition: str) -> list:
+        """Run skills for real from their start states (one batch on the executor)."""
+        home = condition_state(self.cfg, condition).posture
+        jobs = [(self._noisy(self.library.skills[a].theta), st, home if a in EXTRINSIC else None)
+                for st, a in zip(starts, skills)]
+        return self.ex.map(run_dmp, jobs)
+
+    def retrieved(self, rollout) -> bool:
+        centre, half = np.asarray(self.cfg.scene.area_centre), self.cfg.scene.area_size / 2
+        return bool(np.all(np.abs(rollout.end.toy.xyz[:2] - centre) <= half))
+
+    def run_sequences(self, condition: str, q: LinearQ | None, n: int, learn: bool) -> list[list[Step]]:
+        """n real sequences from `condition`, `batch_sequences` side by side; with learn, Q is
+        updated from each real transition (trial and error)."""
+        start = condition_state(self.cfg, condition)
+        image0 = self.library.condition_images[condition]
+        traces: list[list[Step]] = []
+        for first in range(0, n, self.L.batch_sequences):
+            width = min(self.L.batch_sequences, n - first)
+            states, images = [start] * width, [image0] * width
+            steps: list[list[Step]] = [[] for _ in range(width)]
+            active = list(range(width))
+            for t in range(self.max_actions):
+                picks = {i: self.choose(images[i], q) for i in active}
+                rollouts = self.execute([states[i] for i in active], [picks[i][0] for i in active], condition)
+                for i, r in zip(list(active), rollouts):
+                    skill, cands, probs = picks[i]
+                    reward = 1.0 if self.retrieved(r) else 0.0
+                    done = reward > 0 or t == self.max_actions - 1
+                    if learn and q is not None:
+                        q.update(images[i], skill, reward, r.image_after, self.afforded(r.image_after), done)
+                    steps[i].append(Step(cands, probs, skill, reward))
+                    states[i], images[i] = r.end, r.image_after
+                    if reward > 0:
+                        active.remove(i)
+                if not active:
+                    break
+            traces += steps
+        return traces
+
+
+def summarise(traces: list[list[Step]]) -> dict:
+    wins = [len(t) for t in traces if t and t[-1].reward > 0]
+    return {"success": len(wins) / len(traces) if traces else 0.0,
+            "mean_actions_to_success": float(np.mean(wins)) if wins else None}
+
+
+def run_condition(lab: Lab, strategy, condition: str, sequences: int, tests: int) -> dict:
+    """Let the strategy learn Q for `condition` with `sequences`, then run the test sequences."""
+    q = lab.new_q()
+    try:
+        strategy.learn(lab=lab, condition=condition, sequences=sequences, q=q)
+    except UserError:
+        raise
+    except Exception as exc:
+        raise UserError(f"lab strategy {strategy.name!r} failed: {type(exc).__name__}: {exc}") from None
+    traces = lab.run_sequences(condition, q, tests, learn=False)
+    return {**summarise(traces), "traces": [[s.as_dict() for s in t] for t in traces]}
