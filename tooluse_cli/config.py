@@ -93,13 +93,13 @@ def _default_conditions() -> dict[str, ConditionConfig]:
     """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 9 mm
     behind (north of) the toy on the table; `far_near_above` 3 cm above the toy's near half;
     `far_above` 11 cm away towards the robot's right, raised; `far_side` 13 cm to the left,
-    raised. The toy lies at the same place in all four, as in the paper's Fig. 5."""
+    level with the toy's far edge, 10 cm up. The toy lies at the same place in all four, as in the paper's Fig. 5."""
     toy = (0.55, -0.28)
     postures = {
         "close": (-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9),
         "far_near_above": (-12.6, 32.1, 32.8, 36.1, 7.0, -48.8, -18.8),
         "far_above": (-0.9, 33.5, 24.0, 34.5, 12.9, -56.4, -20.0),
-        "far_side": (-0.9, 33.1, 40.0, 60.0, 4.5, -50.7, -20.0),
+        "far_side": (-25.1, 30.0, 40.0, 50.6, 0.5, -30.3, -7.2),
     }
     return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, q in postures.items()}
 
