@@ -100,15 +100,14 @@ def synthetic_library():
         fm = KernelRegressor.fit([far, hooked], nxt, 0.1)
         aff = KernelRegressor.fit([far, hooked], [[1.0], [1.0]], 0.1)
         skills[name] = Skill(name, np.zeros(77), "event", 1, {}, {}, aff, fm)
-    cells = np.zeros((4, 4), bool)
-    cells[3, 3] = True
-    return SkillLibrary(0, ["H"], skills, [], [], 0, 0.0, {"far_side": far, "close": hooked},
-                        {}, cells)
+    return SkillLibrary(0, ["H"], skills, [], [], 0, 0.0, {"far_side": far, "close": hooked}, {})
 
 
 def test_planning_finds_the_two_step_sequence_in_imagination(tiny_cfg):
     lib = synthetic_library()
-    L = Lab(tiny_cfg, lib, ["H", "P", "R"], None, np.random.default_rng(0))
+    cells = np.zeros((4, 4), bool)
+    cells[3, 3] = True
+    L = Lab(tiny_cfg, lib, ["H", "P", "R"], None, np.random.default_rng(0), goal_cells=cells)
     far, hooked = lib.condition_images["far_side"], lib.condition_images["close"]
     assert L.imagined_goal(L.imagine(hooked, "R")) and not L.imagined_goal(L.imagine(far, "R"))
     q = L.new_q()
@@ -121,6 +120,21 @@ def test_planning_finds_the_two_step_sequence_in_imagination(tiny_cfg):
     untrained = L.new_q()
     lab_strategies(tiny_cfg)["planning"].learn(lab=L, condition="far_side", sequences=0, q=untrained)
     assert all(np.all(w == 0) for w in untrained.w.values())
+
+
+def test_goal_region_holds_the_toy_anywhere_in_the_area(tiny_cfg, tiny_library, ex):
+    from tooluse_cli.perception.filters import abstraction
+    from tooluse_cli.executors import worker_world
+    from tooluse_cli.sim.world import WorldState, toy_rest_pose
+    L = lab(tiny_cfg, tiny_library, ex)
+    world = worker_world()
+    cx, cy = tiny_cfg.scene.area_centre
+    posture = condition_state(tiny_cfg, "close").posture
+    for dx, dy in ((0.0, 0.0), (0.03, -0.03), (-0.03, 0.02)):
+        image = abstraction(world.cameras.eye(WorldState(posture, toy_rest_pose((cx + dx, cy + dy)))),
+                            tiny_cfg.perception)
+        assert L.imagined_goal(image)
+    assert not L.imagined_goal(tiny_library.condition_images["close"])
 
 
 def test_skills_restrict_the_infant(tiny_cfg, tiny_library, ex):

@@ -30,8 +30,7 @@ def _library():
               "R": Skill("R", rng.random(77), "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm)}
     return SkillLibrary(3, ["S"], skills, [], [{"trial": 12, "condition": "close", "events": ["S"],
                                                 "novel": ["S"]}], 40, 1.5,
-                        {"close": rng.random((2, 2, 4))}, {"close": rng.random((2, 5, 3))},
-                        rng.random((2, 4)) > 0.5, {"x": 1})
+                        {"close": rng.random((2, 2, 4))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
 
 
 def test_library_round_trip(tmp_path):
@@ -42,7 +41,6 @@ def test_library_round_trip(tmp_path):
     np.testing.assert_array_equal(back.skills["S"].theta, lib.skills["S"].theta)
     np.testing.assert_array_equal(back.skills["R"].forward_model.targets, lib.skills["R"].forward_model.targets)
     np.testing.assert_array_equal(back.exploration_tips["close"], lib.exploration_tips["close"])
-    np.testing.assert_array_equal(back.area_cells, lib.area_cells)
     assert back.skills["R"].discovered_at_trial is None
 
 

@@ -80,10 +80,11 @@ def affordance_figure(library, path: Path) -> list[Path]:
             p = float(sk.affordance.predict(library.condition_images[c].ravel())[0]) if sk.affordance else 0.0
             if sk.afforded.get(c):
                 ax.plot([0.02, 0.8], [yc, ys], color="0.3", lw=0.8)
-                ax.text(0.5, yc + (ys - yc) * 0.6, f"{p:.2f}", fontsize=6, color="0.3")
+                ax.text(0.02 + 0.7 * 0.78, yc + (ys - yc) * 0.7, f"{p:.2f}", fontsize=6,
+                        color="0.2", ha="center", backgroundcolor="white")
+    ax.scatter([0.82] * len(skills), ys_s, s=160, color="tab:orange", zorder=3)
     for s, ys in zip(skills, ys_s):
-        ax.add_patch(Circle((0.85, ys), 0.035, color="tab:orange"))
-        ax.text(0.9, ys, s, va="center", fontsize=11)
+        ax.text(0.87, ys, s, va="center", fontsize=11)
     fig.suptitle("Affordances learned in free play (links: afforded)", fontsize=10)
     return _save(fig, path)
 

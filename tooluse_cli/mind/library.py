@@ -40,7 +40,6 @@ class SkillLibrary:
     wall_s: float
     condition_images: dict[str, np.ndarray]     # abstraction of each initial condition
     exploration_tips: dict[str, np.ndarray]     # condition -> (n, K, 3) tool-tip paths
-    area_cells: np.ndarray                      # (rows, cols) bool: the goal region
     provenance: dict[str, Any] = field(default_factory=dict)
 
     # ------------------------------------------------------------------- I/O --
@@ -61,7 +60,6 @@ class SkillLibrary:
             arrays[f"condition_image/{c}"] = img
         for c, tips in self.exploration_tips.items():
             arrays[f"exploration_tips/{c}"] = tips
-        arrays["area_cells"] = self.area_cells
         meta = {"schema": SCHEMA, "seed": self.seed, "detectors": self.detectors,
                 "skills": skills, "missing": self.missing, "event_log": self.event_log,
                 "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance}
@@ -105,4 +103,4 @@ class SkillLibrary:
                    list(meta["event_log"]), int(meta["trials"]), float(meta["wall_s"]),
                    {k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
                    {k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
-                   arrays["area_cells"].astype(bool), dict(meta.get("provenance", {})))
+                   dict(meta.get("provenance", {})))

@@ -17,7 +17,7 @@ from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB
-from tooluse_cli.phases.rollouts import area_cells, dmp_of, run_dmp
+from tooluse_cli.phases.rollouts import dmp_of, run_dmp
 from tooluse_cli.provenance import provenance
 from tooluse_cli.sim.world import condition_state
 
@@ -190,7 +190,7 @@ class FreePlay:
             sorted(set(self.detectors) - set(learned)), log, self.trials,
             round(time.perf_counter() - t0, 2), images,
             {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
-            self.ex.map(area_cells, [None])[0], provenance(self.cfg))
+            provenance(self.cfg))
 
     def _condition_image(self, c: str, data) -> np.ndarray:
         for rs in data.values():

@@ -17,7 +17,7 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
 from tooluse_cli.mind.tasks import EXTRINSIC
-from tooluse_cli.phases.rollouts import run_dmp
+from tooluse_cli.phases.rollouts import area_cells, run_dmp
 from tooluse_cli.sim.world import condition_state
 
 
@@ -38,7 +38,7 @@ class Lab:
     action-selection rule, imagination, and real execution in the simulator."""
 
     def __init__(self, cfg: Config, library: SkillLibrary, skills: list[str], executor,
-                 rng: np.random.Generator):
+                 rng: np.random.Generator, goal_cells: np.ndarray | None = None):
         missing = [s for s in skills if s not in library.skills]
         if missing:
             raise UserError(f"the skill library (infant {library.seed}) lacks skill {missing[0]!r} "
@@ -46,7 +46,8 @@ class Lab:
         self.cfg, self.L, self.library, self.skills = cfg, cfg.lab, library, list(skills)
         self.ex, self.rng = executor, rng
         self.max_actions = self.L.max_actions
-        self._area_cells = library.area_cells
+        # The goal is the lab's (hardwired, as in the paper), seen through the scene's camera.
+        self._area_cells = goal_cells if goal_cells is not None else executor.map(area_cells, [None])[0]
 
     # ---------------------------------------------------------------- knowledge --
     def affordances(self, image) -> dict[str, float]:

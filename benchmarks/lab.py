@@ -1,0 +1,95 @@
+"""The lab across infants: success with planning 0..50 sequences, trial and error with 50,
+and with P, R, T only (paper Sections III-A, III-B); wall time per test-lab call.
+
+    python benchmarks/lab.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+
+Skill libraries come from the run store (learned first where absent). Writes
+benchmarks/results/lab_<profile>.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from tooluse_cli.config import load_config
+from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+from tooluse_cli.phases.lab import Lab, run_condition
+from tooluse_cli.plugins import lab_strategies
+from tooluse_cli.provenance import provenance
+from tooluse_cli.store import RunStore
+
+PLANNING_LEVELS = (0, 10, 20, 30, 40, 50)
+
+
+def run(cfg, lib, ex, strategy, sequences, skills=None) -> dict:
+    out = {}
+    for k, (label, c) in enumerate((("close", "close"), ("far", cfg.lab_far_condition))):
+        lab = Lab(cfg, lib, skills or sorted(lib.skills), ex,
+                  np.random.default_rng([lib.seed, sequences, k, 0x1AB5]))
+        t0 = time.perf_counter()
+        r = run_condition(lab, strategy, c, sequences, cfg.lab.tests)
+        out[label] = {"success": r["success"], "mean_actions": r["mean_actions_to_success"],
+                      "wall_s": round(time.perf_counter() - t0, 2)}
+    return out
+
+
+def mean(values):
+    return round(float(np.mean(values)), 3)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--profile", default="paper")
+    ap.add_argument("--seeds", default="0-9")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--store", type=Path, default=Path("tooluse-runs"))
+    args = ap.parse_args()
+    lo, _, hi = args.seeds.partition("-")
+    seeds = list(range(int(lo), int(hi or lo) + 1))
+    cfg = load_config(args.profile)
+    store, strategies = RunStore(args.store), lab_strategies(cfg)
+    detectors = resolve_detectors(cfg, None)
+    per_seed = {}
+    with LocalExecutor(cfg, args.workers) as ex:
+        for seed in seeds:
+            lib, _ = get_or_learn_library(cfg, seed, detectors, store, lambda: LocalExecutor(cfg, args.workers))
+            res = {f"planning_{n}": run(cfg, lib, ex, strategies["planning"], n) for n in PLANNING_LEVELS}
+            res["trial_and_error_50"] = run(cfg, lib, ex, strategies["trial-and-error"], 50)
+            missing = {"P", "R", "T"} - set(lib.skills)
+            res["planning_50_PRT"] = None if missing else run(cfg, lib, ex, strategies["planning"], 50, ["P", "R", "T"])
+            per_seed[seed] = res
+            print(seed, json.dumps({k: {c: v[c]["success"] for c in v} if v else None for k, v in res.items()}), flush=True)
+    designs = list(next(iter(per_seed.values())))
+    means = {d: {c: mean([r[d][c]["success"] for r in per_seed.values() if r[d]]) for c in ("close", "far")}
+             for d in designs}
+    walls = {d: mean([r[d][c]["wall_s"] for r in per_seed.values() if r[d] for c in ("close", "far")])
+             for d in designs}
+    p50, te = means["planning_50"]["far"], means["trial_and_error_50"]["far"]
+    claims = {
+        "full_infant_close_ge_0.9": means["planning_50"]["close"] >= 0.9,
+        "full_infant_far_ge_0.7": p50 >= 0.7,
+        "zero_planning_far_le_half": means["planning_0"]["far"] <= p50 / 2,
+        "far_rises_with_planning": all(means[f"planning_{a}"]["far"] <= means[f"planning_{b}"]["far"] + 0.05
+                                       for a, b in zip(PLANNING_LEVELS, PLANNING_LEVELS[1:])),
+        "trial_and_error_within_0.2_not_above": p50 - 0.2 <= te <= p50,
+        "PRT_far_le_0.1": means["planning_50_PRT"]["far"] <= 0.1,
+        "PRT_close_ge_0.9": means["planning_50_PRT"]["close"] >= 0.9,
+    }
+    result = {"benchmark": "lab", "profile": args.profile, "seeds": seeds, "tests": cfg.lab.tests,
+              "mean_success": means, "claims": claims,
+              "wall_s_per_condition_call": walls,
+              "trial_and_error_s_per_learning_sequence": round(
+                  walls["trial_and_error_50"] / 50 - walls["planning_0"] / 50, 3),
+              "per_seed": per_seed, **provenance(cfg)}
+    out = Path(__file__).parent / "results" / f"lab_{args.profile}.json"
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps({"mean_success": means, "claims": claims}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
