@@ -105,9 +105,8 @@ def synthetic_library():
 
 def test_planning_finds_the_two_step_sequence_in_imagination(tiny_cfg):
     lib = synthetic_library()
-    cells = np.zeros((4, 4), bool)
-    cells[3, 3] = True
-    L = Lab(tiny_cfg, lib, ["H", "P", "R"], None, np.random.default_rng(0), goal_cells=cells)
+    L = Lab(tiny_cfg, lib, ["H", "P", "R"], None, np.random.default_rng(0),
+            goal_test=lambda image: image[0][3, 3] > 0.5)
     far, hooked = lib.condition_images["far_side"], lib.condition_images["close"]
     assert L.imagined_goal(L.imagine(hooked, "R")) and not L.imagined_goal(L.imagine(far, "R"))
     q = L.new_q()
@@ -122,7 +121,7 @@ def test_planning_finds_the_two_step_sequence_in_imagination(tiny_cfg):
     assert all(np.all(w == 0) for w in untrained.w.values())
 
 
-def test_goal_region_holds_the_toy_anywhere_in_the_area(tiny_cfg, tiny_library, ex):
+def test_goal_test_sees_the_toy_in_the_area_and_only_there(tiny_cfg, tiny_library, ex):
     from tooluse_cli.perception.filters import abstraction
     from tooluse_cli.executors import worker_world
     from tooluse_cli.sim.world import WorldState, toy_rest_pose
@@ -130,11 +129,15 @@ def test_goal_region_holds_the_toy_anywhere_in_the_area(tiny_cfg, tiny_library, 
     world = worker_world()
     cx, cy = tiny_cfg.scene.area_centre
     posture = condition_state(tiny_cfg, "close").posture
+    def seen(x, y):
+        return abstraction(world.cameras.eye(WorldState(posture, toy_rest_pose((x, y)))),
+                           tiny_cfg.perception)
+
     for dx, dy in ((0.0, 0.0), (0.03, -0.03), (-0.03, 0.02)):
-        image = abstraction(world.cameras.eye(WorldState(posture, toy_rest_pose((cx + dx, cy + dy)))),
-                            tiny_cfg.perception)
-        assert L.imagined_goal(image)
+        assert L.imagined_goal(seen(cx + dx, cy + dy))
     assert not L.imagined_goal(tiny_library.condition_images["close"])
+    assert not L.imagined_goal(seen(cx + 0.08, cy))          # just north of the area
+    assert not L.imagined_goal(seen(cx, cy + 0.09))          # just west of it
 
 
 def test_skills_restrict_the_infant(tiny_cfg, tiny_library, ex):

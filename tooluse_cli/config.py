@@ -142,8 +142,6 @@ class LabConfig(_Section):
     beta_q: float = 8.0
     alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
-    # The imagined image matches the goal when this share of its toy lies in the area's cells.
-    goal_share: Annotated[float, Field(gt=0, le=1)] = 0.5
     motor_noise: bool = True
     # Real sequences run side by side (trial and error learns from each batch in order).
     batch_sequences: Annotated[int, Field(ge=1)] = 2

@@ -28,3 +28,18 @@ def pixel_to_table(cam: CameraConfig, uv: np.ndarray, height: float) -> np.ndarr
     ray = look_at_rotation(cam.eye, cam.look_at) @ np.array([(uv[0] - cx) / f, (uv[1] - cy) / f, 1.0])
     t = (height - cam.eye[2]) / ray[2]
     return (np.asarray(cam.eye) + t * ray)[:2]
+
+
+def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.ndarray | None:
+    """Where on the table (z = height) the toy channel of an abstraction (2, rows, cols) puts
+    the toy: its centroid back-projected; None when the image holds no toy."""
+    toy = np.asarray(image)[0]
+    total = toy.sum()
+    if total < 0.5:                      # less than half a cell of toy: nothing to see
+        return None
+    rows, cols = toy.shape
+    ys, xs = np.mgrid[0:rows, 0:cols]
+    cy, cx = (ys * toy).sum() / total, (xs * toy).sum() / total
+    u = (cx + 0.5) * cam.width / cols - 0.5
+    v = (cy + 0.5) * cam.height / rows - 0.5
+    return pixel_to_table(cam, np.array([u, v]), height)

@@ -17,7 +17,9 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
 from tooluse_cli.mind.tasks import EXTRINSIC
-from tooluse_cli.phases.rollouts import area_cells, run_dmp
+from tooluse_cli.perception.geometry import grid_to_table
+from tooluse_cli.phases.rollouts import run_dmp
+from tooluse_cli.sim.modelgen import TOY_HEIGHT
 from tooluse_cli.sim.world import condition_state
 
 
@@ -38,7 +40,7 @@ class Lab:
     action-selection rule, imagination, and real execution in the simulator."""
 
     def __init__(self, cfg: Config, library: SkillLibrary, skills: list[str], executor,
-                 rng: np.random.Generator, goal_cells: np.ndarray | None = None):
+                 rng: np.random.Generator, goal_test=None):
         missing = [s for s in skills if s not in library.skills]
         if missing:
             raise UserError(f"the skill library (infant {library.seed}) lacks skill {missing[0]!r} "
@@ -46,9 +48,7 @@ class Lab:
         self.cfg, self.L, self.library, self.skills = cfg, cfg.lab, library, list(skills)
         self.ex, self.rng = executor, rng
         self.max_actions = self.L.max_actions
-        # The goal is the lab's (hardwired, as in the paper), seen through the scene's camera.
-        self._area_cells = goal_cells if goal_cells is not None else executor.map(area_cells, [None])[0]
-
+        self._goal_test = goal_test or self._toy_in_area
     # ---------------------------------------------------------------- knowledge --
     def affordances(self, image) -> dict[str, float]:
         x = np.asarray(image).ravel()
@@ -65,10 +65,17 @@ class Lab:
         return fm.predict(np.asarray(image).ravel()).reshape(np.shape(image))
 
     def imagined_goal(self, image) -> bool:
-        """The imagined image matches the goal image: the toy lies in the area's cells."""
-        toy = np.asarray(image)[0]
-        total = toy.sum()
-        return bool(total > 0 and toy[self._area_cells].sum() / total >= self.L.goal_share)
+        """Does an (imagined) image match the goal: the toy in the retrieval area?"""
+        return bool(self._goal_test(image))
+
+    def _toy_in_area(self, image) -> bool:
+        """The goal is the lab's, hardwired as in the paper: the toy the image shows, placed on
+        the table through the eye's known geometry, lies in the retrieval area."""
+        xy = grid_to_table(self.cfg.camera, image, TOY_HEIGHT / 2)
+        if xy is None:
+            return False
+        centre, half = np.asarray(self.cfg.scene.area_centre), self.cfg.scene.area_size / 2
+        return bool(np.all(np.abs(xy - centre) <= half))
 
     def new_q(self) -> LinearQ:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))

@@ -55,24 +55,3 @@ def run_dmp(job) -> Rollout:
                    abstraction(out.images.after, cfg.perception),
                    out.tip_path, out.tip_path[-1])
 
-
-def area_cells(_=None) -> np.ndarray:
-    """The goal region of the abstraction grid: the cells the toy covers when it stands in the
-    retrieval area (union over a 3 x 3 grid of positions inside it, rendered in the eye's view
-    without the arm). The toy's image rises above the blue square, so the square alone would
-    miss it. Runs in an executor worker."""
-    from tooluse_cli.perception.filters import colour_masks, downsample
-    from tooluse_cli.sim.world import WorldState, condition_state, toy_rest_pose
-
-    world = worker_world()
-    cfg = world.cfg
-    posture = condition_state(cfg, "close").posture
-    cx, cy = cfg.scene.area_centre
-    r = 0.8 * cfg.scene.area_size / 2
-    cells = np.zeros(cfg.perception.abstraction_shape, bool)
-    for dx in (-r, 0.0, r):
-        for dy in (-r, 0.0, r):
-            state = WorldState(posture, toy_rest_pose((cx + dx, cy + dy)))
-            toy = colour_masks(world.cameras.change(state), cfg.perception).toy
-            cells |= downsample(toy, cfg.perception.abstraction_shape) > 0.2
-    return cells
