@@ -48,7 +48,7 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     first = tooluse(*args, "--json")
     assert first.returncode == 0, first.stderr
     summary = json.loads(first.stdout)
-    assert summary["seed"] == 1 and summary["detectors"] == ["T"] and not summary["reused_from_store"]
+    assert summary["seed"] == 1 and summary["detectors"] == ["T"] and "reused" not in first.stderr
     assert {"R", "P"} <= set(summary["skills"])
     for s in summary["skills"].values():
         assert {"discovered_at_trial", "success", "afforded"} <= set(s)
@@ -57,9 +57,13 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
         assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 5000
         assert (tmp_path / "out" / f"{fig}.svg").exists()
     again = tooluse(*args, "--json")
-    assert again.returncode == 0 and json.loads(again.stdout)["reused_from_store"]
-    assert {k: v for k, v in json.loads(again.stdout).items() if k != "reused_from_store"} == \
-        {k: v for k, v in summary.items() if k != "reused_from_store"}
+    assert again.returncode == 0 and "reused from the store" in again.stderr
+    assert json.loads(again.stdout) == summary
+    fresh = tooluse(*[a if a != str(tmp_path / "store") else str(tmp_path / "store2") for a in args], "--json")
+    assert fresh.returncode == 0 and "reused" not in fresh.stderr
+    # learned again from scratch: identical but for the time it took
+    assert {k: v for k, v in json.loads(fresh.stdout).items() if k != "wall_s"} == \
+        {k: v for k, v in summary.items() if k != "wall_s"}
 
 
 @pytest.mark.parametrize("args, message", [

@@ -115,7 +115,8 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
         library, reused = get_or_learn_library(cfg, seed, chosen, run_store,
                                                _executor_factory(cfg, workers), progress)
     summary = explore_summary(library)
-    summary["reused_from_store"] = reused
+    if reused:
+        err.print(f"infant {seed}: skill library reused from the store ({store})")
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
         exploration_figure(cfg, library.exploration_tips, out_dir / "fig5_exploration")

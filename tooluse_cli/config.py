@@ -122,6 +122,10 @@ class LearningConfig(_Section):
     pibb_goal_sigma: Positive = 0.15
     # R and P (extrinsic) get their own budget of updates: every infant practises them.
     extrinsic_updates: Annotated[int, Field(ge=0)] = 10
+    # Practice runs with the infant's motor noise, so skills come out robust to it; a skill
+    # learned from one condition (R) runs each sample this many times.
+    practice_with_noise: bool = True
+    single_condition_repeats: Annotated[int, Field(ge=1)] = 3
     # Motor noise of the executions that train affordances and forward models.
     motor_noise_weight: Annotated[float, Field(ge=0)] = 0.05
     motor_noise_goal: Annotated[float, Field(ge=0)] = 0.03

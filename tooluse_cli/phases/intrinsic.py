@@ -57,8 +57,11 @@ class FreePlay:
         return np.r_[w, goal], c
 
     def _evaluate(self, task, thetas: np.ndarray, conditions: list[str]) -> np.ndarray:
-        """Mean cost of each theta over the conditions."""
-        rs = self._run([(th, self.states[c]) for th in thetas for c in conditions],
+        """Mean cost of each theta over the conditions (practised with motor noise)."""
+        if len(conditions) == 1:
+            conditions = conditions * self.L.single_condition_repeats
+        noisy = self._noisy if self.L.practice_with_noise else (lambda th: th)
+        rs = self._run([(noisy(th), self.states[c]) for th in thetas for c in conditions],
                        return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
