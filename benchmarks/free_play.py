@@ -8,11 +8,11 @@ library took when it was learned. Writes benchmarks/results/free_play_<profile>.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from pathlib import Path
 
+from common import study_args
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
@@ -40,14 +40,7 @@ def criteria(lib, far: list[str]) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--profile", default="paper")
-    ap.add_argument("--seeds", default="0-9")
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--store", type=Path, default=Path("tooluse-runs"))
-    args = ap.parse_args()
-    lo, _, hi = args.seeds.partition("-")
-    seeds = list(range(int(lo), int(hi or lo) + 1))
+    args, seeds = study_args(__doc__)
     cfg = load_config(args.profile)
     detectors = resolve_detectors(cfg, None)
     store = RunStore(args.store)
