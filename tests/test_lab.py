@@ -220,3 +220,12 @@ def test_third_party_strategy_installs_lists_and_runs(lookahead_installed, store
                          "--sequences", "0", "--tests", "2", "--json", "--workers", "1"]))
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["strategy"] == "lookahead"
+
+
+def test_lab_results_do_not_depend_on_the_number_of_workers(tiny_cfg, tiny_library, ex):
+    from tooluse_cli.executors import LocalExecutor
+    strategy = lab_strategies(tiny_cfg)["trial-and-error"]
+    serial = run_condition(lab(tiny_cfg, tiny_library, ex, seed=7), strategy, "far_side", 2, 2)
+    with LocalExecutor(tiny_cfg, workers=2) as pool:
+        parallel = run_condition(lab(tiny_cfg, tiny_library, pool, seed=7), strategy, "far_side", 2, 2)
+    assert parallel == serial

@@ -187,7 +187,8 @@ class FreePlay:
                 {c: float(np.mean(v)) for c, v in successes[name].items()},
                 {c: bool(aff.predict(images[c].ravel())[0] > self.L.affordance_threshold)
                  for c in self.states}, aff, fm)
-        shape = (0, self.cfg.trial.duration, 3)
+        samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
+        shape = (0, samples, 3)      # a condition no exploratory action started from
         return SkillLibrary(
             self.seed, list(self.detectors), skills,
             sorted(set(self.detectors) - set(learned)), log, self.trials,
