@@ -51,9 +51,10 @@ class CameraConfig(_Section):
 
 
 class SceneConfig(_Section):
-    # Where the tool tip can reach at table height (IK grid), out of the toy's start.
-    area_centre: Vec2 = (0.46, -0.35)
-    area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.09
+    # Straight south of the toy (R = pull it towards you), where the tool tip can reach at
+    # table height (IK grid), and out of the toy's start (docs/model.md).
+    area_centre: Vec2 = (0.46, -0.33)
+    area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.10
 
 
 class HsvRange(_Section):
