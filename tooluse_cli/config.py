@@ -152,6 +152,26 @@ class LabConfig(_Section):
     batch_sequences: Annotated[int, Field(ge=1)] = 2
 
 
+class StudyConfig(_Section):
+    """Ages and how each hypothesis maps them (docs/model.md)."""
+    ages: tuple[int, ...] = (14, 16, 18, 20, 22, 24)
+    # H1: planning sequences per age (paper: 0 to 50 in steps of 10).
+    h1_sequences: tuple[int, ...] = (0, 10, 20, 30, 40, 50)
+    # H2: skills per age, P and R included (paper: 3 to 7; five levels over six ages, so the
+    # last two ages share the full set), with planning (or learning) sequences fixed.
+    h2_skills: tuple[int, ...] = (3, 4, 5, 6, 7, 7)
+    h2_sequences: Annotated[int, Field(ge=0)] = 50
+    infants: Annotated[int, Field(ge=1)] = 10
+
+    @field_validator("h1_sequences", "h2_skills")
+    @classmethod
+    def _one_per_age(cls, v, info):
+        ages = info.data.get("ages", ())
+        if len(v) != len(ages):
+            raise ValueError(f"needs one value per age ({len(ages)}), got {len(v)}")
+        return v
+
+
 class TrialConfig(_Section):
     duration: Annotated[float, Field(gt=0, le=20)] = 5.0
 
@@ -165,6 +185,7 @@ class Config(_Section):
     trial: TrialConfig = TrialConfig()
     learning: LearningConfig = LearningConfig()
     lab: LabConfig = LabConfig()
+    study: StudyConfig = StudyConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=_default_conditions)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"

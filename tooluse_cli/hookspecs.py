@@ -44,3 +44,16 @@ def tooluse_lab_strategies(config):
     test then selects actions by the softmax over afforded skills with affordance and Q
     preferences; a strategy that leaves ``q`` at zero chooses from affordances alone.
     """
+
+
+@hookspec
+def tooluse_hypotheses(config):
+    """Return the hypotheses this plugin contributes (a list): how an infant's age shapes it.
+
+    A hypothesis has a unique ``name`` (e.g. ``"h1"``), a one-line ``description``, and
+    ``at_age(age, infant_seed, events) -> AgeSettings`` (`tooluse_cli.study.hypotheses`):
+    which IM-event detectors the infant has at that age (its skill library then holds those
+    skills plus R and P) and how many planning or learning sequences it gets in the lab.
+    ``events`` lists the installed detector names in a fixed order. An infant must keep what
+    it had as it grows: the detectors at an age include those of every younger age.
+    """

@@ -79,3 +79,8 @@ def event_detectors(config, pm: pluggy.PluginManager | None = None) -> dict:
 def lab_strategies(config, pm: pluggy.PluginManager | None = None) -> dict:
     """All installed lab strategies by name."""
     return _collect((pm or manager()).hook.tooluse_lab_strategies(config=config), "lab strategy")
+
+
+def hypotheses(config, pm: pluggy.PluginManager | None = None) -> dict:
+    """All installed hypotheses by name."""
+    return _collect((pm or manager()).hook.tooluse_hypotheses(config=config), "hypothesis")
