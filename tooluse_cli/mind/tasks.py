@@ -15,7 +15,8 @@ from tooluse_cli.config import Config
 EXTRINSIC = ("P", "R")
 
 
-def _in_area(cfg: Config, xy) -> bool:
+def in_area(cfg: Config, xy) -> bool:
+    """Is the (x, y) of a point inside the retrieval area square?"""
     centre, half = np.asarray(cfg.scene.area_centre), cfg.scene.area_size / 2
     return bool(np.all(np.abs(np.asarray(xy)[:2] - centre) <= half))
 
@@ -47,7 +48,7 @@ class RetrieveTask:
     name: str = "R"
 
     def success(self, r) -> bool:
-        return _in_area(self.cfg, r.end.toy.xyz)
+        return in_area(self.cfg, r.end.toy.xyz)
 
     def cost(self, r) -> float:
         return _area_distance(self.cfg, r.end.toy.xyz) - 0.1 * self.success(r)
@@ -60,10 +61,10 @@ class PullTask:
     name: str = "P"
 
     def success(self, r) -> bool:
-        return _in_area(self.cfg, r.tip_end) and not _in_area(self.cfg, r.end.toy.xyz)
+        return in_area(self.cfg, r.tip_end) and not in_area(self.cfg, r.end.toy.xyz)
 
     def cost(self, r) -> float:
-        toy_in = _in_area(self.cfg, r.end.toy.xyz)
+        toy_in = in_area(self.cfg, r.end.toy.xyz)
         return _area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * toy_in
 
 

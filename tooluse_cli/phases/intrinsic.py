@@ -17,7 +17,7 @@ from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB
-from tooluse_cli.phases.rollouts import dmp_of, run_dmp
+from tooluse_cli.phases.rollouts import param_sigma, run_dmp, with_motor_noise
 from tooluse_cli.provenance import provenance
 from tooluse_cli.sim.world import condition_state
 
@@ -34,20 +34,19 @@ class FreePlay:
         self.ex = executor
         self.progress = progress or (lambda *a, **k: None)
         self.rng = np.random.default_rng([seed, 0x1AB])
-        self.dmp = dmp_of(cfg)
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
         self.trials = 0
 
     # ---------------------------------------------------------------- helpers --
-    def _run(self, thetas_and_states, return_arm=False) -> list:
-        """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
-        the chain, which here is always a condition's posture."""
-        jobs = [(th, st, st.posture if return_arm else None) for th, st in thetas_and_states]
+    def _map(self, jobs: list) -> list:
+        """Run run_dmp jobs on the executor, counting the trials."""
         self.trials += len(jobs)
         return self.ex.map(run_dmp, jobs)
 
-    def _sigma(self, w: float, g: float) -> np.ndarray:
-        return np.r_[np.full(7 * self.L.n_basis, w), np.full(7, g)]
+    def _run(self, thetas_and_states, return_arm=False) -> list:
+        """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
+        the chain, which here is always a condition's posture."""
+        return self._map([(th, st, st.posture if return_arm else None) for th, st in thetas_and_states])
 
     def _random_action(self) -> tuple[np.ndarray, str]:
         names = list(self.states)
@@ -71,7 +70,7 @@ class FreePlay:
         start_costs = self._evaluate(task, np.array(starts), conditions)
         k = int(np.argmin(start_costs))
         best_cost, best = float(start_costs[k]), np.asarray(starts[k])
-        opt = PIBB(best, self._sigma(self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), self.rng,
+        opt = PIBB(best, param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), self.rng,
                    n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
@@ -122,12 +121,12 @@ class FreePlay:
         return learned, log, tips, extrinsic_start, explored
 
     def _noisy(self, theta: np.ndarray) -> np.ndarray:
-        return theta + self.rng.normal(0, 1, theta.shape) * self._sigma(
-            self.L.motor_noise_weight, self.L.motor_noise_goal)
+        return with_motor_noise(theta, self.rng, self.L)
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
-        event skills lead to (two-step data: the lab chains skills)."""
+        event skills lead to (two-step data: the lab chains skills). -> (data by skill,
+        successes by skill and condition, each condition's image)"""
         data = {name: [] for name in thetas}
         first = [(name, c) for name in thetas for c in self.states
                  for _ in range(self.L.affordance_repeats)]
@@ -135,8 +134,10 @@ class FreePlay:
         for (name, c), r in zip(first, rs):
             data[name].append(r)
         successes = {name: {c: [] for c in self.states} for name in thetas}
+        images = {}
         for (name, c), r in zip(first, rs):
             successes[name][c].append(self.tasks[name].success(r))
+            images.setdefault(c, r.image_before)
         self.progress("affordances", trials=self.trials)
         seen = set()
         second = []
@@ -146,15 +147,14 @@ class FreePlay:
                 second += [(n, r.end, c) for n in thetas]
         for (name, _, _), r in zip(second, self._run_skills(second, thetas)):
             data[name].append(r)
-        return data, successes
+        return data, successes, images
 
     def _run_skills(self, items, thetas) -> list:
         """Run (skill, start, condition) items with motor noise; P and R return the arm to the
         condition's posture, as in the lab."""
-        jobs = [(self._noisy(thetas[name]), start,
-                 self.states[c].posture if name in EXTRINSIC else None) for name, start, c in items]
-        self.trials += len(jobs)
-        return self.ex.map(run_dmp, jobs)
+        return self._map([(self._noisy(thetas[name]), start,
+                           self.states[c].posture if name in EXTRINSIC else None)
+                          for name, start, c in items])
 
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
@@ -172,10 +172,9 @@ class FreePlay:
                 starts.append(self._random_action()[0])
             self.progress("event", skill=name, trial=explored, trials=self.trials)
             thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
-        data, successes = self.affordance_data(thetas)
+        data, successes, images = self.affordance_data(thetas)
         bw = self.L.kernel_bandwidth
         skills = {}
-        images = {c: self._condition_image(c, data) for c in self.states}
         for name, theta in thetas.items():
             rs = data[name]
             aff = KernelRegressor.fit([r.image_before for r in rs],
@@ -195,14 +194,6 @@ class FreePlay:
             round(time.perf_counter() - t0, 2), images,
             {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
             provenance(self.cfg))
-
-    def _condition_image(self, c: str, data) -> np.ndarray:
-        for rs in data.values():
-            for r in rs:
-                if np.array_equal(r.start.posture, self.states[c].posture) and \
-                        np.array_equal(r.start.toy.xyz, self.states[c].toy.xyz):
-                    return r.image_before
-        raise RuntimeError(f"no execution started from {c}")
 
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:

@@ -16,9 +16,9 @@ from tooluse_cli.config import Config
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
-from tooluse_cli.mind.tasks import EXTRINSIC
+from tooluse_cli.mind.tasks import EXTRINSIC, in_area
 from tooluse_cli.perception.geometry import grid_to_table
-from tooluse_cli.phases.rollouts import run_dmp
+from tooluse_cli.phases.rollouts import run_dmp, with_motor_noise
 from tooluse_cli.sim.modelgen import TOY_HEIGHT
 from tooluse_cli.sim.world import condition_state
 
@@ -56,7 +56,9 @@ class Lab:
 
     def afforded(self, image) -> list[str]:
         """Afforded skills; when the image affords none, every skill is a candidate."""
-        aff = self.affordances(image)
+        return self._candidates(self.affordances(image))
+
+    def _candidates(self, aff: dict[str, float]) -> list[str]:
         chosen = [a for a, p in aff.items() if p > self.cfg.learning.affordance_threshold]
         return chosen or list(self.skills)
 
@@ -72,18 +74,15 @@ class Lab:
         """The goal is the lab's, hardwired as in the paper: the toy the image shows, placed on
         the table through the eye's known geometry, lies in the retrieval area."""
         xy = grid_to_table(self.cfg.camera, image, TOY_HEIGHT / 2)
-        if xy is None:
-            return False
-        centre, half = np.asarray(self.cfg.scene.area_centre), self.cfg.scene.area_size / 2
-        return bool(np.all(np.abs(xy - centre) <= half))
+        return xy is not None and in_area(self.cfg, xy)
 
     def new_q(self) -> LinearQ:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))
         return LinearQ(self.skills, dim, self.L.alpha, self.L.gamma)
 
     def choose(self, image, q: LinearQ | None) -> tuple[str, list[str], dict[str, float]]:
-        cands = self.afforded(image)
         aff = self.affordances(image)
+        cands = self._candidates(aff)
         qv = q.values(image) if q is not None else {}
         prefs = np.array([self.L.beta_affordance * aff[a] + self.L.beta_q * qv.get(a, 0.0) for a in cands])
         p = np.exp(prefs - prefs.max())
@@ -93,11 +92,7 @@ class Lab:
 
     # ----------------------------------------------------------------- acting --
     def _noisy(self, theta):
-        if not self.L.motor_noise:
-            return theta
-        L = self.cfg.learning
-        sigma = np.r_[np.full(7 * L.n_basis, L.motor_noise_weight), np.full(7, L.motor_noise_goal)]
-        return theta + self.rng.normal(0, 1, theta.shape) * sigma
+        return with_motor_noise(theta, self.rng, self.cfg.learning) if self.L.motor_noise else theta
 
     def execute(self, starts: list, skills: list[str], condition: str) -> list:
         """Run skills for real from their start states (one batch on the executor)."""
@@ -107,8 +102,7 @@ class Lab:
         return self.ex.map(run_dmp, jobs)
 
     def retrieved(self, rollout) -> bool:
-        centre, half = np.asarray(self.cfg.scene.area_centre), self.cfg.scene.area_size / 2
-        return bool(np.all(np.abs(rollout.end.toy.xyz[:2] - centre) <= half))
+        return in_area(self.cfg, rollout.end.toy.xyz)
 
     def run_sequences(self, condition: str, q: LinearQ | None, n: int, learn: bool) -> list[list[Step]]:
         """n real sequences from `condition`, `batch_sequences` side by side; with learn, Q is
