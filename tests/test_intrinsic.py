@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from tooluse_cli.config import load_config
-from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.errors import UserError
+from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
 from tests.settings import TINY
 from tests.test_cli import tooluse
@@ -89,3 +90,24 @@ def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
         args += ["--set", item]
     out = tooluse(*args)
     assert out.returncode == 2 and "is corrupt" in out.stderr
+
+
+def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg, tiny_library):
+    """Free play is separable by event class: what the study relies on to grow an H2 infant
+    (more detectors with age) without relearning the skills it had."""
+    with SerialExecutor(tiny_cfg) as ex:
+        young = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["T"]), ex).run()
+    derived = tiny_library.for_detectors(["T"])
+    assert set(young.skills) == set(derived.skills) == {"P", "R", "T"}
+    assert young.detectors == derived.detectors == ["T"]
+    for name, a in young.skills.items():
+        b = derived.skills[name]
+        np.testing.assert_array_equal(a.theta, b.theta)
+        assert (a.success, a.afforded, a.sources) == (b.success, b.afforded, b.sources)
+        np.testing.assert_array_equal(a.affordance.targets, b.affordance.targets)
+        np.testing.assert_array_equal(a.forward_model.inputs, b.forward_model.inputs)
+        np.testing.assert_array_equal(a.forward_model.targets, b.forward_model.targets)
+    # and it really is smaller: W's executions no longer teach T's forward model
+    assert len(derived.skills["T"].sources) < len(tiny_library.skills["T"].sources)
+    with pytest.raises(UserError, match="not learned with detector 'N'"):
+        tiny_library.for_detectors(["N"])

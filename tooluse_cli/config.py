@@ -134,6 +134,8 @@ class LearningConfig(_Section):
     affordance_threshold: Annotated[float, Field(gt=0, lt=1)] = 0.5
     # Gaussian-kernel width on the abstraction (Euclidean distance of the (2, 24, 32) images).
     kernel_bandwidth: Positive = 0.5
+    # P brings the tool tip in "without the object": the toy must move less than this (m).
+    pull_toy_tolerance: Positive = 0.01
     # A directional event skill must move the toy at least this far along its direction (m).
     event_min_shift: Positive = 0.02
 

@@ -14,7 +14,7 @@ import numpy as np
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.kernel import KernelRegressor
 
-SCHEMA = "tooluse.skill_library/1"
+SCHEMA = "tooluse.skill_library/2"
 
 
 @dataclass
@@ -27,6 +27,13 @@ class Skill:
     afforded: dict[str, bool]
     affordance: KernelRegressor | None = None
     forward_model: KernelRegressor | None = None
+    # Per training row of both regressors: the skill whose end state the execution started
+    # from, "" for an initial condition (what `SkillLibrary.restricted` filters on).
+    sources: list[str] = field(default_factory=list)
+
+    def __post_init__(self):
+        if not self.sources and self.affordance is not None:   # all from initial conditions
+            self.sources = [""] * len(self.affordance.inputs)
 
 
 @dataclass
@@ -41,6 +48,52 @@ class SkillLibrary:
     condition_images: dict[str, np.ndarray]     # abstraction of each initial condition
     exploration_tips: dict[str, np.ndarray]     # condition -> (n, K, 3) tool-tip paths
     provenance: dict[str, Any] = field(default_factory=dict)
+    affordance_threshold: float = 0.5
+
+    def update_afforded(self) -> None:
+        """Which conditions afford each skill: its affordance on the condition's image."""
+        for s in self.skills.values():
+            s.afforded = {c: bool(s.affordance.predict(img.ravel())[0] > self.affordance_threshold)
+                          for c, img in self.condition_images.items()}
+
+    def restricted(self, skills) -> "SkillLibrary":
+        """This infant as if it had only `skills`: the same parameters, affordances and forward
+        models learned only from the executions those skills produced (free play is separable
+        by event class, phases/intrinsic.py), detectors reduced to the kept event skills'."""
+        keep = set(skills)
+        unknown = sorted(keep - set(self.skills))
+        if unknown:
+            raise UserError(f"the skill library (infant {self.seed}) lacks skill {unknown[0]!r} "
+                            f"(it has: {', '.join(sorted(self.skills))})")
+        out = {}
+        for name in sorted(keep):
+            s = self.skills[name]
+            rows = [i for i, src in enumerate(s.sources) if src == "" or src in keep]
+            aff, fm = s.affordance, s.forward_model
+            out[name] = Skill(name, s.theta, s.origin, s.discovered_at_trial, dict(s.success), {},
+                              KernelRegressor(aff.inputs[rows], aff.targets[rows], aff.bandwidth),
+                              KernelRegressor(fm.inputs[rows], fm.targets[rows], fm.bandwidth),
+                              [s.sources[i] for i in rows])
+        detectors = [d for d in self.detectors if d in keep]
+        log = []
+        for entry in self.event_log:
+            events = [e for e in entry["events"] if e in keep]
+            if events:
+                log.append({**entry, "events": events, "novel": [e for e in entry["novel"] if e in keep]})
+        lib = SkillLibrary(self.seed, detectors, out, [m for m in self.missing if m in keep], log,
+                           self.trials, self.wall_s, self.condition_images, self.exploration_tips,
+                           self.provenance, self.affordance_threshold)
+        lib.update_afforded()
+        return lib
+
+    def for_detectors(self, detectors) -> "SkillLibrary":
+        """The infant with only these IM-event detectors: their learned skills plus R and P."""
+        unknown = [d for d in detectors if d not in self.detectors]
+        if unknown:
+            raise UserError(f"the skill library (infant {self.seed}) was not learned with "
+                            f"detector {unknown[0]!r} (it has: {', '.join(self.detectors)})")
+        return self.restricted([n for n, s in self.skills.items()
+                                if s.origin == "extrinsic" or n in detectors])
 
     # ------------------------------------------------------------------- I/O --
     def save(self, directory: Path) -> None:
@@ -55,14 +108,16 @@ class SkillLibrary:
                     arrays[f"{kind}/{name}/targets"] = model.targets
             skills[name] = {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
                             "success": s.success, "afforded": s.afforded,
-                            "bandwidth": s.affordance.bandwidth if s.affordance else None}
+                            "bandwidth": s.affordance.bandwidth if s.affordance else None,
+                            "sources": s.sources}
         for c, img in self.condition_images.items():
             arrays[f"condition_image/{c}"] = img
         for c, tips in self.exploration_tips.items():
             arrays[f"exploration_tips/{c}"] = tips
         meta = {"schema": SCHEMA, "seed": self.seed, "detectors": self.detectors,
                 "skills": skills, "missing": self.missing, "event_log": self.event_log,
-                "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance}
+                "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance,
+                "affordance_threshold": self.affordance_threshold}
         tmp_npz, tmp_json = directory / "arrays.tmp.npz", directory / "library.tmp.json"
         np.savez_compressed(tmp_npz, **arrays)
         tmp_json.write_text(json.dumps(meta, indent=1) + "\n")
@@ -97,10 +152,14 @@ class SkillLibrary:
             bw = s["bandwidth"]
             skills[name] = Skill(name, arrays[f"theta/{name}"], s["origin"], s["discovered_at_trial"],
                                  dict(s["success"]), dict(s["afforded"]),
-                                 model("affordance", name, bw), model("forward_model", name, bw))
+                                 model("affordance", name, bw), model("forward_model", name, bw),
+                                 list(s["sources"]))
+            rows = len(skills[name].affordance.inputs) if skills[name].affordance else 0
+            if len(skills[name].sources) != rows:
+                raise ValueError(f"sources of {name} ({len(skills[name].sources)} for {rows} rows)")
         prefix = "condition_image/", "exploration_tips/"
         return cls(int(meta["seed"]), list(meta["detectors"]), skills, list(meta["missing"]),
                    list(meta["event_log"]), int(meta["trials"]), float(meta["wall_s"]),
                    {k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
                    {k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
-                   dict(meta.get("provenance", {})))
+                   dict(meta.get("provenance", {})), float(meta["affordance_threshold"]))

@@ -56,16 +56,19 @@ class RetrieveTask:
 
 @dataclass(frozen=True)
 class PullTask:
-    """P: the tool tip brought into the retrieval area without the toy."""
+    """P: the tool tip brought into the retrieval area "without the object" (paper Fig. 4):
+    the toy stays where it was (moved less than `learning.pull_toy_tolerance`)."""
     cfg: Config
     name: str = "P"
 
+    def _toy_moved(self, r) -> bool:
+        return float(np.linalg.norm(r.toy_displacement[:2])) >= self.cfg.learning.pull_toy_tolerance
+
     def success(self, r) -> bool:
-        return in_area(self.cfg, r.tip_end) and not in_area(self.cfg, r.end.toy.xyz)
+        return in_area(self.cfg, r.tip_end) and not self._toy_moved(r)
 
     def cost(self, r) -> float:
-        toy_in = in_area(self.cfg, r.end.toy.xyz)
-        return _area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * toy_in
+        return _area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * self._toy_moved(r)
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:

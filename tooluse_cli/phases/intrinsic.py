@@ -2,12 +2,18 @@
 novel events its detectors signal and learns their skills with PI^BB, learns R and P from
 extrinsic rewards, then learns affordances and forward models from noisy executions.
 
-Exploratory actions are independent of what was learned, so they are drawn in order from the
-infant's random stream and run in batches on the executor; processing them in order gives the
-same infant whatever the number of workers."""
+Free play is separable by event class. Exploratory actions are independent of what was learned
+(drawn in order from the infant's exploration stream, run in batches on the executor, so the
+number of workers does not matter) and always use the whole budget; each skill is learned at
+the first detection of its event with its own random stream; R and P start from the best
+random actions; every execution that trains affordances and forward models has its own noise
+stream and records which skill (if any) led to its start. So an infant with fewer detectors has
+exactly a subset of a fuller infant's skills and data (`SkillLibrary.restricted`), which is how
+the study grows an infant under hypothesis 2 without relearning what it had."""
 from __future__ import annotations
 
 import time
+import zlib
 from typing import Callable
 
 import numpy as np
@@ -33,11 +39,15 @@ class FreePlay:
         self.tasks = make_tasks(cfg, self.detectors)
         self.ex = executor
         self.progress = progress or (lambda *a, **k: None)
-        self.rng = np.random.default_rng([seed, 0x1AB])
+        self.explore_rng = np.random.default_rng([seed, 0x1AB])
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
         self.trials = 0
 
     # ---------------------------------------------------------------- helpers --
+    def _stream(self, *key: int) -> np.random.Generator:
+        """An independent random stream for one purpose of this infant."""
+        return np.random.default_rng([self.seed, *key])
+
     def _map(self, jobs: list) -> list:
         """Run run_dmp jobs on the executor, counting the trials."""
         self.trials += len(jobs)
@@ -48,35 +58,39 @@ class FreePlay:
         the chain, which here is always a condition's posture."""
         return self._map([(th, st, st.posture if return_arm else None) for th, st in thetas_and_states])
 
-    def _random_action(self) -> tuple[np.ndarray, str]:
+    def _random_action(self, rng: np.random.Generator | None = None) -> tuple[np.ndarray, str]:
+        rng = rng or self.explore_rng
         names = list(self.states)
-        c = names[self.rng.integers(len(names))]
-        goal = self.states[c].posture + self.rng.normal(0.0, self.L.explore_goal_sigma, 7)
-        w = self.rng.normal(0.0, self.L.explore_weight_sigma, 7 * self.L.n_basis)
+        c = names[rng.integers(len(names))]
+        goal = self.states[c].posture + rng.normal(0.0, self.L.explore_goal_sigma, 7)
+        w = rng.normal(0.0, self.L.explore_weight_sigma, 7 * self.L.n_basis)
         return np.r_[w, goal], c
 
-    def _evaluate(self, task, thetas: np.ndarray, conditions: list[str]) -> np.ndarray:
+    def _evaluate(self, task, thetas: np.ndarray, conditions: list[str],
+                  rng: np.random.Generator) -> np.ndarray:
         """Mean cost of each theta over the conditions (practised with motor noise)."""
         if len(conditions) == 1:
             conditions = conditions * self.L.single_condition_repeats
-        noisy = self._noisy if self.L.practice_with_noise else (lambda th: th)
+        noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice_with_noise else (lambda th: th)
         rs = self._run([(noisy(th), self.states[c]) for th in thetas for c in conditions],
                        return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
     def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int
               ) -> np.ndarray:
-        """PI^BB from the best of `starts`; returns the best parameters evaluated."""
-        start_costs = self._evaluate(task, np.array(starts), conditions)
+        """PI^BB from the best of `starts`; returns the best parameters evaluated. The skill's
+        own random stream makes it independent of which other skills the infant learns."""
+        rng = self._stream(0x5C1, _code(task.name))
+        start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         best_cost, best = float(start_costs[k]), np.asarray(starts[k])
-        opt = PIBB(best, param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), self.rng,
+        opt = PIBB(best, param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
                    n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
                           trials=self.trials)
             thetas = opt.ask()
-            costs = self._evaluate(task, thetas, conditions)
+            costs = self._evaluate(task, thetas, conditions, rng)
             opt.tell(costs)
             k = int(np.argmin(costs))
             if costs[k] < best_cost:
@@ -85,12 +99,13 @@ class FreePlay:
 
     # ------------------------------------------------------------------ phases --
     def explore(self):
-        """Random actions until every detected event is learned or the budget is spent."""
+        """Random actions for the whole budget; each detected event's first occurrence starts
+        the learning of its skill (then the event is inhibited)."""
         learned: dict[str, tuple[np.ndarray, int]] = {}
         log, tips = [], {c: [] for c in self.states}
         extrinsic_start = {"R": (np.inf, None), "P": (np.inf, None)}
         explored = 0
-        while explored < self.L.explore_trials and len(learned) < len(self.detectors):
+        while explored < self.L.explore_trials:
             batch = [self._random_action() for _ in range(min(self.L.explore_batch,
                                                               self.L.explore_trials - explored))]
             rollouts = self._run([(th, self.states[c]) for th, c in batch])
@@ -116,45 +131,41 @@ class FreePlay:
                         learned[name] = (theta_skill, explored)
                 self.progress("explore", explored=explored, budget=self.L.explore_trials,
                               found=sorted(learned), trials=self.trials)
-                if len(learned) == len(self.detectors):
-                    break
         return learned, log, tips, extrinsic_start, explored
-
-    def _noisy(self, theta: np.ndarray) -> np.ndarray:
-        return with_motor_noise(theta, self.rng, self.L)
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
-        event skills lead to (two-step data: the lab chains skills). -> (data by skill,
-        successes by skill and condition, each condition's image)"""
+        event skills lead to (two-step data: the lab chains skills).
+        -> (data by skill: [(source skill or "", rollout)], successes by skill and condition,
+        each condition's image)"""
+        conds = list(self.states)
+        first = [(name, c, k) for name in thetas for c in conds
+                 for k in range(self.L.affordance_repeats)]
+        rs = self._run_skills([(n, "", self.states[c], c, k) for n, c, k in first], thetas)
         data = {name: [] for name in thetas}
-        first = [(name, c) for name in thetas for c in self.states
-                 for _ in range(self.L.affordance_repeats)]
-        rs = self._run_skills([(n, self.states[c], c) for n, c in first], thetas)
-        for (name, c), r in zip(first, rs):
-            data[name].append(r)
-        successes = {name: {c: [] for c in self.states} for name in thetas}
-        images = {}
-        for (name, c), r in zip(first, rs):
+        successes = {name: {c: [] for c in conds} for name in thetas}
+        images, second = {}, []
+        for (name, c, k), r in zip(first, rs):
+            data[name].append(("", r))
             successes[name][c].append(self.tasks[name].success(r))
             images.setdefault(c, r.image_before)
+            if name not in EXTRINSIC and k == 0:
+                second += [(n, name, r.end, c, 0) for n in thetas]
         self.progress("affordances", trials=self.trials)
-        seen = set()
-        second = []
-        for (name, c), r in zip(first, rs):
-            if name not in EXTRINSIC and (name, c) not in seen:
-                seen.add((name, c))
-                second += [(n, r.end, c) for n in thetas]
-        for (name, _, _), r in zip(second, self._run_skills(second, thetas)):
-            data[name].append(r)
+        for (name, source, *_), r in zip(second, self._run_skills(second, thetas)):
+            data[name].append((source, r))
         return data, successes, images
 
     def _run_skills(self, items, thetas) -> list:
-        """Run (skill, start, condition) items with motor noise; P and R return the arm to the
-        condition's posture, as in the lab."""
-        return self._map([(self._noisy(thetas[name]), start,
-                           self.states[c].posture if name in EXTRINSIC else None)
-                          for name, start, c in items])
+        """Run (skill, source, start, condition, repeat) items, each with its own motor-noise
+        stream; P and R return the arm to the condition's posture, as in the lab."""
+        conds = list(self.states)
+        jobs = []
+        for name, source, start, c, k in items:
+            rng = self._stream(0xAFF, _code(name), _code(source), conds.index(c), k)
+            jobs.append((with_motor_noise(thetas[name], rng, self.L), start,
+                         self.states[c].posture if name in EXTRINSIC else None))
+        return self._map(jobs)
 
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
@@ -162,38 +173,45 @@ class FreePlay:
         thetas = {n: th for n, (th, _) in learned.items()}
         # R is rewarded with the toy at the tool tip (close); P, pulling the tool in, when the
         # tool is away from the toy (the far conditions), as the paper's young infants do. Each
-        # starts from the best random action or skill the infant already has, then practises.
+        # starts from the best random action of exploration (not from event skills, so that R
+        # and P are the same whichever IM events an infant has), then practises.
         far = [c for c in self.states if c != "close"]
         for name, conditions in (("R", ["close"]), ("P", far)):
-            starts = list(thetas.values())
-            if extrinsic_start[name][1] is not None:
-                starts.append(extrinsic_start[name][1])
-            if not starts:
-                starts.append(self._random_action()[0])
+            start = extrinsic_start[name][1]
+            if start is None:
+                start = self._random_action(self._stream(0xE57, _code(name)))[0]
             self.progress("event", skill=name, trial=explored, trials=self.trials)
-            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
+            thetas[name] = self.learn(self.tasks[name], [start], conditions, self.L.extrinsic_updates)
+        thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
-        bw = self.L.kernel_bandwidth
         skills = {}
         for name, theta in thetas.items():
-            rs = data[name]
-            aff = KernelRegressor.fit([r.image_before for r in rs],
-                                      [[self.tasks[name].success(r)] for r in rs], bw)
-            fm = KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs], bw)
+            sources = [src for src, _ in data[name]]
+            rs = [r for _, r in data[name]]
             skills[name] = Skill(
                 name, theta, "extrinsic" if name in EXTRINSIC else "event",
                 learned[name][1] if name in learned else None,
-                {c: float(np.mean(v)) for c, v in successes[name].items()},
-                {c: bool(aff.predict(images[c].ravel())[0] > self.L.affordance_threshold)
-                 for c in self.states}, aff, fm)
+                {c: float(np.mean(v)) for c, v in successes[name].items()}, {},
+                KernelRegressor.fit([r.image_before for r in rs],
+                                    [[self.tasks[name].success(r)] for r in rs], self.L.kernel_bandwidth),
+                KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
+                                    self.L.kernel_bandwidth),
+                sources)
         samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
         shape = (0, samples, 3)      # a condition no exploratory action started from
-        return SkillLibrary(
+        library = SkillLibrary(
             self.seed, list(self.detectors), skills,
             sorted(set(self.detectors) - set(learned)), log, self.trials,
             round(time.perf_counter() - t0, 2), images,
             {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
-            provenance(self.cfg))
+            provenance(self.cfg), self.L.affordance_threshold)
+        library.update_afforded()
+        return library
+
+
+def _code(name: str) -> int:
+    """A stable number for a skill name (random streams are keyed by it, not by position)."""
+    return zlib.crc32(name.encode())
 
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:

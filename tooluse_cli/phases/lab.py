@@ -41,10 +41,9 @@ class Lab:
 
     def __init__(self, cfg: Config, library: SkillLibrary, skills: list[str], executor,
                  rng: np.random.Generator, goal_test=None):
-        missing = [s for s in skills if s not in library.skills]
-        if missing:
-            raise UserError(f"the skill library (infant {library.seed}) lacks skill {missing[0]!r} "
-                            f"(it has: {', '.join(sorted(library.skills))})")
+        # An infant restricted to some skills knows only what those skills taught it.
+        if set(skills) != set(library.skills):
+            library = library.restricted(skills)
         self.cfg, self.L, self.library, self.skills = cfg, cfg.lab, library, list(skills)
         self.ex, self.rng = executor, rng
         self.max_actions = self.L.max_actions
