@@ -164,6 +164,14 @@ class StudyConfig(_Section):
     h2_skills: tuple[int, ...] = (3, 4, 5, 6, 7, 7)
     h2_sequences: Annotated[int, Field(ge=0)] = 50
     infants: Annotated[int, Field(ge=1)] = 10
+    # The designs `compare` runs, as hypothesis:strategy (paper Figs. 8a, 8b, 9, 11a-c).
+    designs: tuple[str, ...] = ("h1:planning", "h2:planning", "h2:trial-and-error")
+    # Cross-section infants: distinct seeds at every age (independent groups, as in the infant
+    # study), or the longitudinal group at every age ("shared": a sixth of the free play).
+    cross_section_seeds: Literal["distinct", "shared"] = "distinct"
+    # Suddenness: an individual far curve must rise at least this much to count; bootstrap size.
+    min_rise: Annotated[float, Field(gt=0, le=1)] = 0.2
+    bootstrap: Annotated[int, Field(ge=100)] = 2000
 
     @field_validator("h1_sequences", "h2_skills")
     @classmethod

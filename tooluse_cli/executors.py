@@ -1,26 +1,38 @@
-"""Where work runs. One `World` per worker process, built once when the worker starts.
+"""Where work runs. One `World` per worker process, built once when the worker starts (or, on
+Dask, by the first task that needs it: `ensure_world`).
 
 Workers start with `spawn`, never `fork`: a forked child of a process that has rendered hangs.
+Every executor has `map` (ordered; the trials of one infant) and `imap_unordered` (results as
+they finish; whole infants of a study).
 """
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
-from concurrent.futures import ProcessPoolExecutor
-from typing import Any, Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Any, Callable, Iterable, Iterator
 
 from tooluse_cli.config import Config
 
 _WORLD = None
+_WORLD_CFG: dict[str, Any] | None = None
 
 
 def _init_worker(cfg_data: dict[str, Any]) -> None:
-    global _WORLD
+    global _WORLD, _WORLD_CFG
     from tooluse_cli.config import Config
     from tooluse_cli.sim.world import World
 
     _WORLD = World(Config.model_validate(cfg_data))
     _WORLD.cameras.eye(_WORLD.condition_state("close"))  # the first render pays the set-up
+    _WORLD_CFG = cfg_data
+
+
+def ensure_world(cfg_data: dict[str, Any]):
+    """This process's World for `cfg_data`, built when there is none or it has another config."""
+    if _WORLD is None or _WORLD_CFG != cfg_data:
+        _init_worker(cfg_data)
+    return _WORLD
 
 
 def worker_world():
@@ -39,6 +51,9 @@ class SerialExecutor:
 
     def map(self, fn: Callable, items: Iterable) -> list:
         return [fn(item) for item in items]
+
+    def imap_unordered(self, fn: Callable, items: Iterable) -> Iterator:
+        return (fn(item) for item in items)
 
     def __enter__(self):
         return self
@@ -59,9 +74,55 @@ class LocalExecutor:
     def map(self, fn: Callable, items: Iterable, chunksize: int = 1) -> list:
         return list(self._pool.map(fn, items, chunksize=chunksize))
 
+    def imap_unordered(self, fn: Callable, items: Iterable) -> Iterator:
+        for future in as_completed([self._pool.submit(fn, item) for item in items]):
+            yield future.result()
+
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
         self._pool.shutdown(cancel_futures=True)
+        return False
+
+
+class InWorker:
+    """The executor a task running inside a worker hands to free play and the lab: the trials
+    run in this process, on its World."""
+    workers = 1
+
+    def map(self, fn: Callable, items: Iterable) -> list:
+        return [fn(item) for item in items]
+
+
+class DaskExecutor:
+    """Whole tasks on a Dask cluster (`--executor dask --scheduler ADDR`; the `dask` extra).
+    Workers build their World on first use; they need tooluse and its plugins installed."""
+
+    def __init__(self, cfg: Config, scheduler: str):
+        from tooluse_cli.errors import UserError
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UserError("--executor dask needs the dask extra: pip install 'tooluse[dask]'") from None
+        try:
+            self._client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise UserError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        self.workers = max(1, len(self._client.scheduler_info().get("workers", {})))
+
+    def map(self, fn: Callable, items: Iterable) -> list:
+        return self._client.gather(self._client.map(fn, list(items), pure=False))
+
+    def imap_unordered(self, fn: Callable, items: Iterable) -> Iterator:
+        from distributed import as_completed as dask_completed
+        futures = self._client.map(fn, list(items), pure=False)
+        for future in dask_completed(futures):
+            yield future.result()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._client.close()
         return False

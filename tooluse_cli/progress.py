@@ -32,3 +32,33 @@ def free_play_progress(console: Console, budget: int, label: str = "free play"):
                 bar.update(task, completed=budget, status=f"affordances and forward models | {trials} trials")
 
         yield update
+
+
+@contextmanager
+def study_progress(console: Console, label: str):
+    """Yields a callback for the study runner: one bar over the whole study's work (libraries,
+    then lab jobs; what the store already holds is not counted), the infants finished, and the
+    time left estimated from the work done."""
+    from rich.progress import TimeRemainingColumn
+
+    columns = (TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+               TextColumn("{task.fields[status]}"))
+    with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
+        task = bar.add_task(label, total=None, status="")
+        count = {"done": 0, "all": 0}
+
+        def update(kind: str, **info):
+            if kind == "start":
+                count.update(done=info["infants_done"], all=info["infants"])
+                bar.update(task, total=info["total"], completed=0,
+                           status=f"infants done {count['done']}/{count['all']}")
+            elif kind == "library":
+                bar.update(task, advance=1, status=f"infants done {count['done']}/{count['all']} | "
+                                                   f"infant {info['seed']} learned in {info['wall_s']:.0f} s")
+            elif kind == "job":
+                count["done"] += bool(info["infant_done"])
+                bar.update(task, advance=1, status=f"infants done {count['done']}/{count['all']} | "
+                                                   f"infant {info['seed']}: {info['job']}")
+
+        yield update

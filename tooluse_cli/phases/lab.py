@@ -8,6 +8,7 @@ Q; a strategy plugin decides how Q is learned before the test (planning through 
 models, trial and error in the simulator, or anything a plugin does)."""
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,6 +132,13 @@ class Lab:
                     break
             traces += steps
         return traces
+
+
+def lab_rng(seed: int, strategy: str, sequences: int, skills, condition: str) -> np.random.Generator:
+    """The random stream of one lab setting: the same infant, strategy, sequences, skills and
+    condition always give the same result, whichever command or study asks for it."""
+    key = f"{strategy}|{sequences}|{','.join(sorted(skills))}|{condition}"
+    return np.random.default_rng([seed, zlib.crc32(key.encode()), 0x1AB5])
 
 
 def summarise(traces: list[list[Step]]) -> dict:

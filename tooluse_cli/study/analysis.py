@@ -1,0 +1,100 @@
+"""From lab results to what the paper reports: individual and group curves, suddenness with
+bootstrap CIs, Pearson r against infant data, and the verdict on each claim (MODEL.md §7)."""
+from __future__ import annotations
+
+import numpy as np
+
+from tooluse_cli.config import Config
+from tooluse_cli.study.designs import Cell
+from tooluse_cli.study.statistics import bootstrap_ci, mean_se, pearson_r, suddenness
+
+
+def curves(cells: list[Cell], results: dict) -> dict[str, dict[int, dict[int, dict[str, float]]]]:
+    """{design: {seed: {age: {condition: success}}}}"""
+    out: dict = {}
+    for c in cells:
+        rate = results[(c.seed, c.job.key())]["success"]
+        out.setdefault(c.design, {}).setdefault(c.seed, {}).setdefault(c.age, {})[c.condition] = rate
+    return out
+
+
+def group_means(by_seed: dict[int, dict[int, dict[str, float]]], ages, conditions=("close", "far")) -> dict:
+    """{age: {condition: {mean, se, n}}} over the infants of one design."""
+    out = {}
+    for age in ages:
+        out[age] = {}
+        for cond in conditions:
+            vals = [v[age][cond] for v in by_seed.values() if age in v]
+            m, se = mean_se(vals)
+            out[age][cond] = {"mean": m, "se": se, "n": len(vals)}
+    return out
+
+
+def suddenness_by_infant(by_seed: dict, ages, min_rise: float) -> dict[int, float]:
+    """Suddenness of each infant's far curve (NaN: it rose by less than `min_rise`)."""
+    return {seed: suddenness([v[a]["far"] for a in ages], min_rise) for seed, v in by_seed.items()}
+
+
+def suddenness_summary(values: dict[int, float], seed: int, n_boot: int) -> dict:
+    vals = np.array(list(values.values()), float)
+    rng = np.random.default_rng([seed, 0x5DD])
+    mean, lo, hi = bootstrap_ci(vals, rng, n_boot)
+    return {"mean": _num(mean), "ci_low": _num(lo), "ci_high": _num(hi),
+            "infants_rising": int(np.isfinite(vals).sum()), "infants": len(vals)}
+
+
+def pearson_against(group: dict, infant_curve: dict[int, float] | None) -> float | None:
+    """r between a design's far group curve and the infant far curve over their common ages;
+    None without infant numbers or with fewer than three common ages."""
+    if not infant_curve:
+        return None
+    ages = [a for a in sorted(infant_curve) if a in group]
+    if len(ages) < 3:
+        return None
+    return _num(pearson_r([group[a]["far"]["mean"] for a in ages], [infant_curve[a] for a in ages]))
+
+
+def _num(x: float) -> float | None:
+    """JSON has no NaN: undefined statistics are null."""
+    return None if x is None or not np.isfinite(x) else round(float(x), 4)
+
+
+def claims(cfg: Config, cross: dict, sudden: dict, thresholds=None) -> dict[str, dict]:
+    """The paper's claims as tests on the results: {name: {holds, because}}."""
+    t = {"close": 0.9, "far_young": 0.2, "far_old": 0.7, "te_gap": 0.2, **(thresholds or {})}
+    ages = list(cfg.study.ages)
+    young, old = ages[0], ages[-1]
+    out = {}
+
+    def far(design, age):
+        return cross[design][age]["far"]["mean"]
+
+    hyps = [d for d in cross if d.endswith("-planning")]
+    close_min = {d: min(cross[d][a]["close"]["mean"] for a in ages) for d in hyps}
+    out["close_high_at_every_age"] = {
+        "holds": all(v >= t["close"] for v in close_min.values()),
+        "because": ", ".join(f"{d} lowest close {v:.2f}" for d, v in close_min.items()) + f" (need >= {t['close']})"}
+    out["far_rises_with_age"] = {
+        "holds": all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in hyps),
+        "because": ", ".join(f"{d} far {far(d, young):.2f} at {young} -> {far(d, old):.2f} at {old}"
+                             for d in hyps) + f" (need <= {t['far_young']} and >= {t['far_old']})"}
+    s1, s2 = sudden.get("h1-planning", {}), sudden.get("h2-planning", {})
+    apart = (s1.get("ci_high") is not None and s2.get("ci_low") is not None
+             and s2["ci_low"] > s1["ci_high"])
+    out["h2_more_sudden_than_h1"] = {
+        "holds": bool(apart),
+        "because": f"h2 {_ci(s2)} vs h1 {_ci(s1)} (need the CIs apart, h2 above)"}
+    if "h2-planning" in cross and "h2-trial-and-error" in cross:
+        gaps = [far("h2-planning", a) - far("h2-trial-and-error", a) for a in ages]
+        gap = float(np.mean(gaps))
+        out["trial_and_error_below_planning"] = {
+            "holds": 0.0 <= gap <= t["te_gap"],
+            "because": f"far, planning minus trial-and-error, mean over ages {gap:+.2f} (per age: "
+                       + ", ".join(f"{g:+.2f}" for g in gaps) + f"; need the mean in [0, {t['te_gap']}])"}
+    return out
+
+
+def _ci(s: dict) -> str:
+    if s.get("mean") is None:
+        return "undefined (no infant's far curve rose)"
+    return f"{s['mean']:.2f} [{s['ci_low']:.2f}, {s['ci_high']:.2f}]"

@@ -1,0 +1,97 @@
+"""Running a study: every infant's free play and lab jobs, resumable, on any executor.
+
+The units of work are an infant's skill library (free play with all detectors; a younger H2
+infant is that library restricted, never relearned) and each lab job the designs need from it.
+Workers return plain results; only this process writes the store, one transaction per unit,
+so a study killed at any moment keeps everything finished and, started again, computes only
+the rest. Every job is
+seeded by its own setting, so the numbers do not depend on order, executor or interruptions."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from tooluse_cli.config import Config
+from tooluse_cli.study.designs import Cell, LabJob
+from tooluse_cli.store import RunStore, lab_result_key, library_key
+
+Progress = Callable[..., None]
+
+
+@dataclass(frozen=True)
+class Task:
+    """Learn an infant's library (`library` None, no job), or run one lab job on it."""
+    cfg_data: dict
+    seed: int
+    detectors: tuple[str, ...]
+    library: object | None = None
+    job: LabJob | None = None
+
+
+def run_task(task: Task) -> dict:
+    """In a worker: free play with all detectors, or one lab job on the given library."""
+    from tooluse_cli.executors import InWorker, ensure_world
+    from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
+    from tooluse_cli.plugins import lab_strategies
+
+    t0 = time.perf_counter()
+    cfg = ensure_world(task.cfg_data).cfg
+    ex = InWorker()
+    if task.job is None:
+        library = FreePlay(cfg, task.seed, resolve_detectors(cfg, list(task.detectors)), ex).run()
+        return {"seed": task.seed, "library": library, "wall_s": round(time.perf_counter() - t0, 2)}
+    job, library = task.job, task.library
+    skills = [s for s in job.skills if s in library.skills]   # events it never found are absent
+    condition = "close" if job.condition == "close" else cfg.lab_far_condition
+    lab = Lab(cfg, library, skills, ex, lab_rng(task.seed, job.strategy, job.sequences, skills, condition))
+    res = run_condition(lab, lab_strategies(cfg)[job.strategy], condition, job.sequences, cfg.lab.tests)
+    result = {"seed": task.seed, "skills": skills, "success": res["success"],
+              "mean_actions_to_success": res["mean_actions_to_success"],
+              "example_trace": res["traces"][0] if res["traces"] else []}
+    return {"seed": task.seed, "job": job.key(), "result": result,
+            "wall_s": round(time.perf_counter() - t0, 2)}
+
+
+def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, detectors: dict,
+              progress: Progress | None = None) -> dict[tuple[int, str], dict]:
+    """Runs what the store does not hold yet: first the missing libraries, then the missing
+    lab jobs (many small tasks keep every worker busy; the longest, trial and error, go
+    first). -> {(seed, job key): result} for every cell."""
+    progress = progress or (lambda *a, **k: None)
+    names = tuple(sorted(detectors))
+    data = cfg.model_dump(mode="json")
+    jobs_by_seed: dict[int, dict[str, LabJob]] = {}
+    for cell in cells:
+        jobs_by_seed.setdefault(cell.seed, {})[cell.job.key()] = cell.job
+    lib_keys = {seed: library_key(cfg, seed, names) for seed in jobs_by_seed}
+    result_keys = {(seed, jk): lab_result_key(cfg, lib_keys[seed], jk)
+                   for seed, jobs in jobs_by_seed.items() for jk in jobs}
+    stored = store.lab_results(result_keys.values())
+    pending = {seed: [job for jk, job in jobs.items() if result_keys[(seed, jk)] not in stored]
+               for seed, jobs in sorted(jobs_by_seed.items())}
+    pending = {seed: jobs for seed, jobs in pending.items() if jobs}
+    libraries = {seed: store.get_library(lib_keys[seed]) for seed in pending}
+    to_learn = [seed for seed, lib in libraries.items() if lib is None]
+    n_jobs = sum(map(len, pending.values()))
+    progress("start", total=len(to_learn) + n_jobs, done=0, infants=len(jobs_by_seed),
+             infants_done=len(jobs_by_seed) - len(pending))
+    if not pending:
+        return {key: stored[rk] for key, rk in result_keys.items()}
+    left = {seed: len(jobs) for seed, jobs in pending.items()}
+    with make_executor() as ex:
+        for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in to_learn]):
+            store.put_infant(lib_keys[out["seed"]], out["library"], {})
+            libraries[out["seed"]] = out["library"]
+            progress("library", seed=out["seed"], wall_s=out["wall_s"])
+        tasks = [Task(data, seed, names, libraries[seed], job)
+                 for seed, jobs in pending.items() for job in jobs]
+        tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
+        for out in ex.imap_unordered(run_task, tasks):
+            seed, jk = out["seed"], out["job"]
+            store.put_infant(lib_keys[seed], None, {result_keys[(seed, jk)]: (jk, out["result"])})
+            stored[result_keys[(seed, jk)]] = out["result"]
+            left[seed] -= 1
+            progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0)
+    return {key: stored[rk] for key, rk in result_keys.items()}
