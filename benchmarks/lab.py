@@ -18,7 +18,7 @@ from common import study_args
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
-from tooluse_cli.phases.lab import Lab, run_condition
+from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
 from tooluse_cli.plugins import lab_strategies
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
@@ -28,9 +28,10 @@ PLANNING_LEVELS = (0, 10, 20, 30, 40, 50)
 
 def run(cfg, lib, ex, strategy, sequences, skills=None) -> dict:
     out = {}
-    for k, (label, c) in enumerate((("close", "close"), ("far", cfg.lab_far_condition))):
-        lab = Lab(cfg, lib, skills or sorted(lib.skills), ex,
-                  np.random.default_rng([lib.seed, sequences, k, 0x1AB5]))
+    skills = skills or sorted(lib.skills)
+    for label, c in (("close", "close"), ("far", cfg.lab_far_condition)):
+        # the same stream as `tooluse test-lab` and the study give this setting
+        lab = Lab(cfg, lib, skills, ex, lab_rng(lib.seed, strategy.name, sequences, skills, c))
         t0 = time.perf_counter()
         r = run_condition(lab, strategy, c, sequences, cfg.lab.tests)
         out[label] = {"success": r["success"], "mean_actions": r["mean_actions_to_success"],

@@ -31,8 +31,8 @@ def tiny_cfg():
 
 @pytest.fixture(scope="session")
 def tiny_library(tiny_cfg):
-    """A real free-play infant (seed 0, detectors W and T) on tiny budgets."""
+    """A real free-play infant (seed 0, detectors S and T: it finds both) on tiny budgets."""
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
     with SerialExecutor(tiny_cfg) as ex:
-        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()
+        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["S", "T"]), ex).run()

@@ -42,7 +42,7 @@ def test_scene_writes_pictures_and_json(tmp_path):
 @pytest.mark.parametrize("args, message", [
     (("scene", "--set", "camera.widht=10"), "unknown key `camera.widht`"),
     (("scene", "--profile", "fast"), "unknown profile 'fast'"),
-    (("longitudinal",), "not yet available"),
+    (("compare", "--infant-data", "/nonexistent/infants.csv"), "infant data /nonexistent/infants.csv: No such file"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message):
     out = tooluse(*args)

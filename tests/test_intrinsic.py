@@ -21,7 +21,7 @@ def serial_library(tiny_library):
 def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_library, tiny_cfg):
     lib = serial_library
     assert {"R", "P"} <= set(lib.skills)
-    assert set(lib.skills) - {"R", "P"} | set(lib.missing) == {"W", "T"}
+    assert set(lib.skills) - {"R", "P"} | set(lib.missing) == {"S", "T"}
     for name in set(lib.skills) - {"R", "P"}:
         s = lib.skills[name]
         assert s.discovered_at_trial is not None and 1 <= s.discovered_at_trial <= 24
@@ -34,7 +34,7 @@ def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_libr
 
 def test_two_workers_learn_the_same_infant(serial_library, tiny_cfg):
     with LocalExecutor(tiny_cfg, workers=2) as ex:
-        other = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["W", "T"]), ex).run()
+        other = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["S", "T"]), ex).run()
     assert other.trials == serial_library.trials and other.event_log == serial_library.event_log
     for name, s in serial_library.skills.items():
         np.testing.assert_array_equal(other.skills[name].theta, s.theta)
@@ -107,7 +107,7 @@ def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg
         np.testing.assert_array_equal(a.affordance.targets, b.affordance.targets)
         np.testing.assert_array_equal(a.forward_model.inputs, b.forward_model.inputs)
         np.testing.assert_array_equal(a.forward_model.targets, b.forward_model.targets)
-    # and it really is smaller: W's executions no longer teach T's forward model
+    # and it really is smaller: S's executions no longer teach T's forward model
     assert len(derived.skills["T"].sources) < len(tiny_library.skills["T"].sources)
     with pytest.raises(UserError, match="not learned with detector 'N'"):
         tiny_library.for_detectors(["N"])

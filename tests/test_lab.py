@@ -54,10 +54,10 @@ def test_sequences_follow_the_protocol(tiny_cfg, tiny_library, ex):
 def test_after_p_or_r_the_arm_returns_and_the_toy_stays(tiny_cfg, tiny_library, ex):
     L = lab(tiny_cfg, tiny_library, ex)
     start = condition_state(tiny_cfg, "close")
-    moved = L.execute([start], ["S" if "S" in tiny_library.skills else "W"], "close")[0].end
+    moved = L.execute([start], ["S"], "close")[0].end
     r = L.execute([moved], ["R"], "close")[0]
     np.testing.assert_array_equal(r.end.posture, start.posture)
-    other = L.execute([moved], ["W"], "close")[0]
+    other = L.execute([moved], ["T"], "close")[0]
     assert not np.array_equal(other.end.posture, start.posture)
 
 

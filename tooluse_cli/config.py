@@ -26,7 +26,7 @@ class _Section(BaseModel):
 
 
 class PhysicsConfig(_Section):
-    time_step: Annotated[float, Field(gt=0, le=0.02)] = 0.005
+    time_step: Annotated[float, Field(gt=0, le=0.02)] = 0.01
     contact_model: Literal["point", "hydroelastic"] = "point"
     discrete_solver: Literal["lagged", "sap", "similar"] = "lagged"
     # Plant PD gains per joint (N m/rad, N m s/rad): ~10 Hz tracking for the inertia each moves.

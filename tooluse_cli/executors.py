@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any, Callable, Iterable, Iterator
 
@@ -16,6 +17,23 @@ from tooluse_cli.config import Config
 
 _WORLD = None
 _WORLD_CFG: dict[str, Any] | None = None
+
+
+def _die_with_parent() -> None:
+    """Linux: a worker is killed when the process that started it dies (even by kill -9), so
+    an interrupted study leaves no orphans computing on."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+        try:
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+        except OSError:
+            pass
+
+
+def _pool_worker(cfg_data: dict[str, Any]) -> None:
+    _die_with_parent()
+    _init_worker(cfg_data)
 
 
 def _init_worker(cfg_data: dict[str, Any]) -> None:
@@ -69,7 +87,7 @@ class LocalExecutor:
         self.workers = workers or os.cpu_count() or 1
         self._pool = ProcessPoolExecutor(
             max_workers=self.workers, mp_context=mp.get_context("spawn"),
-            initializer=_init_worker, initargs=(cfg.model_dump(mode="json"),))
+            initializer=_pool_worker, initargs=(cfg.model_dump(mode="json"),))
 
     def map(self, fn: Callable, items: Iterable, chunksize: int = 1) -> list:
         return list(self._pool.map(fn, items, chunksize=chunksize))
@@ -81,8 +99,12 @@ class LocalExecutor:
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
-        self._pool.shutdown(cancel_futures=True)
+    def __exit__(self, exc_type, *exc):
+        # On an error or Ctrl-C, do not wait for the running tasks: stop the workers now.
+        if exc_type is not None:
+            for proc in list(getattr(self._pool, "_processes", {}).values()):
+                proc.kill()
+        self._pool.shutdown(wait=exc_type is None, cancel_futures=True)
         return False
 
 

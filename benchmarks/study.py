@@ -1,0 +1,54 @@
+"""Wall time of a whole `tooluse compare` from an empty store (free play, every lab job,
+figures, report), as a user runs it.
+
+    python benchmarks/study.py --profile quick --workers 2 [--infants N] [--first-seed S]
+
+Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json with the wall time,
+the work done (libraries, lab jobs), the claims and the summary's cross-section, plus the
+machine, versions and resolved config from the summary."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--profile", default="quick")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--infants", type=int, default=None)
+    ap.add_argument("--first-seed", type=int, default=0)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        store, out = Path(tmp) / "store", Path(tmp) / "out"
+        cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--profile", args.profile, "--workers",
+               str(args.workers), "--first-seed", str(args.first_seed), "--store", str(store), "--out", str(out)]
+        if args.infants:
+            cmd += ["--infants", str(args.infants)]
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        summary = json.loads((out / "summary.json").read_text())
+        with sqlite3.connect(store / "index.sqlite") as db:
+            libraries = db.execute("SELECT COUNT(*) FROM libraries").fetchone()[0]
+            jobs = db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
+    result = {"benchmark": "study", "command": " ".join(cmd[3:]), "profile": args.profile,
+              "workers": args.workers, "cpu_count": os.cpu_count(), "wall_s": round(wall, 1),
+              "libraries": libraries, "lab_jobs": jobs, "claims": summary["claims"],
+              "cross_section": summary["cross_section"], "suddenness": summary["suddenness"],
+              "versions": summary["provenance"]["versions"], "config": summary["provenance"]["config"]}
+    name = f"study_{args.profile}_w{args.workers}" + (f"_n{args.infants}" if args.infants else "")
+    path = Path(__file__).parent / "results" / f"{name}.json"
+    path.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps({k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "claims")}, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,237 @@
+"""The study on real (tiny) infants: designs, the compare and longitudinal commands, resuming
+after kill -9, Dask on a LocalCluster, and the claims' logic."""
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tooluse_cli.config import load_config
+from tooluse_cli.plugins import hypotheses
+from tooluse_cli.study import analysis
+from tooluse_cli.study.designs import Design, cells, cross_section_seeds
+from tests.settings import TINY
+from tests.test_cli import tooluse
+
+EVENTS = ["E", "N", "S", "T", "W"]
+# Two ages, two infants (the same at both ages), short lab: every part of the study runs.
+STUDY = [*TINY, "study.ages=[14, 24]", "study.h1_sequences=[0, 3]", "study.h2_skills=[3, 5]",
+         "study.h2_sequences=3", "study.infants=2", "study.cross_section_seeds='shared'",
+         "study.bootstrap=200", "lab.tests=2", "lab.max_actions=2"]
+SET = [a for item in STUDY for a in ("--set", item)]
+
+
+def test_designs_share_identical_settings_and_seeds_follow_the_design():
+    cfg = load_config()
+    hyps = hypotheses(cfg)
+    designs = [Design("h1", "planning"), Design("h2", "planning")]
+    cs = cells(cfg, designs, hyps, EVENTS, {a: [7] for a in cfg.study.ages})
+    assert len(cs) == 2 * 6 * 2
+    keys = {(c.design, c.age, c.condition): c.job.key() for c in cs}
+    # an H2 infant with all seven skills at 24 months is the H1 infant at 24 months: one job
+    assert keys[("h1-planning", 24, "far")] == keys[("h2-planning", 24, "far")]
+    assert keys[("h1-planning", 14, "far")] != keys[("h2-planning", 14, "far")]
+    assert len({c.job.key() for c in cs}) < len(cs)
+    distinct = cross_section_seeds(cfg, 100)
+    assert sorted(s for v in distinct.values() for s in v) == list(range(100, 160))
+    shared = cross_section_seeds(load_config(overrides=["study.cross_section_seeds='shared'"]), 5)
+    assert all(v == list(range(5, 15)) for v in shared.values())
+
+
+def _cross(far_young, far_old, close=1.0, te=None):
+    def design(f0, f1):
+        return {14: {"close": {"mean": close}, "far": {"mean": f0}},
+                24: {"close": {"mean": close}, "far": {"mean": f1}}}
+    cross = {"h1-planning": design(far_young, far_old), "h2-planning": design(far_young, far_old)}
+    if te is not None:
+        cross["h2-trial-and-error"] = design(far_young - te, far_old - te)
+    return cross
+
+
+def test_claims_hold_and_fail_on_the_numbers():
+    cfg = load_config(overrides=["study.ages=[14, 24]", "study.h1_sequences=[0, 50]", "study.h2_skills=[3, 7]"])
+    sudden = {"h1-planning": {"mean": 0.5, "ci_low": 0.4, "ci_high": 0.6},
+              "h2-planning": {"mean": 0.9, "ci_low": 0.8, "ci_high": 1.0}}
+    good = analysis.claims(cfg, _cross(0.1, 0.8, te=0.1), sudden)
+    assert all(c["holds"] for c in good.values()), good
+    assert not analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["holds"]
+    assert not analysis.claims(cfg, _cross(0.1, 0.8, close=0.85), sudden)["close_high_at_every_age"]["holds"]
+    assert not analysis.claims(cfg, _cross(0.1, 0.8, te=-0.05), sudden)["trial_and_error_below_planning"]["holds"]
+    overlap = {**sudden, "h2-planning": {"mean": 0.7, "ci_low": 0.55, "ci_high": 0.9}}
+    assert not analysis.claims(cfg, _cross(0.1, 0.8), overlap)["h2_more_sudden_than_h1"]["holds"]
+    undefined = {**sudden, "h2-planning": {"mean": None, "ci_low": None, "ci_high": None}}
+    assert not analysis.claims(cfg, _cross(0.1, 0.8), undefined)["h2_more_sudden_than_h1"]["holds"]
+
+
+def test_pearson_needs_infant_numbers():
+    group = {a: {"far": {"mean": m}} for a, m in ((14, 0.0), (16, 0.2), (18, 0.5), (20, 0.9))}
+    assert analysis.pearson_against(group, None) is None
+    r = analysis.pearson_against(group, {14: 0.1, 16: 0.3, 18: 0.6, 20: 1.0, 22: 1.0})
+    assert r == pytest.approx(np.corrcoef([0, 0.2, 0.5, 0.9], [0.1, 0.3, 0.6, 1.0])[0, 1], abs=1e-4)
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    """An uninterrupted compare on two workers."""
+    root = tmp_path_factory.mktemp("study")
+    out = tooluse("compare", "--store", str(root / "store"), "--out", str(root / "out"), "--workers", "2", *SET)
+    assert out.returncode == 0, out.stderr
+    return root, json.loads((root / "out" / "summary.json").read_text())
+
+
+def test_compare_writes_the_summary_figures_and_report(study):
+    root, s = study
+    assert set(s["cross_section"]) == {"h1-planning", "h2-planning", "h2-trial-and-error"}
+    for design in s["cross_section"].values():
+        for age in ("14", "24"):
+            for cond in ("close", "far"):
+                cell = design[age][cond]
+                assert 0.0 <= cell["mean"] <= 1.0 and cell["n"] == 2
+    assert set(s["pearson_r"]) == set(s["cross_section"]) and s["pearson_r_note"]
+    for d in s["suddenness"].values():
+        assert {"mean", "ci_low", "ci_high"} <= set(d)
+    assert set(s["claims"]) >= {"close_high_at_every_age", "far_rises_with_age", "h2_more_sudden_than_h1",
+                                "trial_and_error_below_planning"}
+    assert all(isinstance(v, bool) for v in s["claims"].values())
+    assert s["provenance"]["config"]["study"]["infants"] == 2
+    for name in ("fig7_10_infant_data", "fig8a_h1_cross_section", "fig8b_h2_cross_section",
+                 "fig9_h2_planning_vs_te", "fig11a_h1_planning", "fig11b_h2_planning",
+                 "fig11c_h2_trial_and_error", "fig12_suddenness"):
+        for ext in (".png", ".svg"):
+            assert (root / "out" / f"{name}{ext}").stat().st_size > 1000, name
+    report = (root / "out" / "report.md").read_text()
+    assert "## Claims" in report and "h2_more_sudden_than_h1" in report
+    # the shared design: cross-section means are the longitudinal group's
+    lon = s["longitudinal"]["h2-planning"]
+    assert s["cross_section"]["h2-planning"]["24"]["far"]["mean"] == pytest.approx(
+        np.mean([lon[k]["24"]["far"] for k in lon]), abs=1e-4)
+
+
+def test_longitudinal_reuses_the_store_and_agrees_with_compare(study):
+    root, s = study
+    t0 = time.perf_counter()
+    out = tooluse("longitudinal", "--hypothesis", "h2", "--strategy", "trial-and-error", "--store",
+                  str(root / "store"), "--out", str(root / "long"), "--json", *SET)
+    assert out.returncode == 0, out.stderr
+    assert time.perf_counter() - t0 < 30          # nothing learned or tested again
+    long = json.loads(out.stdout)
+    assert long["curves"] == s["longitudinal"]["h2-trial-and-error"]
+    assert set(long["suddenness"]) == {"0", "1"}
+    assert (root / "long" / "fig11_h2_trial_and_error.png").exists()
+
+
+def _rows(store, table):
+    with sqlite3.connect(store / "index.sqlite") as db:
+        return db.execute(f"SELECT key, created FROM {table}").fetchall()
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def test_a_study_killed_with_sigkill_resumes_to_the_same_numbers(study, tmp_path):
+    root, s = study
+    store, out = tmp_path / "store", tmp_path / "out"
+    cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--store", str(store), "--out", str(out),
+           "--workers", "2", *SET]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None:     # kill once some lab results exist
+        if (store / "index.sqlite").exists() and len(_rows(store, "lab_results")) >= 3:
+            break
+        time.sleep(0.5)
+    assert proc.poll() is None, "the study finished before it could be killed"
+    workers = _children(proc.pid)
+    assert workers
+    os.kill(proc.pid, signal.SIGKILL)             # the parent only: its workers must not live on
+    proc.wait()
+    deadline = time.time() + 10
+    while time.time() < deadline and any(_alive(w) for w in workers):
+        time.sleep(0.2)
+    orphans = [w for w in workers if _alive(w)]
+    os.killpg(proc.pid, signal.SIGKILL) if orphans else None
+    assert not orphans, "workers outlived the killed study"
+    before = {t: dict(_rows(store, t)) for t in ("libraries", "lab_results")}
+    assert len(before["libraries"]) == 2 and not (out / "summary.json").exists()
+    lib_files = {k: (store / "libraries" / k / "library.json").stat().st_mtime_ns for k in before["libraries"]}
+    res = tooluse("compare", "--store", str(store), "--out", str(out), "--workers", "2", *SET)
+    assert res.returncode == 0, res.stderr
+    after = {t: dict(_rows(store, t)) for t in ("libraries", "lab_results")}
+    for table in before:                          # nothing finished was computed again
+        assert all(after[table][k] == v for k, v in before[table].items())
+    assert all((store / "libraries" / k / "library.json").stat().st_mtime_ns == m for k, m in lib_files.items())
+    resumed = json.loads((out / "summary.json").read_text())
+    for key in ("cross_section", "longitudinal", "suddenness", "claims"):
+        assert resumed[key] == s[key], key
+
+
+def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    root, s = study
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        out = tooluse("compare", "--executor", "dask", "--scheduler", cluster.scheduler_address,
+                      "--store", str(tmp_path / "store"), "--out", str(tmp_path / "out"), *SET)
+    assert out.returncode == 0, out.stderr
+    got = json.loads((tmp_path / "out" / "summary.json").read_text())
+    for key in ("cross_section", "longitudinal", "suddenness", "claims"):
+        assert got[key] == s[key], key
+
+
+@pytest.mark.parametrize("args, message", [
+    (["longitudinal", "--hypothesis", "h9"], "unknown hypothesis 'h9' (installed: h1, h2)"),
+    (["longitudinal", "--strategy", "psychic"], "unknown lab strategy 'psychic'"),
+    (["compare", "--executor", "dask"], "--executor dask needs --scheduler"),
+    (["compare", "--executor", "slurm"], "unknown executor 'slurm'"),
+    (["compare", "--set", "study.designs=['h1']"], "design 'h1' is not hypothesis:strategy"),
+    (["compare", "--set", "study.cross_section_seeds='some'"], "config: `study.cross_section_seeds`"),
+])
+def test_study_bad_input_is_one_line(args, message, tmp_path):
+    out = tooluse(*args, "--store", str(tmp_path / "s"), "--out", str(tmp_path / "o"))
+    assert out.returncode == 2
+    assert message in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
+
+
+def test_a_corrupt_store_is_an_error_not_a_recompute(tmp_path):
+    store = tmp_path / "store"
+    store.mkdir()
+    (store / "index.sqlite").write_bytes(b"this is not a database" * 50)
+    out = tooluse("compare", "--store", str(store), "--out", str(tmp_path / "o"), *SET)
+    assert out.returncode == 2 and "unreadable" in out.stderr
+    assert (store / "index.sqlite").read_bytes().startswith(b"this is not a database")
+
+
+def test_compare_with_digitised_infant_data_records_and_draws_it(study, tmp_path):
+    root, s = study
+    csv = tmp_path / "infants.csv"     # made-up test values, only to exercise the path
+    csv.write_text("design,age_months,condition,success,se,infant\n"
+                   "cross-section,14,far,0.0,0.0,\ncross-section,24,far,0.5,0.1,\n"
+                   "longitudinal,14,far,0.0,,A\nlongitudinal,24,far,1.0,,A\n")
+    out = tooluse("compare", "--infant-data", str(csv), "--store", str(root / "store"),
+                  "--out", str(tmp_path / "out"), "--json", *SET)
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout)
+    assert len(got["infant_data"]) == 4 and got["cross_section"] == s["cross_section"]
+    assert got["pearson_r"] == {d: None for d in s["cross_section"]}    # two common ages < three
+    assert (tmp_path / "out" / "fig7_10_infant_data.png").stat().st_size > 1000
