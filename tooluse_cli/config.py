@@ -123,6 +123,8 @@ class LearningConfig(_Section):
     pibb_goal_sigma: Positive = 0.15
     # R and P (extrinsic) get their own budget of updates: every infant practises them.
     extrinsic_updates: Annotated[int, Field(ge=0)] = 10
+    # ... starting from the best of this many of the best exploratory actions under their cost.
+    extrinsic_starts: Annotated[int, Field(ge=1)] = 5
     # Practice runs with the infant's motor noise, so skills come out robust to it; a skill
     # learned from one condition (R) runs each sample this many times.
     practice_with_noise: bool = True
@@ -136,6 +138,8 @@ class LearningConfig(_Section):
     kernel_bandwidth: Positive = 0.5
     # P brings the tool tip in "without the object": the toy must move less than this (m).
     pull_toy_tolerance: Positive = 0.01
+    # ... and it is a pull: the tip rises at most this much above where it started (m).
+    pull_max_lift: Positive = 0.03
     # A directional event skill must move the toy at least this far along its direction (m).
     event_min_shift: Positive = 0.02
 

@@ -64,11 +64,19 @@ class PullTask:
     def _toy_moved(self, r) -> bool:
         return float(np.linalg.norm(r.toy_displacement[:2])) >= self.cfg.learning.pull_toy_tolerance
 
+    def _lift(self, r) -> float:
+        """How far the tip rose above where it started: a pull drags the tool, it does not
+        carry it over things."""
+        return max(0.0, float(r.tip_path[:, 2].max() - r.tip_path[0, 2]))
+
     def success(self, r) -> bool:
-        return in_area(self.cfg, r.tip_end) and not self._toy_moved(r)
+        return (in_area(self.cfg, r.tip_end) and not self._toy_moved(r)
+                and self._lift(r) <= self.cfg.learning.pull_max_lift)
 
     def cost(self, r) -> float:
-        return _area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * self._toy_moved(r)
+        excess = max(0.0, self._lift(r) - self.cfg.learning.pull_max_lift)
+        return (_area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * self._toy_moved(r)
+                + excess)
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:

@@ -103,7 +103,7 @@ class FreePlay:
         the learning of its skill (then the event is inhibited)."""
         learned: dict[str, tuple[np.ndarray, int]] = {}
         log, tips = [], {c: [] for c in self.states}
-        extrinsic_start = {"R": (np.inf, None), "P": (np.inf, None)}
+        extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
         while explored < self.L.explore_trials:
             batch = [self._random_action() for _ in range(min(self.L.explore_batch,
@@ -116,9 +116,10 @@ class FreePlay:
                 for name in EXTRINSIC:   # the best random start for R (from close) and P
                     if name == "R" and c != "close":
                         continue
-                    cost = self.tasks[name].cost(r)
-                    if cost < extrinsic_start[name][0]:
-                        extrinsic_start[name] = (cost, theta)
+                    best = extrinsic_start[name]
+                    best.append((self.tasks[name].cost(r), explored, theta))
+                    best.sort(key=lambda item: item[:2])
+                    del best[self.L.extrinsic_starts:]
                 fired = [n for n, det in self.detectors.items() if det.detect(r.change)]
                 if fired:
                     log.append({"trial": explored, "condition": c, "events": fired,
@@ -173,15 +174,15 @@ class FreePlay:
         thetas = {n: th for n, (th, _) in learned.items()}
         # R is rewarded with the toy at the tool tip (close); P, pulling the tool in, when the
         # tool is away from the toy (the far conditions), as the paper's young infants do. Each
-        # starts from the best random action of exploration (not from event skills, so that R
-        # and P are the same whichever IM events an infant has), then practises.
+        # starts from the most robust of the best random actions of exploration (not from
+        # event skills, so that R and P are the same whichever IM events an infant has).
         far = [c for c in self.states if c != "close"]
         for name, conditions in (("R", ["close"]), ("P", far)):
-            start = extrinsic_start[name][1]
-            if start is None:
-                start = self._random_action(self._stream(0xE57, _code(name)))[0]
+            starts = [theta for *_, theta in extrinsic_start[name]]
+            if not starts:
+                starts = [self._random_action(self._stream(0xE57, _code(name)))[0]]
             self.progress("event", skill=name, trial=explored, trials=self.trials)
-            thetas[name] = self.learn(self.tasks[name], [start], conditions, self.L.extrinsic_updates)
+            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
