@@ -130,8 +130,8 @@ def test_goal_test_sees_the_toy_in_the_area_and_only_there(tiny_cfg, tiny_librar
     cx, cy = tiny_cfg.scene.area_centre
     posture = condition_state(tiny_cfg, "close").posture
     def seen(x, y):
-        return abstraction(world.cameras.eye(WorldState(posture, toy_rest_pose((x, y)))),
-                           tiny_cfg.perception)
+        state = WorldState(posture, toy_rest_pose((x, y)))
+        return abstraction(world.cameras.eye(state), world.cameras.change(state), tiny_cfg.perception)
 
     for dx, dy in ((0.0, 0.0), (0.03, -0.03), (-0.03, 0.02)):
         assert L.imagined_goal(seen(cx + dx, cy + dy))

@@ -23,9 +23,24 @@ def test_change_view_has_no_robot(world, cfg):
 
 
 def test_abstraction_is_a_small_two_channel_image(world, cfg):
-    a = abstraction(world.cameras.eye(world.condition_state("close")), cfg.perception)
+    state = world.condition_state("close")
+    a = abstraction(world.cameras.eye(state), world.cameras.change(state), cfg.perception)
     assert a.shape == (2, *cfg.perception.abstraction_shape)
     assert 0 < a[0].sum() and 0 < a[1].sum() and a.max() <= 1.0
+
+
+def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
+    """A toy in the retrieval area under the arm at its `close` posture: the eye sees less than
+    half of it, the abstraction's toy channel all of it (perception.toy_view = "change")."""
+    from tooluse_cli.sim.world import WorldState, toy_rest_pose
+    posture = world.condition_state("close").posture
+    under_arm = WorldState(posture, toy_rest_pose((0.495, -0.30)))
+    cams = world.cameras
+    seen = abstraction(cams.eye(under_arm), cams.change(under_arm), cfg.perception)[0].sum()
+    as_eye = abstraction(cams.eye(under_arm), cams.eye(under_arm), cfg.perception)[0].sum()
+    free = abstraction(cams.change(under_arm), cams.change(under_arm), cfg.perception)[0].sum()
+    assert seen == pytest.approx(free)
+    assert as_eye < 0.6 * free
 
 
 @pytest.mark.parametrize("kind", ["N", "E", "W", "S", "T"])

@@ -70,6 +70,9 @@ class PerceptionConfig(_Section):
     area: HsvRange = HsvRange(hue=(105, 130))
     # The abstraction: each mask downsampled to this grid (rows, cols).
     abstraction_shape: tuple[Annotated[int, Field(ge=2)], Annotated[int, Field(ge=2)]] = (24, 32)
+    # Which view the abstraction's toy channel is filtered from: "change" (arm and rake out of
+    # the scene: the toy unoccluded) or "eye" (as the eye sees it, hidden parts and all).
+    toy_view: Literal["change", "eye"] = "change"
     # Change distance (Euclidean, on toy masks in [0, 1]) above which the world "changed".
     change_threshold: Positive = 4.0
     # Toy shift on the table (m) below which a change is a jerk on the spot (T).

@@ -42,11 +42,15 @@ def downsample(mask: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     return cv2.resize(mask.astype(np.float32), (cols, rows), interpolation=cv2.INTER_AREA)
 
 
-def abstraction(rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
+def abstraction(eye_rgb: np.ndarray, change_rgb: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     """The tool-toy image the affordances, forward models and Q-values see: (2, rows, cols),
-    channel 0 the toy, channel 1 the tool tip."""
-    m = colour_masks(rgb, cfg)
-    return np.stack([downsample(m.toy, cfg.abstraction_shape), downsample(m.tip, cfg.abstraction_shape)])
+    channel 0 the toy, channel 1 the tool tip (from the eye's view). The toy channel comes from
+    the view named by `cfg.toy_view`: by default the change view (arm and rake out of the
+    scene), because at the home postures the forearm hides much of a toy lying in the
+    retrieval area and the hidden part biases where the toy seems to be (docs/model.md)."""
+    tip = colour_masks(eye_rgb, cfg).tip
+    toy = colour_masks(change_rgb if cfg.toy_view == "change" else eye_rgb, cfg).toy
+    return np.stack([downsample(toy, cfg.abstraction_shape), downsample(tip, cfg.abstraction_shape)])
 
 
 def filtered_view(masks: Masks) -> np.ndarray:

@@ -62,7 +62,7 @@ def run_dmp(job) -> Rollout:
     change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
                             cfg.camera, world.scene.toy_height)
     return Rollout(out.start, out.end, change,
-                   abstraction(out.images.before, cfg.perception),
-                   abstraction(out.images.after, cfg.perception),
+                   abstraction(out.images.before, out.images.change_before, cfg.perception),
+                   abstraction(out.images.after, out.images.change_after, cfg.perception),
                    out.tip_path, out.tip_path[-1])
 
