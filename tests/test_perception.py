@@ -35,10 +35,10 @@ def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
     from tooluse_cli.sim.world import WorldState, toy_rest_pose
     posture = world.condition_state("close").posture
     under_arm = WorldState(posture, toy_rest_pose((0.495, -0.30)))
-    cams = world.cameras
-    seen = abstraction(cams.eye(under_arm), cams.change(under_arm), cfg.perception)[0].sum()
-    as_eye = abstraction(cams.eye(under_arm), cams.eye(under_arm), cfg.perception)[0].sum()
-    free = abstraction(cams.change(under_arm), cams.change(under_arm), cfg.perception)[0].sum()
+    eye, change = world.cameras.eye(under_arm), world.cameras.change(under_arm)
+    seen = abstraction(eye, change, cfg.perception)[0].sum()
+    as_eye = abstraction(eye, change, cfg.perception.model_copy(update={"toy_view": "eye"}))[0].sum()
+    free = abstraction(change, change, cfg.perception)[0].sum()
     assert seen == pytest.approx(free)
     assert as_eye < 0.6 * free
 
