@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -46,15 +47,30 @@ class DMP:
         beta_z = self.alpha_z / 4.0
         y = np.broadcast_to(np.asarray(y0, float), g.shape).copy()
         z = np.zeros_like(y)
-        n_steps = (self.samples - 1) * self.substeps
+        phase, basis = _phase_and_basis(self)
+        n_steps = len(phase)
         ds = 1.0 / n_steps
+        # The forcing term of every step at once: it does not depend on the state.
+        gain = np.array([self.alpha_z * beta_z * x for x in phase])
+        forcing = gain[:, None, None] * np.einsum("kjb,sb->skj", w, basis)
         out = np.empty((*g.shape, self.samples))
         out[..., 0] = y
         for k in range(n_steps):
-            x = np.exp(-self.alpha_x * k * ds)
-            f = self.alpha_z * beta_z * x * np.einsum("kjb,b->kj", w, self._basis(np.array(x)))
-            z += ds * (self.alpha_z * (beta_z * (g - y) - z) + f)
+            z += ds * (self.alpha_z * (beta_z * (g - y) - z) + forcing[k])
             y = np.clip(y + ds * z, kin.Q_MIN, kin.Q_MAX)
             if (k + 1) % self.substeps == 0:
                 out[..., (k + 1) // self.substeps] = y
         return out[0] if single else out
+
+
+@lru_cache(maxsize=8)
+def _phase_and_basis(dmp: DMP) -> tuple[tuple, np.ndarray]:
+    """The canonical phase x and basis activations at every Euler step. They depend only on
+    the DMP's shape, so they are computed once; step by step as the integration uses them,
+    which keeps rollouts bit-identical to computing them inside the loop."""
+    n_steps = (dmp.samples - 1) * dmp.substeps
+    ds = 1.0 / n_steps
+    phase = tuple(np.exp(-dmp.alpha_x * k * ds) for k in range(n_steps))
+    basis = np.stack([dmp._basis(np.array(x)) for x in phase])
+    basis.flags.writeable = False
+    return phase, basis
