@@ -4,7 +4,8 @@
 
 Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
 so this re-reads rather than re-learns what explore already computed; `wall_s` is the time the
-library took when it was learned. Writes benchmarks/results/free_play_<profile>.json.
+library took when it was learned. Writes benchmarks/results/free_play_<profile>[_w<workers>].json
+(the suffix when not 2 workers: `--workers 1` is the one-core measurement).
 """
 from __future__ import annotations
 
@@ -62,7 +63,8 @@ def main() -> None:
               "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
               "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
               "per_seed": per_seed, **provenance(cfg)}
-    out = Path(__file__).parent / "results" / f"free_play_{args.profile}.json"
+    suffix = "" if args.workers == 2 else f"_w{args.workers}"
+    out = Path(__file__).parent / "results" / f"free_play_{args.profile}{suffix}.json"
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({"infants_meeting": totals, "of": len(seeds)}))
 
