@@ -4,7 +4,7 @@ figures, report), as a user runs it.
     python benchmarks/study.py --profile quick --workers 2 [--infants N] [--first-seed S]
 
 Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json with the wall time,
-the work done (libraries, lab jobs), the claims and the summary's cross-section, plus the
+the work done (libraries, lab jobs), worker seconds by kind of work, the claims and the summary's cross-section, plus the
 machine, versions and resolved config from the summary."""
 from __future__ import annotations
 
@@ -17,6 +17,21 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+
+def compute_breakdown(store: Path, rows) -> dict:
+    """Worker seconds by kind of work: free play (each library's own wall time) and lab jobs
+    by strategy and condition (their `wall_s`, kept with each result)."""
+    out: dict[str, dict] = {"free_play": {"jobs": 0, "s": 0.0}}
+    for lib in (store / "libraries").iterdir():
+        out["free_play"]["jobs"] += 1
+        out["free_play"]["s"] += json.loads((lib / "library.json").read_text())["wall_s"]
+    for job, result in rows:
+        strategy, _, _, condition = job.split("|")
+        cell = out.setdefault(f"{strategy} {condition}", {"jobs": 0, "s": 0.0})
+        cell["jobs"] += 1
+        cell["s"] += json.loads(result).get("wall_s", 0.0)
+    return {k: {"jobs": v["jobs"], "s": round(v["s"], 1)} for k, v in out.items()}
 
 
 def main() -> None:
@@ -38,16 +53,19 @@ def main() -> None:
         summary = json.loads((out / "summary.json").read_text())
         with sqlite3.connect(store / "index.sqlite") as db:
             libraries = db.execute("SELECT COUNT(*) FROM libraries").fetchone()[0]
-            jobs = db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
+            rows = db.execute("SELECT job, result FROM lab_results").fetchall()
+        breakdown = compute_breakdown(store, rows)
     result = {"benchmark": "study", "command": " ".join(cmd[3:]), "profile": args.profile,
               "workers": args.workers, "cpu_count": os.cpu_count(), "wall_s": round(wall, 1),
-              "libraries": libraries, "lab_jobs": jobs, "claims": summary["claims"],
+              "libraries": libraries, "lab_jobs": len(rows), "compute_s": breakdown,
+              "claims": summary["claims"],
               "cross_section": summary["cross_section"], "suddenness": summary["suddenness"],
               "versions": summary["provenance"]["versions"], "config": summary["provenance"]["config"]}
     name = f"study_{args.profile}_w{args.workers}" + (f"_n{args.infants}" if args.infants else "")
     path = Path(__file__).parent / "results" / f"{name}.json"
     path.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps({k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "claims")}, indent=2))
+    print(json.dumps({k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "compute_s", "claims")},
+                     indent=2))
 
 
 if __name__ == "__main__":

@@ -47,11 +47,13 @@ def run_task(task: Task) -> dict:
     condition = "close" if job.condition == "close" else cfg.lab_far_condition
     lab = Lab(cfg, library, skills, ex, lab_rng(task.seed, job.strategy, job.sequences, skills, condition))
     res = run_condition(lab, lab_strategies(cfg)[job.strategy], condition, job.sequences, cfg.lab.tests)
+    wall = round(time.perf_counter() - t0, 2)
+    # wall_s is kept with the result (what the study benchmark breaks its time down by); no
+    # analysis reads it, so a resumed study's numbers do not depend on it.
     result = {"seed": task.seed, "skills": skills, "success": res["success"],
               "mean_actions_to_success": res["mean_actions_to_success"],
-              "example_trace": res["traces"][0] if res["traces"] else []}
-    return {"seed": task.seed, "job": job.key(), "result": result,
-            "wall_s": round(time.perf_counter() - t0, 2)}
+              "example_trace": res["traces"][0] if res["traces"] else [], "wall_s": wall}
+    return {"seed": task.seed, "job": job.key(), "result": result, "wall_s": wall}
 
 
 def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, detectors: dict,
