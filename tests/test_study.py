@@ -107,6 +107,10 @@ def test_compare_writes_the_summary_figures_and_report(study):
             assert (root / "out" / f"{name}{ext}").stat().st_size > 1000, name
     report = (root / "out" / "report.md").read_text()
     assert "## Claims" in report and "h2_more_sudden_than_h1" in report
+    # every stored lab result keeps its worker time (the study benchmark's breakdown)
+    with sqlite3.connect(root / "store" / "index.sqlite") as db:
+        results = [json.loads(r) for (r,) in db.execute("SELECT result FROM lab_results")]
+    assert results and all(r["wall_s"] > 0 for r in results)
     # the shared design: cross-section means are the longitudinal group's
     lon = s["longitudinal"]["h2-planning"]
     assert s["cross_section"]["h2-planning"]["24"]["far"]["mean"] == pytest.approx(
