@@ -4,8 +4,8 @@ figures, report), as a user runs it.
     python benchmarks/study.py --profile quick --workers 2 [--infants N] [--first-seed S]
 
 Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json with the wall time,
-the work done (libraries, lab jobs), worker seconds by kind of work, the claims and the summary's cross-section, plus the
-machine, versions and resolved config from the summary."""
+the work done (libraries, lab jobs), worker seconds by kind of work, the claims and the
+summary's cross-section, plus the machine, versions and resolved config from the summary."""
 from __future__ import annotations
 
 import argparse

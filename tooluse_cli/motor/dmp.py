@@ -18,6 +18,10 @@ class DMP:
     alpha_x: float = 4.6        # x(end) = exp(-4.6) ~ 0.01
 
     @property
+    def beta_z(self) -> float:
+        return self.alpha_z / 4.0      # critically damped
+
+    @property
     def n_params(self) -> int:
         return 7 * self.n_basis + 7
 
@@ -44,14 +48,13 @@ class DMP:
         single = theta.ndim == 1
         w, g = self.split(np.atleast_2d(theta))
         g = kin.clip_to_range(g.T).T
-        beta_z = self.alpha_z / 4.0
+        beta_z = self.beta_z
         y = np.broadcast_to(np.asarray(y0, float), g.shape).copy()
         z = np.zeros_like(y)
-        phase, basis = _phase_and_basis(self)
-        n_steps = len(phase)
+        gain, basis = _forcing_gain_and_basis(self)
+        n_steps = len(gain)
         ds = 1.0 / n_steps
         # The forcing term of every step at once: it does not depend on the state.
-        gain = np.array([self.alpha_z * beta_z * x for x in phase])
         forcing = gain[:, None, None] * np.einsum("kjb,sb->skj", w, basis)
         out = np.empty((*g.shape, self.samples))
         out[..., 0] = y
@@ -64,13 +67,15 @@ class DMP:
 
 
 @lru_cache(maxsize=8)
-def _phase_and_basis(dmp: DMP) -> tuple[tuple, np.ndarray]:
-    """The canonical phase x and basis activations at every Euler step. They depend only on
-    the DMP's shape, so they are computed once; step by step as the integration uses them,
-    which keeps rollouts bit-identical to computing them inside the loop."""
+def _forcing_gain_and_basis(dmp: DMP) -> tuple[np.ndarray, np.ndarray]:
+    """Per Euler step, the forcing term's gain alpha_z * beta_z * x (x the canonical phase) and
+    the basis activations. They depend only on the DMP's shape, so they are computed once;
+    step by step as the integration used them, which keeps rollouts bit-identical to computing
+    them inside the loop."""
     n_steps = (dmp.samples - 1) * dmp.substeps
     ds = 1.0 / n_steps
-    phase = tuple(np.exp(-dmp.alpha_x * k * ds) for k in range(n_steps))
+    phase = [np.exp(-dmp.alpha_x * k * ds) for k in range(n_steps)]
+    gain = np.array([dmp.alpha_z * dmp.beta_z * x for x in phase])
     basis = np.stack([dmp._basis(np.array(x)) for x in phase])
-    basis.flags.writeable = False
-    return phase, basis
+    gain.flags.writeable = basis.flags.writeable = False
+    return gain, basis
