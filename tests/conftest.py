@@ -31,8 +31,9 @@ def tiny_cfg():
 
 @pytest.fixture(scope="session")
 def tiny_library(tiny_cfg):
-    """A real free-play infant (seed 0, detectors S and T: it finds both) on tiny budgets."""
+    """A real free-play infant (tests/settings.py: TINY_SEED, TINY_DETECTORS) on tiny budgets."""
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    from tests.settings import TINY_DETECTORS, TINY_SEED
     with SerialExecutor(tiny_cfg) as ex:
-        return FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["S", "T"]), ex).run()
+        return FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()

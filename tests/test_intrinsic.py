@@ -9,7 +9,7 @@ from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
-from tests.settings import TINY
+from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
 from tests.test_cli import tooluse
 
 
@@ -21,7 +21,7 @@ def serial_library(tiny_library):
 def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_library, tiny_cfg):
     lib = serial_library
     assert {"R", "P"} <= set(lib.skills)
-    assert set(lib.skills) - {"R", "P"} | set(lib.missing) == {"S", "T"}
+    assert set(lib.skills) - {"R", "P"} | set(lib.missing) == set(TINY_DETECTORS)
     for name in set(lib.skills) - {"R", "P"}:
         s = lib.skills[name]
         assert s.discovered_at_trial is not None and 1 <= s.discovered_at_trial <= 24
@@ -34,7 +34,7 @@ def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_libr
 
 def test_two_workers_learn_the_same_infant(serial_library, tiny_cfg):
     with LocalExecutor(tiny_cfg, workers=2) as ex:
-        other = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["S", "T"]), ex).run()
+        other = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
     assert other.trials == serial_library.trials and other.event_log == serial_library.event_log
     for name, s in serial_library.skills.items():
         np.testing.assert_array_equal(other.skills[name].theta, s.theta)
@@ -96,7 +96,7 @@ def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg
     """Free play is separable by event class: what the study relies on to grow an H2 infant
     (more detectors with age) without relearning the skills it had."""
     with SerialExecutor(tiny_cfg) as ex:
-        young = FreePlay(tiny_cfg, 0, resolve_detectors(tiny_cfg, ["T"]), ex).run()
+        young = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, ["T"]), ex).run()
     derived = tiny_library.for_detectors(["T"])
     assert set(young.skills) == set(derived.skills) == {"P", "R", "T"}
     assert young.detectors == derived.detectors == ["T"]

@@ -21,11 +21,23 @@ def hold(state, samples=11):
     return np.tile(state.posture[:, None], (1, samples))
 
 
-def test_toy_at_rest_moves_less_than_a_millimetre(world):
-    start = world.condition_state("far_above")
+@pytest.mark.parametrize("condition", ["close", "far_near_above", "far_above", "far_side"])
+def test_every_condition_starts_at_rest_and_clear(world, condition):
+    """Paper Fig. 3: the tool is close to the toy at most, never touching it or the table; so
+    holding the posture moves nothing (the toy within 1 mm, the blade where its posture puts it)."""
+    start = world.condition_state(condition)
+    gaps = world.clearance(start)
+    assert min(gaps.values()) > 0.002, gaps
     out = world.run_trial(hold(start), start, images=False)
     assert np.linalg.norm(out.toy_path - start.toy.xyz, axis=1).max() < 1e-3
     assert out.end.toy.upright_cos() > 0.9999
+    assert np.linalg.norm(out.tip_path - world.tip_position(start.posture), axis=1).max() < 1e-3
+
+
+def test_clearance_sees_an_overlap(world):
+    start = world.condition_state("close")
+    sunk = type(start)(start.posture, type(start.toy)(start.toy.xyz + [0.036, 0.0, 0.0]))
+    assert world.clearance(sunk)["toy"] < 0
 
 
 @pytest.mark.parametrize("kind", list(DIRECTIONS))

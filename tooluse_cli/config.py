@@ -26,7 +26,7 @@ class _Section(BaseModel):
 
 
 class PhysicsConfig(_Section):
-    time_step: Annotated[float, Field(gt=0, le=0.02)] = 0.01
+    time_step: Annotated[float, Field(gt=0, le=0.02)] = 0.02
     contact_model: Literal["point", "hydroelastic"] = "point"
     discrete_solver: Literal["lagged", "sap", "similar"] = "lagged"
     # Plant PD gains per joint (N m/rad, N m s/rad): ~10 Hz tracking for the inertia each moves.
@@ -94,13 +94,14 @@ class ConditionConfig(_Section):
 
 
 def _default_conditions() -> dict[str, ConditionConfig]:
-    """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 9 mm
-    behind (north of) the toy on the table; `far_near_above` 3 cm above the toy's near half;
-    `far_above` 11 cm away towards the robot's right, raised; `far_side` 13 cm to the left,
-    level with the toy's far edge, 10 cm up. The toy lies at the same place in all four, as in the paper's Fig. 5."""
+    """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 16 mm
+    behind (north of) the toy's far edge, 2 cm up, clear of toy and table (hooked, not touching);
+    `far_near_above` 3 cm above the toy's near half; `far_above` 11 cm away towards the robot's
+    right, raised; `far_side` 13 cm to the left, level with the toy's far edge, 10 cm up. The toy
+    lies at the same place in all four, as in the paper's Fig. 5."""
     toy = (0.55, -0.28)
     postures = {
-        "close": (-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9),
+        "close": (-46.6, 34.4, 27.8, 21.6, 12.5, -3.0, -0.5),
         "far_near_above": (-12.6, 32.1, 32.8, 36.1, 7.0, -48.8, -18.8),
         "far_above": (-0.9, 33.5, 24.0, 34.5, 12.9, -56.4, -20.0),
         "far_side": (-25.1, 30.0, 40.0, 50.6, 0.5, -30.3, -7.2),

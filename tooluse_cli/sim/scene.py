@@ -33,6 +33,7 @@ class SceneHandles:
     scene_graph: SceneGraph
     toy: object                 # Body
     arm: object | None          # ModelInstanceIndex
+    rake: object | None         # ModelInstanceIndex
     tip_frame: object | None    # Frame at the blade centre
     toy_height: float
 
@@ -55,7 +56,7 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
     plant.RegisterVisualGeometry(
         plant.world_body(), RigidTransform([*cfg.scene.area_centre, 0.0005]),
         Box(2 * half, 2 * half, 0.001), "retrieval_area", AREA_RGBA)
-    arm = tip = None
+    arm = rake = tip = None
     if robot:
         arm, rake = add_arm_with_rake(plant, parser)
         tip = plant.GetFrameByName("tip", rake)
@@ -71,7 +72,7 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
     _filter_toy_body_vs_table(plant, scene_graph, toy, table)
     inspector = scene_graph.model_inspector()
     shape = inspector.GetShape(plant.GetCollisionGeometriesForBody(toy)[0])
-    return SceneHandles(plant, scene_graph, toy, arm, tip, float(shape.length()))
+    return SceneHandles(plant, scene_graph, toy, arm, rake, tip, float(shape.length()))
 
 
 def make_parser(plant: MultibodyPlant) -> Parser:

@@ -66,9 +66,15 @@ class TrialOutcome:
         return self.end.toy.xyz - self.start.toy.xyz
 
 
+# The toy starts with its rim spheres 0.01 mm into the table, about where it rests: point contact
+# only acts on overlapping pairs, so a toy placed exactly tangent would fall freely for the first
+# step (3.9 mm at 20 ms steps) and bounce back.
+REST_OVERLAP = 1e-5
+
+
 def toy_rest_pose(xy) -> ToyPose:
     """The toy standing upright at `xy` on the table top."""
-    return ToyPose(np.array([xy[0], xy[1], TOY_HEIGHT / 2]))
+    return ToyPose(np.array([xy[0], xy[1], TOY_HEIGHT / 2 - REST_OVERLAP]))
 
 
 def condition_state(cfg: Config, name: str) -> WorldState:
@@ -143,6 +149,27 @@ class World:
         after = self._pictures(end) if images else None
         imgs = TrialImages(before[0], after[0], before[1], after[1]) if images else None
         return TrialOutcome(start, end, np.array(tips), np.array(toys), imgs)
+
+    def clearance(self, state: WorldState) -> dict[str, float]:
+        """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table
+        in `state`; negative = they overlap."""
+        plant, pc = self.scene.plant, self._plant_context
+        self.context.SetTimeStateAndParametersFrom(self._default)
+        plant.SetPositions(pc, self.scene.arm, kin.clip_to_range(state.posture))
+        plant.SetFreeBodyPose(pc, self.scene.toy, state.toy.as_transform())
+        sg = self.scene.scene_graph
+        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(self.context))
+        toy = set(plant.GetCollisionGeometriesForBody(self.scene.toy))
+        robot = set().union(*(plant.GetCollisionGeometriesForBody(plant.get_body(b))
+                              for instance in (self.scene.arm, self.scene.rake)
+                              for b in plant.GetBodyIndices(instance)))
+        out = {"toy": np.inf, "table": np.inf}
+        for d in query.ComputeSignedDistancePairwiseClosestPoints(0.5):
+            pair = {d.id_A, d.id_B}
+            if pair & robot and not pair <= robot:
+                key = "toy" if pair & toy else "table"
+                out[key] = min(out[key], float(d.distance))
+        return out
 
     def current_state(self) -> WorldState:
         plant, pc = self.scene.plant, self._plant_context
