@@ -99,12 +99,21 @@ class FreePlay:
 
     # ------------------------------------------------------------------ phases --
     def explore(self):
-        """Random actions for the whole budget; each detected event's first occurrence starts
-        the learning of its skill (then the event is inhibited)."""
+        """Random actions for the whole budget. A detected event that is still novel makes the
+        infant focus once it has occurred `event_starts` times (1: at its first occurrence):
+        PI^BB learns its skill from the best of the actions that produced it, then the event is
+        inhibited. Events seen fewer times are learned after exploration from what there is."""
         learned: dict[str, tuple[np.ndarray, int]] = {}
+        producers: dict[str, list[tuple[int, np.ndarray]]] = {}   # (trial, theta), in order
         log, tips = [], {c: [] for c in self.states}
         extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
+
+        def focus(name: str) -> None:
+            first, starts = producers[name][0][0], [th for _, th in producers[name]]
+            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates)
+            learned[name] = (theta, first)
+
         while explored < self.L.explore_trials:
             batch = [self._random_action() for _ in range(min(self.L.explore_batch,
                                                               self.L.explore_trials - explored))]
@@ -125,13 +134,18 @@ class FreePlay:
                     log.append({"trial": explored, "condition": c, "events": fired,
                                 "novel": [n for n in fired if n not in learned]})
                 for name in fired:
-                    if name not in learned:
+                    if name in learned:
+                        continue
+                    if name not in producers:
                         self.progress("event", skill=name, trial=explored, trials=self.trials)
-                        theta_skill = self.learn(self.tasks[name], [theta], list(self.states),
-                                                 self.L.pibb_updates)
-                        learned[name] = (theta_skill, explored)
+                    producers.setdefault(name, []).append((explored, theta))
+                    if len(producers[name]) == self.L.event_starts:
+                        focus(name)
                 self.progress("explore", explored=explored, budget=self.L.explore_trials,
                               found=sorted(learned), trials=self.trials)
+        for name in producers:
+            if name not in learned:
+                focus(name)
         return learned, log, tips, extrinsic_start, explored
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
