@@ -92,17 +92,29 @@ def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
     assert out.returncode == 2 and "is corrupt" in out.stderr
 
 
-def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
-    """event_starts = K: the event stays novel until it has occurred K times (then its skill is
-    learned from the best of those K actions); one seen fewer times is learned after exploration."""
-    k = tiny_cfg.learning.event_starts
-    assert k > 1
-    for name in set(tiny_library.skills) - {"P", "R"}:
-        seen = [e for e in tiny_library.event_log if name in e["events"]]
+def _check_focus(library, k):
+    for name in set(library.skills) - {"P", "R"}:
+        seen = [e for e in library.event_log if name in e["events"]]
         novel = [e for e in seen if name in e["novel"]]
-        assert tiny_library.skills[name].discovered_at_trial == seen[0]["trial"]
+        assert library.skills[name].discovered_at_trial == seen[0]["trial"]
         assert len(novel) == min(k, len(seen)), (name, len(seen), len(novel))
         assert novel == seen[:len(novel)]
+
+
+def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
+    """event_starts = K: the event stays novel until it has occurred K times (then its skill is
+    learned from the best of those K actions); one seen fewer times is learned after exploration.
+    The default, 1, focuses at the first occurrence."""
+    _check_focus(tiny_library, tiny_cfg.learning.event_starts)
+    cfg = load_config(overrides=TINY + ["learning.event_starts=3"])
+    with SerialExecutor(cfg) as ex:
+        later = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex).run()
+    _check_focus(later, 3)
+    def occurrences(lib):    # exploration does not depend on K, only what is still novel does
+        return [(e["trial"], e["condition"], e["events"]) for e in lib.event_log]
+    assert occurrences(later) == occurrences(tiny_library)
+    assert any(not np.array_equal(later.skills[n].theta, tiny_library.skills[n].theta)
+               for n in TINY_DETECTORS)
 
 
 def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg, tiny_library):

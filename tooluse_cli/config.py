@@ -120,8 +120,8 @@ class LearningConfig(_Section):
     explore_batch: Annotated[int, Field(ge=1, le=256)] = 8
     # PI^BB on each skill: K samples per update, each run from every condition.
     # An event's skill is learned once the event has occurred this many times, from the best
-    # of the actions that produced it (1: at its first occurrence, from that action; docs/model.md).
-    event_starts: Annotated[int, Field(ge=1)] = 5
+    # of the actions that produced it (1, the paper's: at its first occurrence; docs/model.md).
+    event_starts: Annotated[int, Field(ge=1)] = 1
     pibb_samples: Annotated[int, Field(ge=2)] = 8
     pibb_updates: Annotated[int, Field(ge=0)] = 6
     pibb_h: Positive = 10.0
