@@ -43,6 +43,11 @@ def test_scene_writes_pictures_and_json(tmp_path):
     (("scene", "--set", "camera.widht=10"), "unknown key `camera.widht`"),
     (("scene", "--profile", "fast"), "unknown profile 'fast'"),
     (("compare", "--infant-data", "/nonexistent/infants.csv"), "infant data /nonexistent/infants.csv: No such file"),
+    # the first `close` posture, whose blade was inside the table and the toy
+    (("explore", "--seed", "0", "--set", "conditions.close.posture_deg=[-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9]"),
+     "condition 'close' starts with the robot 15.0 mm inside the table"),
+    (("test-lab", "--seed", "0", "--set", "conditions.close.toy_xy=[0.59, -0.28]"),
+     "condition 'close' starts with the robot"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message):
     out = tooluse(*args)

@@ -93,3 +93,13 @@ def test_outcome_reports_paths_and_images(outcomes, cfg):
     assert out.tip_path.shape == (k, 3) and out.toy_path.shape == (k, 3)
     for img in (out.images.before, out.images.after, out.images.change_before, out.images.change_after):
         assert img.shape == (cfg.camera.height, cfg.camera.width, 3) and img.dtype == np.uint8
+
+
+def test_a_changed_condition_is_checked_only_for_overlap():
+    """A user's condition may move the toy or touch it; only starting inside is refused."""
+    from tooluse_cli.config import load_config
+    from tooluse_cli.errors import UserError
+    from tooluse_cli.sim.world import check_conditions
+    check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.54, -0.28]"]))
+    with pytest.raises(UserError, match="'close' starts with the robot .* inside the toy"):
+        check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.59, -0.28]"]))

@@ -101,7 +101,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure
     from tooluse_cli.store import RunStore
 
-    cfg = load_config(profile, config, set_ or [])
+    cfg = _run_config(profile, config, set_)
     names = [n.strip() for n in detectors.split(",") if n.strip()] if detectors is not None else None
     chosen = resolve_detectors(cfg, names)
     out_dir = _output_dir(out) if out is not None else None
@@ -173,7 +173,7 @@ def test_lab(
     from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
     from tooluse_cli.plugins import lab_strategies
 
-    cfg = load_config(profile, config, set_ or [])
+    cfg = _run_config(profile, config, set_)
     strategies = lab_strategies(cfg)
     if strategy not in strategies:
         raise UserError(f"unknown lab strategy {strategy!r} (installed: {', '.join(sorted(strategies))})")
@@ -243,7 +243,17 @@ def _study_executor(cfg, executor: str, scheduler: Optional[str], workers):
 
 def _study_config(profile, config, set_, infants):
     extra = [f"study.infants={infants}"] if infants is not None else []
-    return load_config(profile, config, [*(set_ or []), *extra])
+    return _run_config(profile, config, [*(set_ or []), *extra])
+
+
+def _run_config(profile, config, set_):
+    """The config of a command that runs trials: also checked for conditions whose robot starts
+    inside the toy or the table (`scene` renders them anyway, to look at)."""
+    from tooluse_cli.sim.world import check_conditions
+
+    cfg = load_config(profile, config, set_ or [])
+    check_conditions(cfg)
+    return cfg
 
 
 def _write_json(path: Path, data) -> None:

@@ -93,7 +93,7 @@ class ConditionConfig(_Section):
         return v
 
 
-def _default_conditions() -> dict[str, ConditionConfig]:
+def default_conditions() -> dict[str, ConditionConfig]:
     """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 16 mm
     behind (north of) the toy's far edge, 2 cm up, clear of toy and table (hooked, not touching);
     `far_near_above` 3 cm above the toy's near half; `far_above` 11 cm away towards the robot's
@@ -207,7 +207,7 @@ class Config(_Section):
     learning: LearningConfig = LearningConfig()
     lab: LabConfig = LabConfig()
     study: StudyConfig = StudyConfig()
-    conditions: dict[str, ConditionConfig] = Field(default_factory=_default_conditions)
+    conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"
 
@@ -289,7 +289,7 @@ def load_config(profile: str | None = None, config_file: Path | None = None,
         path, value = parse_override(item)
         data = _merge(data, _nest(path, value))
     if "conditions" in data:  # a partial condition table refines the defaults, not replaces them
-        defaults = {k: v.model_dump() for k, v in _default_conditions().items()}
+        defaults = {k: v.model_dump() for k, v in default_conditions().items()}
         data["conditions"] = _merge(defaults, data["conditions"])
     try:
         return Config.model_validate(data)

@@ -83,6 +83,54 @@ def condition_state(cfg: Config, name: str) -> WorldState:
     return WorldState(np.deg2rad(np.array(c.posture_deg)), toy_rest_pose(c.toy_xy))
 
 
+def robot_clearance(scene, root_context, state: WorldState) -> dict[str, float]:
+    """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table when
+    the diagram of `root_context` (built by `add_scene`) is put in `state`; negative = overlap."""
+    plant = scene.plant
+    pc = plant.GetMyMutableContextFromRoot(root_context)
+    plant.SetPositions(pc, scene.arm, kin.clip_to_range(state.posture))
+    plant.SetFreeBodyPose(pc, scene.toy, state.toy.as_transform())
+    query = scene.scene_graph.get_query_output_port().Eval(
+        scene.scene_graph.GetMyContextFromRoot(root_context))
+    toy = set(plant.GetCollisionGeometriesForBody(scene.toy))
+    robot = set().union(*(plant.GetCollisionGeometriesForBody(plant.get_body(b))
+                          for instance in (scene.arm, scene.rake)
+                          for b in plant.GetBodyIndices(instance)))
+    out = {"toy": np.inf, "table": np.inf}
+    for d in query.ComputeSignedDistancePairwiseClosestPoints(0.5):
+        pair = {d.id_A, d.id_B}
+        if pair & robot and not pair <= robot:
+            key = "toy" if pair & toy else "table"
+            out[key] = min(out[key], float(d.distance))
+    return out
+
+
+# A condition may put the tool against the toy (the infants' "toy attached" condition), not into
+# it or the table: the physics would push them apart at the start of every trial.
+MAX_START_OVERLAP = 0.0005
+
+
+def check_conditions(cfg: Config) -> None:
+    """UserError for a condition the config changed or added whose robot starts inside the toy
+    or the table (the defaults are checked by the tests)."""
+    from tooluse_cli.config import default_conditions
+    from tooluse_cli.errors import UserError
+
+    defaults = default_conditions()
+    changed = [n for n, c in cfg.conditions.items() if defaults.get(n) != c]
+    if not changed:
+        return
+    builder = DiagramBuilder()
+    scene = add_scene(builder, cfg, robot=True)
+    context = builder.Build().CreateDefaultContext()
+    for name in changed:
+        gaps = robot_clearance(scene, context, condition_state(cfg, name))
+        what = min(gaps, key=gaps.get)
+        if gaps[what] < -MAX_START_OVERLAP:
+            raise UserError(f"condition {name!r} starts with the robot {-gaps[what] * 1000:.1f} mm "
+                            f"inside the {what}: change conditions.{name}.posture_deg or toy_xy")
+
+
 class World:
     """One physics diagram and its render scenes. Not thread-safe; one per process."""
 
@@ -153,23 +201,8 @@ class World:
     def clearance(self, state: WorldState) -> dict[str, float]:
         """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table
         in `state`; negative = they overlap."""
-        plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
-        plant.SetPositions(pc, self.scene.arm, kin.clip_to_range(state.posture))
-        plant.SetFreeBodyPose(pc, self.scene.toy, state.toy.as_transform())
-        sg = self.scene.scene_graph
-        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(self.context))
-        toy = set(plant.GetCollisionGeometriesForBody(self.scene.toy))
-        robot = set().union(*(plant.GetCollisionGeometriesForBody(plant.get_body(b))
-                              for instance in (self.scene.arm, self.scene.rake)
-                              for b in plant.GetBodyIndices(instance)))
-        out = {"toy": np.inf, "table": np.inf}
-        for d in query.ComputeSignedDistancePairwiseClosestPoints(0.5):
-            pair = {d.id_A, d.id_B}
-            if pair & robot and not pair <= robot:
-                key = "toy" if pair & toy else "table"
-                out[key] = min(out[key], float(d.distance))
-        return out
+        return robot_clearance(self.scene, self.context, state)
 
     def current_state(self) -> WorldState:
         plant, pc = self.scene.plant, self._plant_context
