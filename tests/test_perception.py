@@ -67,3 +67,22 @@ def test_change_distance_is_euclidean_on_masks(world, cfg):
     gone = observe_change(img, blank, cfg.perception, cfg.camera, 0.05)
     assert gone.distance == pytest.approx(np.sqrt(colour_masks(img, cfg.perception).toy.sum()))
     assert classify(gone, cfg.perception.jerk_shift) is None   # the toy left the view
+
+
+def test_a_remembered_picture_is_the_rendered_one(cfg):
+    """The camera cache renders a state once: what it returns again equals a fresh render, an
+    other posture is a new eye picture but the same change picture (no arm in it)."""
+    from tooluse_cli.sim.camera import Cameras
+    from tooluse_cli.sim.world import WorldState, condition_state
+    cams, fresh = Cameras(cfg), Cameras(cfg)
+    close = condition_state(cfg, "close")
+    first = cams.eye(close)
+    again = cams.eye(close)
+    assert cams.renders == 1 and again is first and not again.flags.writeable
+    assert np.array_equal(again, fresh.eye(close))
+    moved = WorldState(close.posture + 0.1, close.toy)
+    assert not np.array_equal(cams.eye(moved), first) and cams.renders == 2
+    cams.change(close)
+    cams.change(moved)
+    assert cams.renders == 3
+    assert np.array_equal(cams.change(moved), fresh.change(close))

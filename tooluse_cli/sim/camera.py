@@ -6,6 +6,8 @@ headless). Nothing here steps physics.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 from pydrake.geometry import ClippingRange, ColorRenderCamera, DepthRange, DepthRenderCamera, RenderCameraCore
 from pydrake.math import RigidTransform
@@ -47,11 +49,21 @@ class _View:
 
 
 class Cameras:
-    """Lazily built views, so a process that never asks for a picture never builds a renderer."""
+    """Lazily built views, so a process that never asks for a picture never builds a renderer.
+
+    The eye and change views remember their last `CACHE_SIZE` pictures by exact state: nearly
+    every free-play trial starts from one of the four conditions, and a lab step often starts
+    where the worker's last one ended, so a before-picture is usually one already rendered
+    (the renderer is deterministic, so a remembered picture is the picture). Pictures are
+    read-only arrays."""
+
+    CACHE_SIZE = 16
 
     def __init__(self, cfg: Config):
         self.cfg = cfg
         self._views: dict[str, _View] = {}
+        self._cache: OrderedDict[tuple, np.ndarray] = OrderedDict()
+        self.renders = 0            # pictures actually rendered (the rest came from the cache)
 
     def _view(self, name: str) -> _View:
         if name not in self._views:
@@ -69,13 +81,29 @@ class Cameras:
             self._views[name] = _View(self.cfg, **specs[name])
         return self._views[name]
 
+    def _remembered(self, name: str, state, with_arm: bool) -> np.ndarray:
+        key = (name, np.asarray(state.toy.xyz, float).tobytes(),
+               np.asarray(state.toy.quat_wxyz, float).tobytes(),
+               np.asarray(state.posture, float).tobytes() if with_arm else b"")
+        img = self._cache.get(key)
+        if img is None:
+            img = self._view(name).render(state)
+            img.flags.writeable = False
+            self.renders += 1
+            self._cache[key] = img
+            if len(self._cache) > self.CACHE_SIZE:
+                self._cache.popitem(last=False)
+        else:
+            self._cache.move_to_end(key)
+        return img
+
     def eye(self, state) -> np.ndarray:
         """The right eye's view of the whole scene."""
-        return self._view("eye").render(state)
+        return self._remembered("eye", state, with_arm=True)
 
     def change(self, state) -> np.ndarray:
-        """The right eye's view with arm and rake out of the scene."""
-        return self._view("change").render(state)
+        """The right eye's view with arm and rake out of the scene (the arm does not matter)."""
+        return self._remembered("change", state, with_arm=False)
 
     def overview(self, state) -> np.ndarray:
         return self._view("overview").render(state)
