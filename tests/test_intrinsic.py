@@ -136,3 +136,21 @@ def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg
     assert len(derived.skills["T"].sources) < len(tiny_library.skills["T"].sources)
     with pytest.raises(UserError, match="not learned with detector 'N'"):
         tiny_library.for_detectors(["N"])
+
+
+def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
+    """A parameter vector whose one evaluation was lucky (here: a cost it never earned) is not
+    kept when fresh noisy runs show a better candidate; with final_candidates = 0 it is."""
+    with SerialExecutor(tiny_cfg) as ex:
+        fp = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
+        task, works = fp.tasks["S"], serial_library.skills["S"].theta
+        conditions = list(fp.states)
+        still = np.r_[np.zeros(70), fp.states["close"].posture]     # holds still: moves nothing
+        lucky = [(-10.0, still), (0.0, works)]
+        rng = np.random.default_rng(0)
+        assert np.array_equal(fp._choose(task, lucky, works, conditions, rng), works)
+        trials = fp.trials
+        unchecked = FreePlay(load_config(overrides=TINY + ["learning.final_candidates=0"]), TINY_SEED,
+                             resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
+        assert np.array_equal(unchecked._choose(task, lucky, still, conditions, rng), still)
+    assert trials == 2 * len(conditions) and unchecked.trials == 0

@@ -128,6 +128,11 @@ class LearningConfig(_Section):
     pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_weight_sigma: Positive = 0.25
     pibb_goal_sigma: Positive = 0.15
+    # The skill kept: the final_candidates cheapest evaluated parameter vectors and PI^BB's
+    # mean, each run final_repeats more times from every condition; the cheapest on those runs
+    # (0: the cheapest evaluated, on its single noisy run).
+    final_candidates: Annotated[int, Field(ge=0)] = 3
+    final_repeats: Annotated[int, Field(ge=1)] = 2
     # R and P (extrinsic) get their own budget of updates: every infant practises them.
     extrinsic_updates: Annotated[int, Field(ge=0)] = 10
     # ... starting from the best of this many of the best exploratory actions under their cost.

@@ -1,4 +1,8 @@
-"""What every result records about how it was made: versions and the resolved config."""
+"""What every result records about how it was made: versions, the machine and the resolved config.
+
+The machine matters: the same seed and config give bit-identical results on one machine, but
+numpy picks its vectorised math by the CPU's features at run time, and the contact physics
+amplifies a last-bit difference into a different trial (docs/model.md, Reproducibility)."""
 from __future__ import annotations
 
 import platform
@@ -20,5 +24,22 @@ def versions() -> dict[str, str]:
     return out
 
 
+def machine() -> dict[str, Any]:
+    """CPU model and the SIMD extensions numpy dispatches to (a result's per-seed numbers are
+    those of machines with the same)."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+        simd = [k for k in __cpu_dispatch__ if __cpu_features__.get(k)]
+    except ImportError:      # numpy's private names moved: record that it is unknown
+        simd = None
+    return {"arch": platform.machine(), "cpu": cpu, "numpy_simd": simd}
+
+
 def provenance(cfg: Config) -> dict[str, Any]:
-    return {"versions": versions(), "config": config_to_dict(cfg)}
+    return {"versions": versions(), "machine": machine(), "config": config_to_dict(cfg)}

@@ -78,13 +78,13 @@ class FreePlay:
 
     def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int
               ) -> np.ndarray:
-        """PI^BB from the best of `starts`; returns the best parameters evaluated. The skill's
-        own random stream makes it independent of which other skills the infant learns."""
+        """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
+        random stream makes it independent of which other skills the infant learns."""
         rng = self._stream(0x5C1, _code(task.name))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
-        best_cost, best = float(start_costs[k]), np.asarray(starts[k])
-        opt = PIBB(best, param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
+        evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
+        opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
                    n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
@@ -92,10 +92,23 @@ class FreePlay:
             thetas = opt.ask()
             costs = self._evaluate(task, thetas, conditions, rng)
             opt.tell(costs)
-            k = int(np.argmin(costs))
-            if costs[k] < best_cost:
-                best_cost, best = float(costs[k]), thetas[k].copy()
-        return best
+            evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
+        return self._choose(task, evaluated, opt.theta, conditions, rng)
+
+    def _choose(self, task, evaluated: list[tuple[float, np.ndarray]], mean: np.ndarray,
+                conditions: list[str], rng: np.random.Generator) -> np.ndarray:
+        """The skill kept. Each evaluated theta was run once per condition with motor noise, so
+        the cheapest of them is partly the luckiest; the `final_candidates` cheapest and PI^BB's
+        mean are run again `final_repeats` times and the cheapest on these fresh runs is kept
+        (0 candidates: the cheapest evaluated, unchecked)."""
+        order = sorted(range(len(evaluated)), key=lambda i: evaluated[i][0])
+        best = evaluated[order[0]][1]
+        if self.L.final_candidates == 0:
+            return best
+        candidates = [evaluated[i][1] for i in order[:self.L.final_candidates]] + [mean]
+        costs = np.mean([self._evaluate(task, np.array(candidates), conditions, rng)
+                         for _ in range(self.L.final_repeats)], axis=0)
+        return candidates[int(np.argmin(costs))].copy()
 
     # ------------------------------------------------------------------ phases --
     def explore(self):
