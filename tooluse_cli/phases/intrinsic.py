@@ -101,14 +101,13 @@ class FreePlay:
         the cheapest of them is partly the luckiest; the `final_candidates` cheapest and PI^BB's
         mean are run again `final_repeats` times and the cheapest on these fresh runs is kept
         (0 candidates: the cheapest evaluated, unchecked)."""
-        order = sorted(range(len(evaluated)), key=lambda i: evaluated[i][0])
-        best = evaluated[order[0]][1]
+        ranked = [theta for _, theta in sorted(evaluated, key=lambda item: item[0])]
         if self.L.final_candidates == 0:
-            return best
-        candidates = [evaluated[i][1] for i in order[:self.L.final_candidates]] + [mean]
-        costs = np.mean([self._evaluate(task, np.array(candidates), conditions, rng)
-                         for _ in range(self.L.final_repeats)], axis=0)
-        return candidates[int(np.argmin(costs))].copy()
+            return ranked[0]
+        candidates = ranked[:self.L.final_candidates] + [mean]
+        # Every repeat of every candidate in one batch on the executor.
+        costs = self._evaluate(task, np.array(candidates * self.L.final_repeats), conditions, rng)
+        return candidates[int(np.argmin(costs.reshape(self.L.final_repeats, -1).mean(0)))].copy()
 
     # ------------------------------------------------------------------ phases --
     def explore(self):

@@ -81,13 +81,15 @@ class Cameras:
             self._views[name] = _View(self.cfg, **specs[name])
         return self._views[name]
 
-    def _remembered(self, name: str, state, with_arm: bool) -> np.ndarray:
+    def _remembered(self, name: str, state) -> np.ndarray:
+        view = self._view(name)
+        # A view without the arm (change) shows the same picture whatever the posture.
         key = (name, np.asarray(state.toy.xyz, float).tobytes(),
                np.asarray(state.toy.quat_wxyz, float).tobytes(),
-               np.asarray(state.posture, float).tobytes() if with_arm else b"")
+               np.asarray(state.posture, float).tobytes() if view.scene.arm is not None else b"")
         img = self._cache.get(key)
         if img is None:
-            img = self._view(name).render(state)
+            img = view.render(state)
             img.flags.writeable = False
             self.renders += 1
             self._cache[key] = img
@@ -99,11 +101,11 @@ class Cameras:
 
     def eye(self, state) -> np.ndarray:
         """The right eye's view of the whole scene."""
-        return self._remembered("eye", state, with_arm=True)
+        return self._remembered("eye", state)
 
     def change(self, state) -> np.ndarray:
         """The right eye's view with arm and rake out of the scene (the arm does not matter)."""
-        return self._remembered("change", state, with_arm=False)
+        return self._remembered("change", state)
 
     def overview(self, state) -> np.ndarray:
         return self._view("overview").render(state)
