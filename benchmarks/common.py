@@ -5,8 +5,11 @@ import argparse
 from pathlib import Path
 
 
-def study_args(doc: str) -> tuple[argparse.Namespace, list[int]]:
+def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
+    """The shared arguments; `extra(parser)` adds a benchmark's own."""
     ap = argparse.ArgumentParser(description=doc)
+    if extra is not None:
+        extra(ap)
     ap.add_argument("--profile", default="paper")
     ap.add_argument("--seeds", default="0-9", help="a range, e.g. 0-9")
     ap.add_argument("--workers", type=int, default=2)

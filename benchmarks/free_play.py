@@ -1,11 +1,17 @@
 """Free play across infants: the paper's Fig. 6 claims checked per infant, and wall time.
 
     python benchmarks/free_play.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+        [--reliability-runs 10]
 
 Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
 so this re-reads rather than re-learns what explore already computed; `wall_s` is the time the
 library took when it was learned. Writes benchmarks/results/free_play_<profile>[_w<workers>].json
 (the suffix when not 2 workers: `--workers 1` is the one-core measurement).
+
+Reliability (a skill achieves its outcome from some condition with >= 0.8 under motor noise) is
+judged twice: on the library's own rates (`learning.affordance_repeats` runs per condition, 3 in
+the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh noisy runs
+(phases/reliability.py; 0 skips them).
 """
 from __future__ import annotations
 
@@ -17,22 +23,31 @@ from common import study_args
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+from tooluse_cli.phases.reliability import success_rates
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
 
 SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
 
 
-def criteria(lib, far: list[str]) -> dict:
+def unreliable(rates: dict[str, dict[str, float]]) -> list[str]:
+    """The skills that reach 0.8 from no condition."""
+    return sorted(n for n, by_c in rates.items() if max(by_c.values()) < 0.8)
+
+
+def criteria(lib, far: list[str], rates: dict | None) -> dict:
     skills = lib.skills
     learned = set(skills)
-    reliable = {n: max(s.success.values()) >= 0.8 for n, s in skills.items()}
+    weak = unreliable({n: s.success for n, s in skills.items()})
     close = {n for n, s in skills.items() if s.afforded.get("close")}
     far_afforded = {c: {n for n, s in skills.items() if s.afforded.get(c)} for c in far}
     return {
         "all_seven": SEVEN <= learned,
-        "every_skill_reliable_somewhere": all(reliable.values()),
-        "unreliable": sorted(n for n, ok in reliable.items() if not ok),
+        "every_skill_reliable_somewhere": not weak,
+        "unreliable": weak,
+        **({} if rates is None else {
+            "every_skill_reliable_in_runs": not unreliable(rates), "unreliable_in_runs": unreliable(rates),
+            "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())}}),
         "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
         "far_afford_hook_not_R": all(({"W", "S"} & a) and "R" not in a for a in far_afforded.values()),
         "afforded": {"close": sorted(close), **{c: sorted(a) for c, a in far_afforded.items()}},
@@ -41,25 +56,31 @@ def criteria(lib, far: list[str]) -> dict:
 
 
 def main() -> None:
-    args, seeds = study_args(__doc__)
+    args, seeds = study_args(__doc__, lambda ap: ap.add_argument("--reliability-runs", type=int, default=10))
     cfg = load_config(args.profile)
     detectors = resolve_detectors(cfg, None)
     store = RunStore(args.store)
     far = [c for c in cfg.conditions if c != "close"]
+    runs = args.reliability_runs
     per_seed = {}
     for seed in seeds:
         t0 = time.perf_counter()
         lib, reused = get_or_learn_library(cfg, seed, detectors, store,
                                            lambda: LocalExecutor(cfg, args.workers))
-        per_seed[seed] = {**criteria(lib, far), "reused": reused,
-                          "this_run_s": round(time.perf_counter() - t0, 1)}
+        learned_s = round(time.perf_counter() - t0, 1)
+        rates = None
+        if runs:
+            with LocalExecutor(cfg, args.workers) as ex:
+                rates = success_rates(cfg, lib, resolve_detectors(cfg, lib.detectors), ex, runs)
+        per_seed[seed] = {**criteria(lib, far, rates), "reused": reused, "this_run_s": learned_s}
         print(seed, json.dumps(per_seed[seed]), flush=True)
     keys = ("all_seven", "every_skill_reliable_somewhere", "close_affords_R_not_N_P",
-            "far_afford_hook_not_R")
+            "far_afford_hook_not_R") + (("every_skill_reliable_in_runs",) if runs else ())
     totals = {k: sum(bool(v[k]) for v in per_seed.values()) for k in keys}
     walls = [v["wall_s"] for v in per_seed.values()]
     result = {"benchmark": "free_play", "profile": args.profile, "seeds": seeds,
-              "workers_when_learned": args.workers, "infants_meeting": totals,
+              "workers_when_learned": args.workers, "reliability_runs": runs,
+              "infants_meeting": totals,
               "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
               "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
               "per_seed": per_seed, **provenance(cfg)}

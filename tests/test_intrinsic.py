@@ -154,3 +154,24 @@ def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
                              resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
         assert np.array_equal(unchecked._choose(task, lucky, still, conditions, rng), still)
     assert trials == 2 * len(conditions) and unchecked.trials == 0
+
+
+def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
+    """Shares of the runs from every condition, the same with two workers; a skill that holds
+    still achieves nothing from anywhere, whatever the library's own rates say."""
+    import dataclasses
+
+    from tooluse_cli.phases.reliability import success_rates
+
+    lib = serial_library
+    still = np.r_[np.zeros(70), lib.skills["S"].theta[-7:]]
+    held = dataclasses.replace(lib, skills={**lib.skills, "S": dataclasses.replace(lib.skills["S"], theta=still)})
+    detectors = resolve_detectors(tiny_cfg, TINY_DETECTORS)
+    with SerialExecutor(tiny_cfg) as ex:
+        rates = success_rates(tiny_cfg, held, detectors, ex, runs=2)
+    with LocalExecutor(tiny_cfg, workers=2) as ex:
+        assert success_rates(tiny_cfg, held, detectors, ex, runs=2) == rates
+    assert set(rates) == set(lib.skills) and all(set(r) == set(tiny_cfg.conditions) for r in rates.values())
+    assert all(v in (0.0, 0.5, 1.0) for r in rates.values() for v in r.values())
+    assert rates["S"] == dict.fromkeys(tiny_cfg.conditions, 0.0)
+    assert any(v > 0 for name, r in rates.items() if name != "S" for v in r.values())
