@@ -60,6 +60,11 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     again = tooluse(*args, "--json")
     assert again.returncode == 0 and "reused from the store" in again.stderr
     assert json.loads(again.stdout) == summary
+    measured = json.loads(tooluse(*args, "--reliability-runs", "1", "--json").stdout)
+    rel = measured.pop("reliability")
+    assert measured == summary and rel["runs"] == 1 and set(rel["success"]) == set(summary["skills"])
+    assert all(set(r) == set(summary["skills"]["R"]["success"]) and set(r.values()) <= {0.0, 1.0}
+               for r in rel["success"].values())
     fresh = tooluse(*[a if a != str(tmp_path / "store") else str(tmp_path / "store2") for a in args], "--json")
     assert fresh.returncode == 0 and "reused" not in fresh.stderr
     # learned again from scratch: identical but for the time it took

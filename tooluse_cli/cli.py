@@ -90,6 +90,10 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
             detectors: Annotated[Optional[str], typer.Option(
                 "--detectors", help="Comma-separated IM-event detectors (default: all installed).")] = None,
             out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json and figures.")] = None,
+            reliability_runs: Annotated[int, typer.Option(
+                "--reliability-runs", min=0,
+                help="Also run every skill this many times from every condition with motor noise "
+                     "and report those success rates (0: only the library's own).")] = 0,
             json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
@@ -111,6 +115,13 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
         library, reused = get_or_learn_library(cfg, seed, chosen, run_store,
                                                _executor_factory(cfg, workers), progress)
     summary = explore_summary(library)
+    if reliability_runs:
+        from tooluse_cli.phases.reliability import success_rates
+
+        with _executor_factory(cfg, workers)() as ex:
+            rates = success_rates(cfg, library, resolve_detectors(cfg, library.detectors), ex,
+                                  reliability_runs)
+        summary["reliability"] = {"runs": reliability_runs, "success": rates}
     if reused:
         err.print(f"infant {seed}: skill library reused from the store ({store})")
     if out_dir is not None:
@@ -126,10 +137,14 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     for col in ("skill", "discovered at", *conds):
         table.add_column(col)
     for name, s in library.skills.items():
-        cells = [f"{s.success[c]:.2f}{' *' if s.afforded[c] else ''}" for c in conds]
+        fresh = summary.get("reliability", {}).get("success", {}).get(name)
+        cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
+                 for c in conds]
         table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial), *cells)
     console.print(table)
-    console.print("success under motor noise per condition; * = afforded there")
+    console.print("success under motor noise per condition"
+                  f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
+                  "; * = afforded there")
     if library.missing:
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
