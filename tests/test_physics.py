@@ -75,6 +75,28 @@ def test_bad_trajectory_shape_is_an_error(world):
         world.run_trial(np.zeros((6, 10)), world.condition_state("close"))
 
 
+def test_a_non_finite_state_is_one_clear_error_and_the_world_goes_on(world, cfg):
+    """What a diverging step does to the plant (a non-finite pose reaching SceneGraph), here
+    from a start with a non-finite toy: a SimulationError saying so, in the process and through
+    a worker; the next trial is the same as before it."""
+    from tooluse_cli.errors import SimulationError
+    from tooluse_cli.executors import LocalExecutor
+    from tooluse_cli.phases.rollouts import run_dmp
+    from tooluse_cli.sim.world import ToyPose, WorldState
+
+    start = world.condition_state("close")
+    broken = WorldState(start.posture, ToyPose(np.array([0.55, -0.28, np.nan])))
+    before = world.run_trial(hold(start), start, images=False)
+    for images in (False, True):
+        with pytest.raises(SimulationError, match=r"physics diverged .* toy at \[0\.55, -0\.28, nan\]"):
+            world.run_trial(hold(start), broken, images=images)
+    after = world.run_trial(hold(start), start, images=False)
+    assert np.array_equal(before.toy_path, after.toy_path) and np.array_equal(before.end.posture, after.end.posture)
+    theta = np.r_[np.zeros(70), start.posture]
+    with LocalExecutor(cfg, workers=1) as ex, pytest.raises(SimulationError, match="physics.time_step"):
+        ex.map(run_dmp, [(theta, broken, None)])
+
+
 def test_same_trial_twice_is_bit_identical(world, ik, cfg):
     start = world.condition_state("close")
     q = scripted_action(ik, start.posture, cfg.conditions["close"].toy_xy, "S")

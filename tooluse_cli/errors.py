@@ -7,3 +7,8 @@ class UserError(Exception):
 
 class ConfigError(UserError):
     """A config file, profile or --set override that does not fit the schema."""
+
+
+class SimulationError(UserError):
+    """The physics could not go on (a non-finite state): settings or a start state the
+    simulation cannot handle. Deterministic, so rerunning the same job meets it again."""

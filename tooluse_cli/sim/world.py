@@ -173,7 +173,19 @@ class World:
         q = np.asarray(trajectory, float)
         if q.ndim != 2 or q.shape[0] != 7 or q.shape[1] < 2:
             raise ValueError(f"trajectory must be 7 x T with T >= 2, got {q.shape}")
-        q = kin.clip_to_range(q)
+        try:
+            return self._track(kin.clip_to_range(q), start, images)
+        except RuntimeError as exc:
+            if "non-finite" not in str(exc):
+                raise
+            from tooluse_cli.errors import SimulationError
+            raise SimulationError(
+                f"the physics diverged (Drake: a non-finite pose) in a trial starting from posture "
+                f"{np.round(np.rad2deg(start.posture), 1).tolist()} deg with the toy at "
+                f"{np.round(start.toy.xyz, 4).tolist()} m; finished results stay in the store; "
+                f"a smaller physics.time_step may avoid it") from None
+
+    def _track(self, q: np.ndarray, start: WorldState, images: bool) -> TrialOutcome:
         plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
         self._source.UpdateTrajectory(self._desired(q))
