@@ -15,6 +15,7 @@ the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh nois
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -39,6 +40,7 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
     skills = lib.skills
     learned = set(skills)
     weak = unreliable({n: s.success for n, s in skills.items()})
+    weak_in_runs = None if rates is None else unreliable(rates)
     close = {n for n, s in skills.items() if s.afforded.get("close")}
     far_afforded = {c: {n for n, s in skills.items() if s.afforded.get(c)} for c in far}
     return {
@@ -46,7 +48,7 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
         "every_skill_reliable_somewhere": not weak,
         "unreliable": weak,
         **({} if rates is None else {
-            "every_skill_reliable_in_runs": not unreliable(rates), "unreliable_in_runs": unreliable(rates),
+            "every_skill_reliable_in_runs": not weak_in_runs, "unreliable_in_runs": weak_in_runs,
             "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())}}),
         "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
         "far_afford_hook_not_R": all(({"W", "S"} & a) and "R" not in a for a in far_afforded.values()),
@@ -63,17 +65,16 @@ def main() -> None:
     far = [c for c in cfg.conditions if c != "close"]
     runs = args.reliability_runs
     per_seed = {}
-    for seed in seeds:
-        t0 = time.perf_counter()
-        lib, reused = get_or_learn_library(cfg, seed, detectors, store,
-                                           lambda: LocalExecutor(cfg, args.workers))
-        learned_s = round(time.perf_counter() - t0, 1)
-        rates = None
-        if runs:
-            with LocalExecutor(cfg, args.workers) as ex:
-                rates = success_rates(cfg, lib, resolve_detectors(cfg, lib.detectors), ex, runs)
-        per_seed[seed] = {**criteria(lib, far, rates), "reused": reused, "this_run_s": learned_s}
-        print(seed, json.dumps(per_seed[seed]), flush=True)
+    # One pool measures every infant's reliability (learning opens its own only when needed).
+    with LocalExecutor(cfg, args.workers) if runs else contextlib.nullcontext() as measure:
+        for seed in seeds:
+            t0 = time.perf_counter()
+            lib, reused = get_or_learn_library(cfg, seed, detectors, store,
+                                               lambda: LocalExecutor(cfg, args.workers))
+            learned_s = round(time.perf_counter() - t0, 1)
+            rates = success_rates(cfg, lib, detectors, measure, runs) if runs else None
+            per_seed[seed] = {**criteria(lib, far, rates), "reused": reused, "this_run_s": learned_s}
+            print(seed, json.dumps(per_seed[seed]), flush=True)
     keys = ("all_seven", "every_skill_reliable_somewhere", "close_affords_R_not_N_P",
             "far_afford_hook_not_R") + (("every_skill_reliable_in_runs",) if runs else ())
     totals = {k: sum(bool(v[k]) for v in per_seed.values()) for k in keys}

@@ -136,8 +136,9 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     conds = list(cfg.conditions)
     for col in ("skill", "discovered at", *conds):
         table.add_column(col)
+    measured = summary.get("reliability", {}).get("success", {})
     for name, s in library.skills.items():
-        fresh = summary.get("reliability", {}).get("success", {}).get(name)
+        fresh = measured.get(name)
         cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
                  for c in conds]
         table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial), *cells)

@@ -13,7 +13,6 @@ the study grows an infant under hypothesis 2 without relearning what it had."""
 from __future__ import annotations
 
 import time
-import zlib
 from typing import Callable
 
 import numpy as np
@@ -23,7 +22,7 @@ from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB
-from tooluse_cli.phases.rollouts import param_sigma, run_dmp, with_motor_noise
+from tooluse_cli.phases.rollouts import name_code, param_sigma, run_dmp, skill_job, with_motor_noise
 from tooluse_cli.provenance import provenance
 from tooluse_cli.sim.world import condition_state
 
@@ -80,7 +79,7 @@ class FreePlay:
               ) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
         random stream makes it independent of which other skills the infant learns."""
-        rng = self._stream(0x5C1, _code(task.name))
+        rng = self._stream(0x5C1, name_code(task.name))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
@@ -189,9 +188,8 @@ class FreePlay:
         conds = list(self.states)
         jobs = []
         for name, source, start, c, k in items:
-            rng = self._stream(0xAFF, _code(name), _code(source), conds.index(c), k)
-            jobs.append((with_motor_noise(thetas[name], rng, self.L), start,
-                         self.states[c].posture if name in EXTRINSIC else None))
+            rng = self._stream(0xAFF, name_code(name), name_code(source), conds.index(c), k)
+            jobs.append(skill_job(name, thetas[name], start, self.states[c].posture, rng, self.L))
         return self._map(jobs)
 
     def run(self) -> SkillLibrary:
@@ -206,7 +204,7 @@ class FreePlay:
         for name, conditions in (("R", ["close"]), ("P", far)):
             starts = [theta for *_, theta in extrinsic_start[name]]
             if not starts:
-                starts = [self._random_action(self._stream(0xE57, _code(name)))[0]]
+                starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
             self.progress("event", skill=name, trial=explored, trials=self.trials)
             thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
         thetas = dict(sorted(thetas.items()))
@@ -234,11 +232,6 @@ class FreePlay:
             provenance(self.cfg), self.L.affordance_threshold)
         library.update_afforded()
         return library
-
-
-def _code(name: str) -> int:
-    """A stable number for a skill name (random streams are keyed by it, not by position)."""
-    return zlib.crc32(name.encode())
 
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:

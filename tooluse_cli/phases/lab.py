@@ -8,7 +8,6 @@ Q; a strategy plugin decides how Q is learned before the test (planning through 
 models, trial and error in the simulator, or anything a plugin does)."""
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +18,7 @@ from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
 from tooluse_cli.mind.tasks import EXTRINSIC, in_area
 from tooluse_cli.perception.geometry import grid_to_table
-from tooluse_cli.phases.rollouts import run_dmp, with_motor_noise
+from tooluse_cli.phases.rollouts import name_code, run_dmp, with_motor_noise
 from tooluse_cli.sim.modelgen import TOY_HEIGHT
 from tooluse_cli.sim.world import condition_state
 
@@ -138,7 +137,7 @@ def lab_rng(seed: int, strategy: str, sequences: int, skills, condition: str) ->
     """The random stream of one lab setting: the same infant, strategy, sequences, skills and
     condition always give the same result, whichever command or study asks for it."""
     key = f"{strategy}|{sequences}|{','.join(sorted(skills))}|{condition}"
-    return np.random.default_rng([seed, zlib.crc32(key.encode()), 0x1AB5])
+    return np.random.default_rng([seed, name_code(key), 0x1AB5])
 
 
 def summarise(traces: list[list[Step]]) -> dict:

@@ -7,14 +7,12 @@ times in 10 from one that works every time; this measures with as many runs as a
 with its own noise stream, so the numbers do not depend on the workers or on each other."""
 from __future__ import annotations
 
-import zlib
-
 import numpy as np
 
 from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
-from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.phases.rollouts import run_dmp, with_motor_noise
+from tooluse_cli.mind.tasks import make_tasks
+from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.sim.world import condition_state
 
 
@@ -25,12 +23,10 @@ def success_rates(cfg: Config, library: SkillLibrary, detectors: dict, executor,
     tasks = make_tasks(cfg, detectors)
     states = {c: condition_state(cfg, c) for c in cfg.conditions}
     items = [(name, c, k) for name in library.skills for c in states for k in range(runs)]
-    jobs = []
-    for name, c, k in items:
-        rng = np.random.default_rng([library.seed, 0x5E1, zlib.crc32(name.encode()),
-                                     list(states).index(c), k])
-        theta = with_motor_noise(library.skills[name].theta, rng, cfg.learning)
-        jobs.append((theta, states[c], states[c].posture if name in EXTRINSIC else None))
+    jobs = [skill_job(name, library.skills[name].theta, states[c], states[c].posture,
+                      np.random.default_rng([library.seed, 0x5E1, name_code(name), list(states).index(c), k]),
+                      cfg.learning)
+            for name, c, k in items]
     hits: dict[str, dict[str, int]] = {name: dict.fromkeys(states, 0) for name in library.skills}
     for (name, c, _), r in zip(items, executor.map(run_dmp, jobs)):
         hits[name][c] += bool(tasks[name].success(r))

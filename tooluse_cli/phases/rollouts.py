@@ -5,11 +5,13 @@ abstraction images) plus the experimenter's ground truth for the extrinsic rewar
 tool-tip positions, for R and P)."""
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
 
 from tooluse_cli.executors import worker_world
+from tooluse_cli.mind.tasks import EXTRINSIC
 from tooluse_cli.motor import DMP
 from tooluse_cli.perception.change import ChangeObservation, observe_change
 from tooluse_cli.perception.filters import abstraction
@@ -44,6 +46,18 @@ def with_motor_noise(theta: np.ndarray, rng: np.random.Generator, learning) -> n
     """theta perturbed by the infant's motor noise (the same in free play and the lab)."""
     return theta + rng.normal(0, 1, theta.shape) * param_sigma(
         learning, learning.motor_noise_weight, learning.motor_noise_goal)
+
+
+def name_code(name: str) -> int:
+    """A stable number for a name (random streams are keyed by it, not by position)."""
+    return zlib.crc32(name.encode())
+
+
+def skill_job(name: str, theta: np.ndarray, start, home: np.ndarray, rng: np.random.Generator,
+              learning) -> tuple:
+    """The run_dmp job of one execution of skill `name` from `start` with the infant's motor
+    noise; after P and R the arm returns to `home` (the condition's posture), as in the lab."""
+    return with_motor_noise(theta, rng, learning), start, home if name in EXTRINSIC else None
 
 
 def run_dmp(job) -> Rollout:

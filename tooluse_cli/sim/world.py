@@ -17,6 +17,7 @@ from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from tooluse_cli.config import Config
+from tooluse_cli.errors import SimulationError
 from tooluse_cli.sim import kinematics as kin
 from tooluse_cli.sim.camera import Cameras
 from tooluse_cli.sim.modelgen import TOY_HEIGHT
@@ -178,7 +179,6 @@ class World:
         except RuntimeError as exc:
             if "non-finite" not in str(exc):
                 raise
-            from tooluse_cli.errors import SimulationError
             raise SimulationError(
                 f"the physics diverged (Drake: a non-finite pose) in a trial starting from posture "
                 f"{np.round(np.rad2deg(start.posture), 1).tolist()} deg with the toy at "
