@@ -16,9 +16,9 @@ from tooluse_cli.config import Config
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
-from tooluse_cli.mind.tasks import EXTRINSIC, in_area
+from tooluse_cli.mind.tasks import in_area
 from tooluse_cli.perception.geometry import grid_to_table
-from tooluse_cli.phases.rollouts import name_code, run_dmp, with_motor_noise
+from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.sim.modelgen import TOY_HEIGHT
 from tooluse_cli.sim.world import condition_state
 
@@ -90,14 +90,11 @@ class Lab:
         return cands[k], cands, {a: round(float(pk), 4) for a, pk in zip(cands, p)}
 
     # ----------------------------------------------------------------- acting --
-    def _noisy(self, theta):
-        return with_motor_noise(theta, self.rng, self.cfg.learning) if self.L.motor_noise else theta
-
     def execute(self, starts: list, skills: list[str], condition: str) -> list:
         """Run skills for real from their start states (one batch on the executor)."""
         home = condition_state(self.cfg, condition).posture
-        jobs = [(self._noisy(self.library.skills[a].theta), st, home if a in EXTRINSIC else None)
-                for st, a in zip(starts, skills)]
+        jobs = [skill_job(a, self.library.skills[a].theta, st, home, self.rng, self.cfg.learning,
+                          noise=self.L.motor_noise) for st, a in zip(starts, skills)]
         return self.ex.map(run_dmp, jobs)
 
     def retrieved(self, rollout) -> bool:

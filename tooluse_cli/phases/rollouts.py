@@ -54,10 +54,12 @@ def name_code(name: str) -> int:
 
 
 def skill_job(name: str, theta: np.ndarray, start, home: np.ndarray, rng: np.random.Generator,
-              learning) -> tuple:
+              learning, noise: bool = True) -> tuple:
     """The run_dmp job of one execution of skill `name` from `start` with the infant's motor
-    noise; after P and R the arm returns to `home` (the condition's posture), as in the lab."""
-    return with_motor_noise(theta, rng, learning), start, home if name in EXTRINSIC else None
+    noise (none with noise=False); after P and R the arm returns to `home` (the condition's
+    posture), as in the lab."""
+    theta = with_motor_noise(theta, rng, learning) if noise else theta
+    return theta, start, home if name in EXTRINSIC else None
 
 
 def run_dmp(job) -> Rollout:
