@@ -1,7 +1,7 @@
 """Free play across infants: the paper's Fig. 6 claims checked per infant, and wall time.
 
     python benchmarks/free_play.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
-        [--reliability-runs 10]
+        [--reliability-runs 10] [--set KEY=VALUE ...] [--out FILE]
 
 Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
 so this re-reads rather than re-learns what explore already computed; `wall_s` is the time the
@@ -18,10 +18,8 @@ from __future__ import annotations
 import contextlib
 import json
 import time
-from pathlib import Path
 
-from common import study_args
-from tooluse_cli.config import load_config
+from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
 from tooluse_cli.phases.reliability import success_rates
@@ -59,7 +57,7 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
 
 def main() -> None:
     args, seeds = study_args(__doc__, lambda ap: ap.add_argument("--reliability-runs", type=int, default=10))
-    cfg = load_config(args.profile)
+    cfg = config(args)
     detectors = resolve_detectors(cfg, None)
     store = RunStore(args.store)
     far = [c for c in cfg.conditions if c != "close"]
@@ -86,7 +84,7 @@ def main() -> None:
               "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
               "per_seed": per_seed, **provenance(cfg)}
     suffix = "" if args.workers == 2 else f"_w{args.workers}"
-    out = Path(__file__).parent / "results" / f"free_play_{args.profile}{suffix}.json"
+    out = result_path(args, f"free_play_{args.profile}{suffix}")
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({"infants_meeting": totals, "of": len(seeds)}))
 

@@ -2,6 +2,7 @@
 and with P, R, T only (paper Sections III-A, III-B); wall time per test-lab call.
 
     python benchmarks/lab.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+        [--set KEY=VALUE ...] [--out FILE]
 
 Skill libraries come from the run store (learned first where absent). Writes
 benchmarks/results/lab_<profile>.json.
@@ -10,12 +11,10 @@ from __future__ import annotations
 
 import json
 import time
-from pathlib import Path
 
 import numpy as np
 
-from common import study_args
-from tooluse_cli.config import load_config
+from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
 from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
@@ -45,7 +44,7 @@ def mean(values):
 
 def main() -> None:
     args, seeds = study_args(__doc__)
-    cfg = load_config(args.profile)
+    cfg = config(args)
     store, strategies = RunStore(args.store), lab_strategies(cfg)
     detectors = resolve_detectors(cfg, None)
     per_seed = {}
@@ -80,7 +79,7 @@ def main() -> None:
               "trial_and_error_s_per_learning_sequence": round(
                   walls["trial_and_error_50"] / 50 - walls["planning_0"] / 50, 3),
               "per_seed": per_seed, **provenance(cfg)}
-    out = Path(__file__).parent / "results" / f"lab_{args.profile}.json"
+    out = result_path(args, f"lab_{args.profile}")
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({"mean_success": means, "claims": claims}, indent=1))
 

@@ -2,8 +2,10 @@
 figures, report), as a user runs it.
 
     python benchmarks/study.py --profile quick --workers 2 [--infants N] [--first-seed S]
+        [--set KEY=VALUE ...] [--out FILE]
 
-Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json with the wall time,
+Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json (a variant, --set,
+gets its own name: common.result_path) with the wall time,
 the work done (libraries, lab jobs), worker seconds by kind of work, the claims and the
 summary's cross-section, plus the machine, versions and resolved config from the summary."""
 from __future__ import annotations
@@ -17,6 +19,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from common import add_variant_args, config, result_path
 
 
 def compute_breakdown(store: Path, rows) -> dict:
@@ -40,13 +44,17 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--infants", type=int, default=None)
     ap.add_argument("--first-seed", type=int, default=0)
+    add_variant_args(ap)
     args = ap.parse_args()
+    config(args)      # a bad profile or override stops here, with its one-line error
     with tempfile.TemporaryDirectory() as tmp:
         store, out = Path(tmp) / "store", Path(tmp) / "out"
         cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--profile", args.profile, "--workers",
                str(args.workers), "--first-seed", str(args.first_seed), "--store", str(store), "--out", str(out)]
         if args.infants:
             cmd += ["--infants", str(args.infants)]
+        for override in args.set:
+            cmd += ["--set", override]
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         wall = time.perf_counter() - t0
@@ -62,7 +70,7 @@ def main() -> None:
               "cross_section": summary["cross_section"], "suddenness": summary["suddenness"],
               "versions": summary["provenance"]["versions"], "config": summary["provenance"]["config"]}
     name = f"study_{args.profile}_w{args.workers}" + (f"_n{args.infants}" if args.infants else "")
-    path = Path(__file__).parent / "results" / f"{name}.json"
+    path = result_path(args, name)
     path.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "compute_s", "claims")},
                      indent=2))
