@@ -119,8 +119,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
         from tooluse_cli.phases.reliability import success_rates
 
         with _executor_factory(cfg, workers)() as ex:
-            rates = success_rates(cfg, library, resolve_detectors(cfg, library.detectors), ex,
-                                  reliability_runs)
+            rates = success_rates(cfg, library, chosen, ex, reliability_runs)
         summary["reliability"] = {"runs": reliability_runs, "success": rates}
     if reused:
         err.print(f"infant {seed}: skill library reused from the store ({store})")
