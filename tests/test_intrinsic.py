@@ -180,3 +180,26 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
     assert all(v in (0.0, 0.5, 1.0) for r in rates.values() for v in r.values())
     assert rates["S"] == dict.fromkeys(tiny_cfg.conditions, 0.0)
     assert any(v > 0 for name, r in rates.items() if name != "S" for v in r.values())
+
+
+def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_library, tiny_cfg):
+    """Every PI^BB sample (and the final check) runs once from every condition and
+    `focus_repeats` times more from the condition whose action produced the event."""
+    class Recording(SerialExecutor):
+        def map(self, fn, items):
+            items = list(items)
+            self.starts += [start.posture.tobytes() for _, start, _ in items]
+            return super().map(fn, items)
+
+    L = tiny_cfg.learning
+    for repeats in (0, 2):
+        cfg = load_config(overrides=TINY + [f"learning.focus_repeats={repeats}"])
+        with Recording(cfg) as ex:
+            ex.starts = []
+            fp = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
+            fp.learn(fp.tasks["S"], [serial_library.skills["S"].theta], list(fp.states), L.pibb_updates,
+                     seen_in=["far_side"])
+        runs = L.pibb_updates * L.pibb_samples + (L.final_candidates + 1) * L.final_repeats
+        by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
+        # the start itself is evaluated once from every condition, before PI^BB
+        assert by_condition == {c: 1 + runs * (1 + repeats * (c == "far_side")) for c in fp.states}

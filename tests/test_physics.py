@@ -125,3 +125,32 @@ def test_a_changed_condition_is_checked_only_for_overlap():
     check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.54, -0.28]"]))
     with pytest.raises(UserError, match="'close' starts with the robot .* inside the toy"):
         check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.59, -0.28]"]))
+
+
+
+def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
+    """A paper infant's free play (seed 1, host 3) met a contact the 20 ms step cannot resolve:
+    Drake stops with a non-finite pose. run_dmp then voids the action (the arm holds still,
+    nothing happens) and says so, and free play counts it and goes on."""
+    from pathlib import Path
+
+    from tooluse_cli.errors import SimulationError
+    from tooluse_cli.executors import SerialExecutor, worker_world
+    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.rollouts import dmp_of
+    from tooluse_cli.sim.world import ToyPose, WorldState
+
+    z = np.load(Path(__file__).parent / "data" / "diverged_trial.npz")
+    theta, start = z["theta"], WorldState(z["posture"], ToyPose(z["toy_xyz"], z["toy_quat"]))
+    with SerialExecutor(cfg) as ex:
+        try:
+            worker_world().run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
+        except SimulationError:
+            pass
+        else:   # contact amplifies the CPU's last bit (docs/model.md, Reproducibility)
+            pytest.skip("the recorded trial diverges on host 3's CPU, not on this one")
+        fp = FreePlay(cfg, 0, {}, ex)
+        (r,) = fp._map([(theta, start, None)])
+    assert r.diverged and not r.change.changed and fp.diverged == 1 and fp.trials == 1
+    np.testing.assert_allclose(r.end.toy.xyz, start.toy.xyz, atol=1e-3)
+    np.testing.assert_allclose(r.end.posture, start.posture, atol=0.02)

@@ -130,7 +130,8 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     if json_out:
         print(json.dumps(summary, indent=2))
         return
-    table = Table(title=f"Infant {seed}: skills ({library.trials} trials, {library.wall_s:.0f} s"
+    void = f", {library.diverged_trials} void (physics diverged)" if library.diverged_trials else ""
+    table = Table(title=f"Infant {seed}: skills ({library.trials} trials{void}, {library.wall_s:.0f} s"
                         f"{', from the store' if reused else ''})")
     conds = list(cfg.conditions)
     for col in ("skill", "discovered at", *conds):

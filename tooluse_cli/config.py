@@ -122,6 +122,9 @@ class LearningConfig(_Section):
     # An event's skill is learned once the event has occurred this many times, from the best
     # of the actions that produced it (1, the paper's: at its first occurrence; docs/model.md).
     event_starts: Annotated[int, Field(ge=1)] = 1
+    # Each PI^BB sample of an event skill is run once from every condition and this many times
+    # more from the condition where its start produced the event (0: every condition alike).
+    focus_repeats: Annotated[int, Field(ge=0)] = 2
     pibb_samples: Annotated[int, Field(ge=2)] = 8
     pibb_updates: Annotated[int, Field(ge=0)] = 6
     pibb_h: Positive = 10.0
@@ -152,8 +155,10 @@ class LearningConfig(_Section):
     pull_toy_tolerance: Positive = 0.01
     # ... and it is a pull: the tip rises at most this much above where it started (m).
     pull_max_lift: Positive = 0.03
-    # A directional event skill must move the toy at least this far along its direction (m).
-    event_min_shift: Positive = 0.02
+    # ... nor sideways: the tip strays at most this far from the straight line between where it
+    # started and ended (m). Below the 7.5 cm (the blade's half-width and the toy's radius) a
+    # blade hooked behind the toy must stray to get past it, so from `close` a pull drags the toy.
+    pull_max_detour: Positive = 0.06
 
 
 class LabConfig(_Section):

@@ -99,6 +99,7 @@ def explore_summary(library) -> dict:
                    for name, s in library.skills.items()},
         "missing": library.missing,
         "trials": library.trials,
+        "diverged_trials": library.diverged_trials,
         "wall_s": library.wall_s,
         "events": len(library.event_log),
     }

@@ -49,6 +49,7 @@ class SkillLibrary:
     exploration_tips: dict[str, np.ndarray]     # condition -> (n, K, 3) tool-tip paths
     provenance: dict[str, Any] = field(default_factory=dict)
     affordance_threshold: float = 0.5
+    diverged_trials: int = 0     # trials whose physics diverged, void (phases/rollouts.run_dmp)
 
     def update_afforded(self) -> None:
         """Which conditions afford each skill: its affordance on the condition's image."""
@@ -82,7 +83,7 @@ class SkillLibrary:
                 log.append({**entry, "events": events, "novel": [e for e in entry["novel"] if e in keep]})
         lib = SkillLibrary(self.seed, detectors, out, [m for m in self.missing if m in keep], log,
                            self.trials, self.wall_s, self.condition_images, self.exploration_tips,
-                           self.provenance, self.affordance_threshold)
+                           self.provenance, self.affordance_threshold, self.diverged_trials)
         lib.update_afforded()
         return lib
 
@@ -117,7 +118,8 @@ class SkillLibrary:
         meta = {"schema": SCHEMA, "seed": self.seed, "detectors": self.detectors,
                 "skills": skills, "missing": self.missing, "event_log": self.event_log,
                 "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance,
-                "affordance_threshold": self.affordance_threshold}
+                "affordance_threshold": self.affordance_threshold,
+                "diverged_trials": self.diverged_trials}
         tmp_npz, tmp_json = directory / "arrays.tmp.npz", directory / "library.tmp.json"
         np.savez_compressed(tmp_npz, **arrays)
         tmp_json.write_text(json.dumps(meta, indent=1) + "\n")
@@ -162,4 +164,5 @@ class SkillLibrary:
                    list(meta["event_log"]), int(meta["trials"]), float(meta["wall_s"]),
                    {k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
                    {k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
-                   dict(meta.get("provenance", {})), float(meta["affordance_threshold"]))
+                   dict(meta.get("provenance", {})), float(meta["affordance_threshold"]),
+                   int(meta.get("diverged_trials", 0)))

@@ -21,6 +21,15 @@ def in_area(cfg: Config, xy) -> bool:
     return bool(np.all(np.abs(np.asarray(xy)[:2] - centre) <= half))
 
 
+def detour(path: np.ndarray) -> float:
+    """The farthest a path (K, 3) strays, in the table plane, from the straight line between
+    its first and last points (m)."""
+    a, b = path[0, :2], path[-1, :2]
+    u = (b - a) / max(float(np.linalg.norm(b - a)), 1e-9)
+    v = path[:, :2] - a
+    return float(np.abs(v[:, 0] * u[1] - v[:, 1] * u[0]).max())
+
+
 def _area_distance(cfg: Config, xy) -> float:
     return float(np.linalg.norm(np.asarray(xy)[:2] - np.asarray(cfg.scene.area_centre)))
 
@@ -37,8 +46,10 @@ class EventTask:
         score = getattr(self.detector, "score", None)
         shaping = float(score(r.change)) if score is not None else 0.01 * r.change.distance
         # The success bonus outweighs extra shaping, so PI^BB prefers working from one more
-        # condition over pushing further from one.
-        return -(shaping + 0.2 * self.success(r))
+        # condition over pushing further from one. No outcome costs more than nothing happening:
+        # the cost is a mean over conditions, and punishing a wrong move from a condition the
+        # event does not come from made touching nothing anywhere PI^BB's best (docs/model.md).
+        return min(0.0, -(shaping + 0.2 * self.success(r)))
 
 
 @dataclass(frozen=True)
@@ -57,7 +68,9 @@ class RetrieveTask:
 @dataclass(frozen=True)
 class PullTask:
     """P: the tool tip brought into the retrieval area "without the object" (paper Fig. 4):
-    the toy stays where it was (moved less than `learning.pull_toy_tolerance`)."""
+    the toy stays where it was (moved less than `learning.pull_toy_tolerance`), and by a pull:
+    the tool dragged in, not carried over (`pull_max_lift`) or around (`pull_max_detour`)
+    things on its way."""
     cfg: Config
     name: str = "P"
 
@@ -69,14 +82,19 @@ class PullTask:
         carry it over things."""
         return max(0.0, float(r.tip_path[:, 2].max() - r.tip_path[0, 2]))
 
+    def _excess(self, r) -> float:
+        """How far the tip strayed beyond a pull: above its start (lift) and sideways of the
+        straight way in (detour); 0 for a pull."""
+        L = self.cfg.learning
+        return (max(0.0, self._lift(r) - L.pull_max_lift)
+                + max(0.0, detour(r.tip_path) - L.pull_max_detour))
+
     def success(self, r) -> bool:
-        return (in_area(self.cfg, r.tip_end) and not self._toy_moved(r)
-                and self._lift(r) <= self.cfg.learning.pull_max_lift)
+        return in_area(self.cfg, r.tip_end) and not self._toy_moved(r) and self._excess(r) == 0.0
 
     def cost(self, r) -> float:
-        excess = max(0.0, self._lift(r) - self.cfg.learning.pull_max_lift)
         return (_area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * self._toy_moved(r)
-                + excess)
+                + self._excess(r))
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:

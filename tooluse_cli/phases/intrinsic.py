@@ -40,7 +40,7 @@ class FreePlay:
         self.progress = progress or (lambda *a, **k: None)
         self.explore_rng = np.random.default_rng([seed, 0x1AB])
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
-        self.trials = 0
+        self.trials = self.diverged = 0
 
     # ---------------------------------------------------------------- helpers --
     def _stream(self, *key: int) -> np.random.Generator:
@@ -48,9 +48,11 @@ class FreePlay:
         return np.random.default_rng([self.seed, *key])
 
     def _map(self, jobs: list) -> list:
-        """Run run_dmp jobs on the executor, counting the trials."""
+        """Run run_dmp jobs on the executor, counting the trials (and the void ones)."""
         self.trials += len(jobs)
-        return self.ex.map(run_dmp, jobs)
+        rollouts = self.ex.map(run_dmp, jobs)
+        self.diverged += sum(r.diverged for r in rollouts)
+        return rollouts
 
     def _run(self, thetas_and_states, return_arm=False) -> list:
         """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
@@ -67,7 +69,8 @@ class FreePlay:
 
     def _evaluate(self, task, thetas: np.ndarray, conditions: list[str],
                   rng: np.random.Generator) -> np.ndarray:
-        """Mean cost of each theta over the conditions (practised with motor noise)."""
+        """Mean cost of each theta over the conditions, a list that may name one several times
+        (practised with motor noise)."""
         if len(conditions) == 1:
             conditions = conditions * self.L.single_condition_repeats
         noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice_with_noise else (lambda th: th)
@@ -75,13 +78,17 @@ class FreePlay:
                        return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
-    def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int
-              ) -> np.ndarray:
+    def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int,
+              seen_in: list[str] | None = None) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
-        random stream makes it independent of which other skills the infant learns."""
+        random stream makes it independent of which other skills the infant learns.
+        seen_in: the condition each start was run from when it produced the event; PI^BB then
+        practises the chosen start's condition `focus_repeats` more times per sample."""
         rng = self._stream(0x5C1, name_code(task.name))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
+        if seen_in is not None:
+            conditions = [seen_in[k]] * self.L.focus_repeats + list(conditions)
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
         opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
                    n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
@@ -112,17 +119,19 @@ class FreePlay:
     def explore(self):
         """Random actions for the whole budget. A detected event that is still novel makes the
         infant focus once it has occurred `event_starts` times (1: at its first occurrence):
-        PI^BB learns its skill from the best of the actions that produced it, then the event is
+        PI^BB learns its skill from the best of the actions that produced it, from every
+        condition and most from the one where that action produced it, then the event is
         inhibited. Events seen fewer times are learned after exploration from what there is."""
         learned: dict[str, tuple[np.ndarray, int]] = {}
-        producers: dict[str, list[tuple[int, np.ndarray]]] = {}   # (trial, theta), in order
+        producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}  # (trial, theta, condition)
         log, tips = [], {c: [] for c in self.states}
         extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
 
         def focus(name: str) -> None:
-            first, starts = producers[name][0][0], [th for _, th in producers[name]]
-            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates)
+            first = producers[name][0][0]
+            starts, seen_in = [th for _, th, _ in producers[name]], [c for *_, c in producers[name]]
+            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates, seen_in)
             learned[name] = (theta, first)
 
         while explored < self.L.explore_trials:
@@ -149,7 +158,7 @@ class FreePlay:
                         continue
                     if name not in producers:
                         self.progress("event", skill=name, trial=explored, trials=self.trials)
-                    producers.setdefault(name, []).append((explored, theta))
+                    producers.setdefault(name, []).append((explored, theta, c))
                     if len(producers[name]) == self.L.event_starts:
                         focus(name)
                 self.progress("explore", explored=explored, budget=self.L.explore_trials,
@@ -229,7 +238,7 @@ class FreePlay:
             sorted(set(self.detectors) - set(learned)), log, self.trials,
             round(time.perf_counter() - t0, 2), images,
             {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
-            provenance(self.cfg), self.L.affordance_threshold)
+            provenance(self.cfg), self.L.affordance_threshold, self.diverged)
         library.update_afforded()
         return library
 

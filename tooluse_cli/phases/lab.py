@@ -29,10 +29,11 @@ class Step:
     probabilities: dict[str, float]
     chosen: str
     reward: float
+    void: bool = False       # the physics diverged: the action did nothing (rollouts.run_dmp)
 
     def as_dict(self) -> dict:
         return {"afforded": self.afforded, "probabilities": self.probabilities,
-                "chosen": self.chosen, "reward": self.reward}
+                "chosen": self.chosen, "reward": self.reward, **({"void": True} if self.void else {})}
 
 
 class Lab:
@@ -120,7 +121,7 @@ class Lab:
                     done = reward > 0 or t == self.max_actions - 1
                     if learn and q is not None:
                         q.update(images[i], skill, reward, r.image_after, self.afforded(r.image_after), done)
-                    steps[i].append(Step(cands, probs, skill, reward))
+                    steps[i].append(Step(cands, probs, skill, reward, r.diverged))
                     states[i], images[i] = r.end, r.image_after
                     if reward > 0:
                         active.remove(i)

@@ -5,11 +5,13 @@ abstraction images) plus the experimenter's ground truth for the extrinsic rewar
 tool-tip positions, for R and P)."""
 from __future__ import annotations
 
+import dataclasses
 import zlib
 from dataclasses import dataclass
 
 import numpy as np
 
+from tooluse_cli.errors import SimulationError
 from tooluse_cli.executors import worker_world
 from tooluse_cli.mind.tasks import EXTRINSIC
 from tooluse_cli.motor import DMP
@@ -27,6 +29,7 @@ class Rollout:
     image_after: np.ndarray
     tip_path: np.ndarray         # (K, 3)
     tip_end: np.ndarray          # (3,)
+    diverged: bool = False       # the physics diverged: the action was void (run_dmp)
 
     @property
     def toy_displacement(self) -> np.ndarray:
@@ -68,8 +71,21 @@ def run_dmp(job) -> Rollout:
     `end` and the after-image are of that state."""
     theta, start, return_to = job
     world = worker_world()
+    try:
+        out = world.run_trial(dmp_of(world.cfg).rollout(theta, start.posture), start)
+    except SimulationError:
+        # A contact the physics step could not resolve (about one trial in tens of thousands).
+        # The action is void: the arm holds still for the trial, nothing happens, and the
+        # rollout says so, so that learners count it instead of a run ending on it.
+        hold = np.tile(np.asarray(start.posture, float)[:, None], (1, 2))
+        return dataclasses.replace(rollout_of(world, world.run_trial(hold, start), return_to),
+                                   diverged=True)
+    return rollout_of(world, out, return_to)
+
+
+def rollout_of(world, out, return_to=None) -> Rollout:
+    """The Rollout of one trial's outcome in `world` (see run_dmp for return_to)."""
     cfg = world.cfg
-    out = world.run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
     if return_to is not None:
         end = type(out.end)(np.asarray(return_to, float), out.end.toy)
         out = type(out)(out.start, end, out.tip_path, out.toy_path,
