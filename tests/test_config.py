@@ -38,6 +38,7 @@ def test_partial_condition_refines_defaults():
     ("physics.contact_model=soft", r"`physics.contact_model`: Input should be 'point' or 'hydroelastic'"),
     ("conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]", r"J1 = 10.0 deg is outside Table I"),
     ("nonsense", r"expected key=value"),
+    ("physics.kd=[-5, 6, 3, 2, 0.6, 0.6, 0.6]", r"`physics.kd.0`: Input should be greater than or equal to 0"),
 ])
 def test_bad_values_name_the_key(override, message):
     with pytest.raises(ConfigError, match=message):

@@ -19,6 +19,7 @@ Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 Joints = tuple[float, float, float, float, float, float, float]
 Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
 
 
 class _Section(BaseModel):
@@ -30,8 +31,10 @@ class PhysicsConfig(_Section):
     contact_model: Literal["point", "hydroelastic"] = "point"
     discrete_solver: Literal["lagged", "sap", "similar"] = "lagged"
     # Plant PD gains per joint (N m/rad, N m s/rad): ~10 Hz tracking for the inertia each moves.
-    kp: Joints = (200.0, 200.0, 100.0, 60.0, 20.0, 20.0, 20.0)
-    kd: Joints = (6.0, 6.0, 3.0, 2.0, 0.6, 0.6, 0.6)
+    kp: tuple[Positive, Positive, Positive, Positive, Positive, Positive, Positive] = (
+        200.0, 200.0, 100.0, 60.0, 20.0, 20.0, 20.0)
+    kd: tuple[NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative,
+              NonNegative] = (6.0, 6.0, 3.0, 2.0, 0.6, 0.6, 0.6)   # Drake aborts on negative gains
     # How often the tool-tip and toy paths are sampled during a trial (s).
     record_period: Annotated[float, Field(gt=0, le=1.0)] = 0.05
 
