@@ -127,7 +127,6 @@ def test_a_changed_condition_is_checked_only_for_overlap():
         check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.59, -0.28]"]))
 
 
-
 def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
     """A paper infant's free play (seed 1, host 3) met a contact the 20 ms step cannot resolve:
     Drake stops with a non-finite pose. run_dmp then voids the action (the arm holds still,

@@ -1,10 +1,11 @@
-"""What the skills' outcomes are, on real trials: P is a pull."""
+"""What the skills' outcomes and costs are, on real trials: P is a pull; an event skill's cost."""
 import numpy as np
 
 from tooluse_cli.config import load_config
-from tooluse_cli.mind.tasks import PullTask, detour
+from tooluse_cli.mind.tasks import PullTask, detour, make_tasks
+from tooluse_cli.phases.intrinsic import resolve_detectors
 from tooluse_cli.phases.rollouts import rollout_of
-from tooluse_cli.sim.scripted import blade_path
+from tooluse_cli.sim.scripted import blade_path, scripted_action
 
 
 def test_detour_is_the_farthest_sideways_from_the_straight_way():
@@ -36,10 +37,6 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
 def test_no_outcome_costs_an_event_skill_more_than_nothing_happening(world, ik, cfg):
     """N's cost: a push north earns, a push the wrong way (south) costs no more than a miss,
     so a skill whose event comes from some conditions only is not pushed to do nothing."""
-    from tooluse_cli.mind.tasks import make_tasks
-    from tooluse_cli.phases.intrinsic import resolve_detectors
-    from tooluse_cli.sim.scripted import scripted_action
-
     start = world.condition_state("close")
     xy = cfg.conditions["close"].toy_xy
     task = make_tasks(cfg, resolve_detectors(cfg, ["N"]))["N"]
