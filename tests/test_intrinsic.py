@@ -1,5 +1,6 @@
 """A real (tiny) free-play infant: exploration in Drake, PI^BB, affordances; determinism
 across executors; the explore command with its store and figures."""
+import dataclasses
 import json
 
 import numpy as np
@@ -97,29 +98,65 @@ def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
     assert out.returncode == 2 and "is corrupt" in out.stderr
 
 
-def _check_focus(library, k):
+def _occurrences(lib):    # exploration does not depend on what was learned, only novelty does
+    return [(e["trial"], e["condition"], e["events"]) for e in lib.event_log]
+
+
+def _check_focus(library, L):
+    """The log follows the focus rule. An event is novel from its first occurrence until it is
+    inhibited; it is focused on at its `event_starts`-th occurrence and, with refocus, at each
+    later novel one, until a focus reaches the competence threshold or 1 + `refocus_limit`
+    focuses were spent."""
     for name in set(library.skills) - {"P", "R"}:
         seen = [e for e in library.event_log if name in e["events"]]
         novel = [e for e in seen if name in e["novel"]]
         assert library.skills[name].discovered_at_trial == seen[0]["trial"]
-        assert len(novel) == min(k, len(seen)), (name, len(seen), len(novel))
         assert novel == seen[:len(novel)]
+        if L.refocus_limit == 0:
+            assert len(novel) == min(L.event_starts, len(seen)), (name, len(seen), len(novel))
+            assert not any("competence" in e for e in seen)
+            continue
+        assert not any(name in e.get("competence", {}) for e in novel[:L.event_starts - 1])
+        rates = [e["competence"][name] for e in novel[L.event_starts - 1:]]
+        assert len(rates) <= 1 + L.refocus_limit
+        assert all(r < L.competence_threshold for r in rates[:-1]), (name, rates)
+        assert all(float(r * L.competence_runs).is_integer() for r in rates)
+        if len(novel) < len(seen):     # inhibited: competent, or out of refocuses
+            assert rates[-1] >= L.competence_threshold or len(rates) == 1 + L.refocus_limit, (name, rates)
+
+
+def _learn(overrides):
+    cfg = load_config(overrides=TINY + overrides)
+    with SerialExecutor(cfg) as ex:
+        return cfg, FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex).run()
 
 
 def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
     """event_starts = K: the event stays novel until it has occurred K times (then its skill is
     learned from the best of those K actions); one seen fewer times is learned after exploration.
     The default, 1, focuses at the first occurrence."""
-    _check_focus(tiny_library, tiny_cfg.learning.event_starts)
-    cfg = load_config(overrides=TINY + ["learning.event_starts=3"])
-    with SerialExecutor(cfg) as ex:
-        later = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex).run()
-    _check_focus(later, 3)
-    def occurrences(lib):    # exploration does not depend on K, only what is still novel does
-        return [(e["trial"], e["condition"], e["events"]) for e in lib.event_log]
-    assert occurrences(later) == occurrences(tiny_library)
+    _check_focus(tiny_library, tiny_cfg.learning)
+    cfg, later = _learn(["learning.event_starts=3", "learning.refocus_limit=0"])
+    _check_focus(later, cfg.learning)
+    assert _occurrences(later) == _occurrences(tiny_library)
     assert any(not np.array_equal(later.skills[n].theta, tiny_library.skills[n].theta)
                for n in TINY_DETECTORS)
+
+
+def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
+    """Competence-based inhibition: a skill whose check falls short of the threshold leaves its
+    event novel, and the event's next occurrence makes the infant learn again."""
+    cfg, again = _learn(["learning.refocus_limit=2", "learning.competence_runs=2"])
+    _check_focus(again, cfg.learning)
+    assert _occurrences(again) == _occurrences(tiny_library)
+    focuses = {n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS}
+    assert max(focuses.values()) > 1, focuses      # T's first skill fails its check at trial 22
+    assert again.trials > tiny_library.trials
+    # The infant restricted to fewer detectors keeps only its own skills' competence.
+    both = {"trial": 1, "condition": "close", "events": ["S", "T"], "novel": ["S", "T"],
+            "competence": {"S": 0.5, "T": 1.0}}
+    only_t = dataclasses.replace(again, event_log=[both]).for_detectors(["T"])
+    assert only_t.event_log == [{**both, "events": ["T"], "novel": ["T"], "competence": {"T": 1.0}}]
 
 
 def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg, tiny_library):

@@ -80,7 +80,9 @@ class SkillLibrary:
         for entry in self.event_log:
             events = [e for e in entry["events"] if e in keep]
             if events:
-                log.append({**entry, "events": events, "novel": [e for e in entry["novel"] if e in keep]})
+                log.append({**entry, "events": events, "novel": [e for e in entry["novel"] if e in keep],
+                            **({"competence": {e: v for e, v in entry["competence"].items() if e in keep}}
+                               if "competence" in entry else {})})
         lib = SkillLibrary(self.seed, detectors, out, [m for m in self.missing if m in keep], log,
                            self.trials, self.wall_s, self.condition_images, self.exploration_tips,
                            self.provenance, self.affordance_threshold, self.diverged_trials)

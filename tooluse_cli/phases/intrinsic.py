@@ -79,12 +79,13 @@ class FreePlay:
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
     def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int,
-              seen_in: list[str] | None = None) -> np.ndarray:
+              seen_in: list[str] | None = None, attempt: int = 0) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
-        random stream makes it independent of which other skills the infant learns.
+        random stream (one per attempt: a refocus is a new one) makes it independent of which
+        other skills the infant learns.
         seen_in: the condition each start was run from when it produced the event; PI^BB then
         practises the chosen start's condition `focus_repeats` more times per sample."""
-        rng = self._stream(0x5C1, name_code(task.name))
+        rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         if seen_in is not None:
@@ -115,24 +116,76 @@ class FreePlay:
         costs = self._evaluate(task, np.array(candidates * self.L.final_repeats), conditions, rng)
         return candidates[int(np.argmin(costs.reshape(self.L.final_repeats, -1).mean(0)))].copy()
 
+    def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
+        """How reliably a just-learned skill produces its event: its success rate from each
+        condition over `competence_runs` runs with motor noise (own stream per attempt)."""
+        rng = self._stream(0xC0E, name_code(task.name), attempt)
+        n, conds = self.L.competence_runs, list(self.states)
+        rs = self._run([(with_motor_noise(theta, rng, self.L), self.states[c]) for c in conds for _ in range(n)])
+        hits = np.array([task.success(r) for r in rs]).reshape(len(conds), n)
+        return {c: float(h.mean()) for c, h in zip(conds, hits)}
+
     # ------------------------------------------------------------------ phases --
     def explore(self):
         """Random actions for the whole budget. A detected event that is still novel makes the
         infant focus once it has occurred `event_starts` times (1: at its first occurrence):
         PI^BB learns its skill from the best of the actions that produced it, from every
-        condition and most from the one where that action produced it, then the event is
-        inhibited. Events seen fewer times are learned after exploration from what there is."""
+        condition and most from the one where that action produced it. Then the event is
+        inhibited, once the skill produces it reliably (competence: `competence_threshold` from
+        some condition) or after `refocus_limit` further focuses: until then each new occurrence
+        makes the infant focus again, from the better of its skill and the new action.
+        Events seen fewer than `event_starts` times are learned after exploration from what
+        there is."""
         learned: dict[str, tuple[np.ndarray, int]] = {}
         producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}  # (trial, theta, condition)
+        inhibited: set[str] = set()
+        focuses: dict[str, list[dict[str, float]]] = {}      # each focus's competence by condition
+        kept_rates: dict[str, dict[str, float]] = {}         # ... and the kept skill's
         log, tips = [], {c: [] for c in self.states}
         extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
 
-        def focus(name: str) -> None:
-            first = producers[name][0][0]
-            starts, seen_in = [th for _, th, _ in producers[name]], [c for *_, c in producers[name]]
-            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates, seen_in)
-            learned[name] = (theta, first)
+        def focus(name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
+            """Learn `name`'s skill; -> its competence (None when not measured). The skill kept
+            is the most competent of its focuses."""
+            attempt = len(focuses.setdefault(name, []))
+            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates,
+                               seen_in, attempt)
+            if self.L.refocus_limit == 0:       # nothing to decide: no runs spent on it
+                learned[name] = (theta, producers[name][0][0])
+                inhibited.add(name)
+                return None
+            rates = self.competence(self.tasks[name], theta, attempt)
+            best = max(rates.values())
+            if not focuses[name] or best > max(max(f.values()) for f in focuses[name]):
+                learned[name] = (theta, producers[name][0][0])
+                kept_rates[name] = rates
+            focuses[name].append(rates)
+            if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
+                inhibited.add(name)
+            return best
+
+        def first_focus(name: str) -> float | None:
+            return focus(name, [th for _, th, _ in producers[name]], [c for *_, c in producers[name]])
+
+        def occurred(fired: list[str], theta: np.ndarray, c: str) -> None:
+            """Events seen at trial `explored`: log them, focus on the ones still novel."""
+            entry = {"trial": explored, "condition": c, "events": fired,
+                     "novel": [n for n in fired if n not in inhibited]}
+            log.append(entry)
+            for name in entry["novel"]:
+                if name not in producers:
+                    self.progress("event", skill=name, trial=explored, trials=self.trials)
+                producers.setdefault(name, []).append((explored, theta, c))
+                if name in learned:     # not yet competent: practise again, from the better of
+                    rates = kept_rates[name]           # the skill and this new action
+                    competence = focus(name, [learned[name][0], theta], [max(rates, key=rates.get), c])
+                elif len(producers[name]) == self.L.event_starts:
+                    competence = first_focus(name)
+                else:
+                    continue
+                if competence is not None:
+                    entry.setdefault("competence", {})[name] = competence
 
         while explored < self.L.explore_trials:
             batch = [self._random_action() for _ in range(min(self.L.explore_batch,
@@ -151,21 +204,12 @@ class FreePlay:
                     del best[self.L.extrinsic_starts:]
                 fired = [n for n, det in self.detectors.items() if det.detect(r.change)]
                 if fired:
-                    log.append({"trial": explored, "condition": c, "events": fired,
-                                "novel": [n for n in fired if n not in learned]})
-                for name in fired:
-                    if name in learned:
-                        continue
-                    if name not in producers:
-                        self.progress("event", skill=name, trial=explored, trials=self.trials)
-                    producers.setdefault(name, []).append((explored, theta, c))
-                    if len(producers[name]) == self.L.event_starts:
-                        focus(name)
+                    occurred(fired, theta, c)
                 self.progress("explore", explored=explored, budget=self.L.explore_trials,
                               found=sorted(learned), trials=self.trials)
         for name in producers:
             if name not in learned:
-                focus(name)
+                first_focus(name)
         return learned, log, tips, extrinsic_start, explored
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
