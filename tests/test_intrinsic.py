@@ -151,7 +151,9 @@ def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     assert _occurrences(again) == _occurrences(tiny_library)
     focuses = {n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS}
     assert max(focuses.values()) > 1, focuses      # T's first skill fails its check at trial 22
-    assert again.trials > tiny_library.trials
+    for name in TINY_DETECTORS:                     # the skill kept is the most competent
+        rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
+        assert again.skills[name].competence == max(rates), (name, rates)
     # The infant restricted to fewer detectors keeps only its own skills' competence.
     both = {"trial": 1, "condition": "close", "events": ["S", "T"], "novel": ["S", "T"],
             "competence": {"S": 0.5, "T": 1.0}}

@@ -128,12 +128,14 @@ class LearningConfig(_Section):
     # Each PI^BB sample of an event skill is run once from every condition and this many times
     # more from the condition where its start produced the event (0: every condition alike).
     focus_repeats: Annotated[int, Field(ge=0)] = 2
-    # Competence-based inhibition: after a focus the skill is run competence_runs times from
-    # every condition with motor noise; the event is inhibited once the best condition's rate
-    # reaches competence_threshold, else its next occurrence makes the infant focus again, at
-    # most refocus_limit more times (0: inhibited after the first focus, with no check run).
-    refocus_limit: Annotated[int, Field(ge=0)] = 0
-    competence_runs: Annotated[int, Field(ge=1)] = 5
+    # Competence-based inhibition (the paper's infant "actively exercises multiple times to
+    # cause the event so as to learn to produce it reliably"): after a focus the skill is run
+    # competence_runs times from every condition with motor noise; the event is inhibited once
+    # the best condition's rate reaches competence_threshold, else its next occurrence makes
+    # the infant focus again, at most refocus_limit more times, keeping the most competent
+    # skill (0: inhibited after the first focus, no check run; docs/model.md).
+    refocus_limit: Annotated[int, Field(ge=0)] = 3
+    competence_runs: Annotated[int, Field(ge=1)] = 10
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.8
     pibb_samples: Annotated[int, Field(ge=2)] = 8
     pibb_updates: Annotated[int, Field(ge=0)] = 6

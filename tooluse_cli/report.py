@@ -95,7 +95,7 @@ def explore_summary(library) -> dict:
         "seed": library.seed,
         "detectors": library.detectors,
         "skills": {name: {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
-                          "success": s.success, "afforded": s.afforded}
+                          "competence": s.competence, "success": s.success, "afforded": s.afforded}
                    for name, s in library.skills.items()},
         "missing": library.missing,
         "trials": library.trials,

@@ -30,6 +30,9 @@ class Skill:
     # Per training row of both regressors: the skill whose end state the execution started
     # from, "" for an initial condition (what `SkillLibrary.restricted` filters on).
     sources: list[str] = field(default_factory=list)
+    # Event skills: the best condition's rate on the check that kept it (competence-based
+    # inhibition, phases/intrinsic.py); None when no check was run.
+    competence: float | None = None
 
     def __post_init__(self):
         if not self.sources and self.affordance is not None:   # all from initial conditions
@@ -74,7 +77,7 @@ class SkillLibrary:
             out[name] = Skill(name, s.theta, s.origin, s.discovered_at_trial, dict(s.success), {},
                               KernelRegressor(aff.inputs[rows], aff.targets[rows], aff.bandwidth),
                               KernelRegressor(fm.inputs[rows], fm.targets[rows], fm.bandwidth),
-                              [s.sources[i] for i in rows])
+                              [s.sources[i] for i in rows], s.competence)
         detectors = [d for d in self.detectors if d in keep]
         log = []
         for entry in self.event_log:
@@ -112,7 +115,7 @@ class SkillLibrary:
             skills[name] = {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
                             "success": s.success, "afforded": s.afforded,
                             "bandwidth": s.affordance.bandwidth if s.affordance else None,
-                            "sources": s.sources}
+                            "sources": s.sources, "competence": s.competence}
         for c, img in self.condition_images.items():
             arrays[f"condition_image/{c}"] = img
         for c, tips in self.exploration_tips.items():
@@ -157,7 +160,7 @@ class SkillLibrary:
             skills[name] = Skill(name, arrays[f"theta/{name}"], s["origin"], s["discovered_at_trial"],
                                  dict(s["success"]), dict(s["afforded"]),
                                  model("affordance", name, bw), model("forward_model", name, bw),
-                                 list(s["sources"]))
+                                 list(s["sources"]), s.get("competence"))
             rows = len(skills[name].affordance.inputs) if skills[name].affordance else 0
             if len(skills[name].sources) != rows:
                 raise ValueError(f"sources of {name} ({len(skills[name].sources)} for {rows} rows)")

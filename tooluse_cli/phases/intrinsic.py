@@ -5,7 +5,8 @@ extrinsic rewards, then learns affordances and forward models from noisy executi
 Free play is separable by event class. Exploratory actions are independent of what was learned
 (drawn in order from the infant's exploration stream, run in batches on the executor, so the
 number of workers does not matter) and always use the whole budget; each skill is learned at
-the first detection of its event with its own random stream; R and P start from the best
+the detections of its own event (the first, and later ones while it is not yet produced
+reliably) with its own random streams; R and P start from the best
 random actions; every execution that trains affordances and forward models has its own noise
 stream and records which skill (if any) led to its start. So an infant with fewer detectors has
 exactly a subset of a fuller infant's skills and data (`SkillLibrary.restricted`), which is how
@@ -136,7 +137,7 @@ class FreePlay:
         makes the infant focus again, from the better of its skill and the new action.
         Events seen fewer than `event_starts` times are learned after exploration from what
         there is."""
-        learned: dict[str, tuple[np.ndarray, int]] = {}
+        learned: dict[str, tuple[np.ndarray, int, float | None]] = {}   # theta, found, competence
         producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}  # (trial, theta, condition)
         inhibited: set[str] = set()
         focuses: dict[str, list[dict[str, float]]] = {}      # each focus's competence by condition
@@ -152,13 +153,13 @@ class FreePlay:
             theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates,
                                seen_in, attempt)
             if self.L.refocus_limit == 0:       # nothing to decide: no runs spent on it
-                learned[name] = (theta, producers[name][0][0])
+                learned[name] = (theta, producers[name][0][0], None)
                 inhibited.add(name)
                 return None
             rates = self.competence(self.tasks[name], theta, attempt)
             best = max(rates.values())
             if not focuses[name] or best > max(max(f.values()) for f in focuses[name]):
-                learned[name] = (theta, producers[name][0][0])
+                learned[name] = (theta, producers[name][0][0], best)
                 kept_rates[name] = rates
             focuses[name].append(rates)
             if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
@@ -248,7 +249,7 @@ class FreePlay:
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
         learned, log, tips, extrinsic_start, explored = self.explore()
-        thetas = {n: th for n, (th, _) in learned.items()}
+        thetas = {n: th for n, (th, *_) in learned.items()}
         # R is rewarded with the toy at the tool tip (close); P, pulling the tool in, when the
         # tool is away from the toy (the far conditions), as the paper's young infants do. Each
         # starts from the most robust of the best random actions of exploration (not from
@@ -274,7 +275,7 @@ class FreePlay:
                                     [[self.tasks[name].success(r)] for r in rs], self.L.kernel_bandwidth),
                 KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
                                     self.L.kernel_bandwidth),
-                sources)
+                sources, learned[name][2] if name in learned else None)
         samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
         shape = (0, samples, 3)      # a condition no exploratory action started from
         library = SkillLibrary(
