@@ -53,7 +53,10 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     assert summary["seed"] == 1 and summary["detectors"] == ["T"] and "reused" not in first.stderr
     assert {"R", "P"} <= set(summary["skills"])
     for s in summary["skills"].values():
-        assert {"discovered_at_trial", "success", "afforded"} <= set(s)
+        assert {"discovered_at_trial", "focuses", "competence", "success", "afforded"} <= set(s)
+    t, r = summary["skills"]["T"], summary["skills"]["R"]
+    assert 1 <= t["focuses"] <= 2 and 0 <= t["competence"] <= 1      # TINY: refocus_limit 1
+    assert r["focuses"] == 0 and r["competence"] is None
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["trials"] == summary["trials"]
     for fig in ("fig5_exploration", "fig6_affordances"):
         assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 5000

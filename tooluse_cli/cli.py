@@ -134,16 +134,20 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     table = Table(title=f"Infant {seed}: skills ({library.trials} trials{void}, {library.wall_s:.0f} s"
                         f"{', from the store' if reused else ''})")
     conds = list(cfg.conditions)
-    for col in ("skill", "discovered at", *conds):
+    for col in ("skill", "discovered at", "competence (focuses)", *conds):
         table.add_column(col)
     measured = summary.get("reliability", {}).get("success", {})
     for name, s in library.skills.items():
         fresh = measured.get(name)
         cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
                  for c in conds]
-        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial), *cells)
+        skill = summary["skills"][name]
+        competence = "-" if s.competence is None else f"{s.competence:.2f} ({skill['focuses']})"
+        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial),
+                      competence, *cells)
     console.print(table)
-    console.print("success under motor noise per condition"
+    console.print("competence: the kept skill's best rate on its check after a focus; "
+                  "success under motor noise per condition"
                   f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
                   "; * = afforded there")
     if library.missing:

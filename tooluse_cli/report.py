@@ -89,13 +89,20 @@ def affordance_figure(library, path: Path) -> list[Path]:
     return _save(fig, path)
 
 
+def focuses(library, name: str) -> int:
+    """How many times free play focused on an event skill with a competence check (0 for R and
+    P, and when no check was run: `learning.refocus_limit` = 0)."""
+    return sum(name in e.get("competence", {}) for e in library.event_log)
+
+
 def explore_summary(library) -> dict:
     """The explore command's summary.json content."""
     return {
         "seed": library.seed,
         "detectors": library.detectors,
         "skills": {name: {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
-                          "competence": s.competence, "success": s.success, "afforded": s.afforded}
+                          "focuses": focuses(library, name), "competence": s.competence,
+                          "success": s.success, "afforded": s.afforded}
                    for name, s in library.skills.items()},
         "missing": library.missing,
         "trials": library.trials,
