@@ -10,6 +10,7 @@ from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+from tooluse_cli.report import explore_summary
 from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
 from tests.test_cli import tooluse
 
@@ -54,9 +55,9 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     assert {"R", "P"} <= set(summary["skills"])
     for s in summary["skills"].values():
         assert {"discovered_at_trial", "focuses", "competence", "success", "afforded"} <= set(s)
-    t, r = summary["skills"]["T"], summary["skills"]["R"]
-    assert 1 <= t["focuses"] <= 2 and 0 <= t["competence"] <= 1      # TINY: refocus_limit 1
-    assert r["focuses"] == 0 and r["competence"] is None
+    for s in summary["skills"].values():       # TINY: refocus_limit 1; R and P are not checked
+        assert (1 <= s["focuses"] <= 2 and 0 <= s["competence"] <= 1 if s["origin"] == "event"
+                else s["focuses"] == 0 and s["competence"] is None)
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["trials"] == summary["trials"]
     for fig in ("fig5_exploration", "fig6_affordances"):
         assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 5000
@@ -157,6 +158,8 @@ def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     for name in TINY_DETECTORS:                     # the skill kept is the most competent
         rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
         assert again.skills[name].competence == max(rates), (name, rates)
+        shown = explore_summary(again)["skills"][name]
+        assert (shown["focuses"], shown["competence"]) == (focuses[name], max(rates))
     # The infant restricted to fewer detectors keeps only its own skills' competence.
     both = {"trial": 1, "condition": "close", "events": ["S", "T"], "novel": ["S", "T"],
             "competence": {"S": 0.5, "T": 1.0}}
