@@ -90,8 +90,9 @@ def affordance_figure(library, path: Path) -> list[Path]:
 
 
 def focuses(library, name: str) -> int:
-    """How many times free play focused on an event skill with a competence check (0 for R and
-    P, and when no check was run: `learning.refocus_limit` = 0)."""
+    """How many times exploration focused on an event skill with a competence check (0 for R
+    and P, when no check was run, `learning.refocus_limit` = 0, and for an event seen fewer than
+    `event_starts` times, learned after exploration)."""
     return sum(name in e.get("competence", {}) for e in library.event_log)
 
 
