@@ -86,6 +86,8 @@ class FreePlay:
         other skills the infant learns.
         seen_in: the condition each start was run from when it produced the event; PI^BB then
         practises the chosen start's condition `focus_repeats` more times per sample."""
+        # The first attempt keeps the stream a skill always had (so refocus_limit 0 learns the
+        # libraries learned before refocusing existed).
         rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
@@ -141,7 +143,6 @@ class FreePlay:
         producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}  # (trial, theta, condition)
         inhibited: set[str] = set()
         focuses: dict[str, list[dict[str, float]]] = {}      # each focus's competence by condition
-        kept_rates: dict[str, dict[str, float]] = {}         # ... and the kept skill's
         log, tips = [], {c: [] for c in self.states}
         extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
@@ -160,7 +161,6 @@ class FreePlay:
             best = max(rates.values())
             if not focuses[name] or best > max(max(f.values()) for f in focuses[name]):
                 learned[name] = (theta, producers[name][0][0], best)
-                kept_rates[name] = rates
             focuses[name].append(rates)
             if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
                 inhibited.add(name)
@@ -179,7 +179,8 @@ class FreePlay:
                     self.progress("event", skill=name, trial=explored, trials=self.trials)
                 producers.setdefault(name, []).append((explored, theta, c))
                 if name in learned:     # not yet competent: practise again, from the better of
-                    rates = kept_rates[name]           # the skill and this new action
+                    # the kept skill (the first most competent focus) and this new action
+                    rates = max(focuses[name], key=lambda f: max(f.values()))
                     competence = focus(name, [learned[name][0], theta], [max(rates, key=rates.get), c])
                 elif len(producers[name]) == self.L.event_starts:
                     competence = first_focus(name)
