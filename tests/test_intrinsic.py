@@ -150,11 +150,11 @@ def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
 def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     """Competence-based inhibition: a skill whose check falls short of the threshold leaves its
     event novel, and the event's next occurrence makes the infant learn again."""
-    cfg, again = _learn(["learning.refocus_limit=2", "learning.competence_runs=2"])
+    cfg, again = _learn(["learning.refocus_limit=2", "learning.competence_runs=4"])
     _check_focus(again, cfg.learning)
     assert _occurrences(again) == _occurrences(tiny_library)
     focuses = {n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS}
-    assert max(focuses.values()) > 1, focuses      # T's first skill fails its check at trial 22
+    assert max(focuses.values()) > 1, focuses      # T's check: 0.75 at trial 22, then 0.5 at 23
     for name in TINY_DETECTORS:                     # the skill kept is the most competent
         rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
         assert again.skills[name].competence == max(rates), (name, rates)

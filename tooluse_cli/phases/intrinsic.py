@@ -23,7 +23,8 @@ from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB
-from tooluse_cli.phases.rollouts import name_code, param_sigma, run_dmp, skill_job, with_motor_noise
+from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, run_dmp, skill_job,
+                                         success_by_condition, with_motor_noise)
 from tooluse_cli.provenance import provenance
 from tooluse_cli.sim.world import condition_state
 
@@ -121,12 +122,11 @@ class FreePlay:
 
     def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
         """How reliably a just-learned skill produces its event: its success rate from each
-        condition over `competence_runs` runs with motor noise (own stream per attempt)."""
-        rng = self._stream(0xC0E, name_code(task.name), attempt)
-        n, conds = self.L.competence_runs, list(self.states)
-        rs = self._run([(with_motor_noise(theta, rng, self.L), self.states[c]) for c in conds for _ in range(n)])
-        hits = np.array([task.success(r) for r in rs]).reshape(len(conds), n)
-        return {c: float(h.mean()) for c, h in zip(conds, hits)}
+        condition over `competence_runs` runs with motor noise (own streams per attempt)."""
+        n = self.L.competence_runs
+        jobs = repeated_jobs(task.name, theta, self.states, n,
+                             (self.seed, 0xC0E, name_code(task.name), attempt), self.L)
+        return success_by_condition(task, self._map(jobs), list(self.states), n)
 
     # ------------------------------------------------------------------ phases --
     def explore(self):

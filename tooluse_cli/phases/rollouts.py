@@ -65,6 +65,22 @@ def skill_job(name: str, theta: np.ndarray, start, home: np.ndarray, rng: np.ran
     return theta, start, home if name in EXTRINSIC else None
 
 
+def repeated_jobs(name: str, theta: np.ndarray, states: dict, runs: int, key: tuple,
+                  learning) -> list:
+    """`runs` noisy executions of skill `name` from each of `states` {condition: WorldState},
+    condition by condition. Run k from the i-th condition draws its noise from its own stream
+    (*key, i, k), so a rate does not depend on the workers or on the other runs."""
+    return [skill_job(name, theta, st, st.posture, np.random.default_rng([*key, i, k]), learning)
+            for i, st in enumerate(states.values()) for k in range(runs)]
+
+
+def success_by_condition(task, rollouts: list, conditions: list[str], runs: int) -> dict[str, float]:
+    """{condition: share of its `runs` rollouts (laid out as repeated_jobs makes them) in which
+    `task` succeeded}."""
+    hits = np.array([bool(task.success(r)) for r in rollouts]).reshape(len(conditions), runs)
+    return {c: float(h.mean()) for c, h in zip(conditions, hits)}
+
+
 def run_dmp(job) -> Rollout:
     """job = (theta, start WorldState, return_to). Runs in an executor worker. With a posture
     in return_to (after P and R: the condition's) the arm goes back there and the toy stays:
