@@ -133,10 +133,12 @@ class LearningConfig(_Section):
     # competence_runs times from every condition with motor noise; the event is inhibited once
     # the best condition's rate reaches competence_threshold, else its next occurrence makes
     # the infant focus again, at most refocus_limit more times, keeping the most competent
-    # skill (0: inhibited after the first focus, no check run; docs/model.md).
-    refocus_limit: Annotated[int, Field(ge=0)] = 3
-    competence_runs: Annotated[int, Field(ge=1)] = 10
-    competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.8
+    # skill (0: inhibited after the first focus, no check run; docs/model.md). The threshold
+    # sits above the 0.8 a reliable skill must reach: the best of four conditions' 20-run
+    # rates reads high, by about one standard error (0.09) for a skill at 0.8.
+    refocus_limit: Annotated[int, Field(ge=0)] = 5
+    competence_runs: Annotated[int, Field(ge=1)] = 20
+    competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_samples: Annotated[int, Field(ge=2)] = 8
     pibb_updates: Annotated[int, Field(ge=0)] = 6
     pibb_h: Positive = 10.0
