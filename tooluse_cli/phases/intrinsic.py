@@ -147,6 +147,10 @@ class FreePlay:
         extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
         explored = 0
 
+        def kept_rates(name: str) -> dict[str, float]:
+            """The check rates of the skill kept: its first most competent focus."""
+            return max(focuses[name], key=lambda f: max(f.values()))
+
         def focus(name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
             """Learn `name`'s skill; -> its competence (None when not measured). The skill kept
             is the most competent of its focuses."""
@@ -159,7 +163,7 @@ class FreePlay:
                 return None
             rates = self.competence(self.tasks[name], theta, attempt)
             best = max(rates.values())
-            if not focuses[name] or best > max(max(f.values()) for f in focuses[name]):
+            if not focuses[name] or best > max(kept_rates(name).values()):
                 learned[name] = (theta, producers[name][0][0], best)
             focuses[name].append(rates)
             if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
@@ -179,8 +183,7 @@ class FreePlay:
                     self.progress("event", skill=name, trial=explored, trials=self.trials)
                 producers.setdefault(name, []).append((explored, theta, c))
                 if name in learned:     # not yet competent: practise again, from the better of
-                    # the kept skill (the first most competent focus) and this new action
-                    rates = max(focuses[name], key=lambda f: max(f.values()))
+                    rates = kept_rates(name)            # the kept skill and this new action
                     competence = focus(name, [learned[name][0], theta], [max(rates, key=rates.get), c])
                 elif len(producers[name]) == self.L.event_starts:
                     competence = first_focus(name)
