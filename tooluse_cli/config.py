@@ -137,11 +137,6 @@ class LearningConfig(_Section):
     # sits above the 0.8 a reliable skill must reach: the best of four conditions' 20-run
     # rates reads high, by about one standard error (0.09) for a skill at 0.8.
     refocus_limit: Annotated[int, Field(ge=0)] = 5
-    # A refocus consolidates a skill that already produces its event: each PI^BB sample is run
-    # refocus_repeats more times from the condition where the skill's check went best, and
-    # PI^BB starts from refocus_sigma_scale times the first focus's exploration noise.
-    refocus_repeats: Annotated[int, Field(ge=0)] = 2
-    refocus_sigma_scale: Annotated[float, Field(gt=0, le=1)] = 1.0
     competence_runs: Annotated[int, Field(ge=1)] = 20
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_samples: Annotated[int, Field(ge=2)] = 8

@@ -93,11 +93,9 @@ class FreePlay:
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         if seen_in is not None:
-            repeats = self.L.refocus_repeats if attempt else self.L.focus_repeats
-            conditions = [seen_in[k]] * repeats + list(conditions)
+            conditions = [seen_in[k]] * self.L.focus_repeats + list(conditions)
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
-        scale = self.L.refocus_sigma_scale if attempt else 1.0
-        opt = PIBB(evaluated[0][1], scale * param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
+        opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
                    n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
