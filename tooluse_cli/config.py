@@ -136,8 +136,8 @@ class LearningConfig(_Section):
     # skill (0: inhibited after the first focus, no check run; docs/model.md). The threshold
     # sits above the 0.8 a reliable skill must reach: the best of four conditions' 20-run
     # rates reads high, by about one standard error (0.09) for a skill at 0.8. Ten refocuses:
-    # in the paper infants only T ever needs more than five, and two of five such infants
-    # pass a later check (docs/model.md).
+    # in the paper infants only T ever needs more than five, and two of the four T skills
+    # still short after five pass a later check (docs/model.md).
     refocus_limit: Annotated[int, Field(ge=0)] = 10
     competence_runs: Annotated[int, Field(ge=1)] = 20
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
