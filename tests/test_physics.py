@@ -153,3 +153,90 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
     assert r.diverged and not r.change.changed and fp.diverged == 1 and fp.trials == 1
     np.testing.assert_allclose(r.end.toy.xyz, start.toy.xyz, atol=1e-3)
     np.testing.assert_allclose(r.end.posture, start.posture, atol=0.02)
+
+
+# ------------------------------------------------- the two-step far route (MODEL.md §3a) --
+FAR = ["far_near_above", "far_above", "far_side"]
+_UP, _DOWN = 0.09, 0.017
+# Pushes of the size event skills are shaped for (the toy moved 1-5 cm), each from where a
+# skill would start it: behind the toy (S), right of it (W), left of it (E).
+PUSHES = {"S_short": [(0.04, 0, _UP), (0.037, 0, _DOWN), (0.0, 0, _DOWN)],
+          "S_long": [(0.04, 0, _UP), (0.037, 0, _DOWN), (-0.02, 0, _DOWN)],
+          "W": [(0.0, -0.08, _UP), (0.0, -0.08, _DOWN), (0.0, -0.015, _DOWN)],
+          "E": [(0.0, 0.08, _UP), (0.0, 0.08, _DOWN), (0.0, 0.015, _DOWN)]}
+
+
+def _along(ik, world, start, waypoints, xy):
+    from tooluse_cli.sim.scripted import blade_path
+    q = blade_path(ik, start.posture, [(xy[0] + dx, xy[1] + dy, z) for dx, dy, z in waypoints],
+                   tilt_deg=40.0, yaw_deg=45.0)
+    return world.run_trial(q, start, images=False)
+
+
+def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
+    """The area's nearest point is >= 6 cm from the toy's start, at least twice the push event
+    skills are shaped for."""
+    (x, y), (cx, cy), half = cfg.conditions["close"].toy_xy, cfg.scene.area_centre, cfg.scene.area_size / 2
+    gap = np.hypot(max(abs(x - cx) - half, 0.0), max(abs(y - cy) - half, 0.0))
+    assert gap >= 0.06 - 1e-9 and gap >= 2 * cfg.learning.event_shaping_cap
+
+
+@pytest.mark.parametrize("condition", ["close", *FAR])
+def test_a_push_cannot_retrieve(world, ik, cfg, condition):
+    """From every condition a push moves the toy but leaves it out of the area."""
+    from tooluse_cli.mind.tasks import in_area
+    start = world.condition_state(condition)
+    xy = cfg.conditions[condition].toy_xy
+    for kind, waypoints in PUSHES.items():
+        out = _along(ik, world, start, waypoints, xy)
+        moved = np.linalg.norm(out.toy_displacement[:2])
+        assert 0.01 < moved < 0.06, (kind, moved)
+        assert not in_area(cfg, out.end.toy.xyz), (kind, out.end.toy.xyz)
+
+
+@pytest.mark.parametrize("condition", FAR)
+def test_a_hook_then_a_drag_retrieves_from_far(world, ik, cfg, condition):
+    """Down behind the toy (it hardly moves from the side postures; from `far_above` the blade
+    comes in from the right and shoves it ~4 cm left), then a drag from where the hook left the
+    tool: the toy travels ~9.5 cm and ends in the area."""
+    from tooluse_cli.mind.tasks import in_area
+    start = world.condition_state(condition)
+    xy = cfg.conditions[condition].toy_xy
+    hook = _along(ik, world, start, [(0.04, 0, _UP), (0.037, 0, 0.02)], xy)
+    assert not in_area(cfg, hook.end.toy.xyz)
+    toy = hook.end.toy.xyz
+    drag = _along(ik, world, hook.end, [(0.035, 0, 0.018), (cfg.scene.area_centre[0] + 0.03 - toy[0], -0.005, 0.018)],
+                  toy[:2])
+    assert in_area(cfg, drag.end.toy.xyz), drag.end.toy.xyz
+    assert drag.toy_displacement[0] < -0.06
+
+
+def test_default_postures_put_the_blade_where_the_scene_says(cfg):
+    """config's default postures are sim.scripted's blade targets solved (within 4 mm: the IK tolerance and 0.1 deg rounding), so the
+    geometry and the postures cannot drift apart (`python -m tooluse_cli.sim.scripted`)."""
+    from tooluse_cli.sim.modelgen import BLADE_SIZE, NECK_DROP, STICK_LENGTH
+    from tooluse_cli.sim.scripted import CONDITION_BLADE, HOOKED_BLADE
+
+    def blade(posture_deg):
+        X = kin.rake_in_world(np.deg2rad(posture_deg))
+        return X[:3, :3] @ [STICK_LENGTH + BLADE_SIZE[0] / 2, 0, -NECK_DROP] + X[:3, 3]
+
+    for name, ((dx, dy, z), _) in CONDITION_BLADE.items():
+        c = cfg.conditions[name]
+        assert np.linalg.norm(blade(c.posture_deg) - [c.toy_xy[0] + dx, c.toy_xy[1] + dy, z]) < 0.004, name
+    for name, ((ox, oy), (dx, dy, z)) in HOOKED_BLADE.items():
+        h = cfg.hooked_starts[name]
+        np.testing.assert_allclose(h.toy_xy, np.add(cfg.conditions["close"].toy_xy, (ox, oy)), atol=1e-9)
+        assert np.linalg.norm(blade(h.posture_deg) - [h.toy_xy[0] + dx, h.toy_xy[1] + dy, z]) < 0.004, name
+
+
+@pytest.mark.parametrize("name", ["south_2", "south_3_left", "south_3_right", "left_4", "raised"])
+def test_hooked_starts_are_behind_the_toy_clear_and_at_rest(world, cfg, name):
+    """R's hooked starts: the blade north of the toy and clear of it and the table; holding the
+    posture moves nothing."""
+    from tooluse_cli.sim.world import condition_state
+    start = condition_state(cfg, name)
+    assert min(world.clearance(start).values()) > 0.001
+    assert world.tip_position(start.posture)[0] > start.toy.xyz[0] + 0.03
+    out = world.run_trial(hold(start), start, images=False)
+    assert np.linalg.norm(out.toy_path - start.toy.xyz, axis=1).max() < 1e-3

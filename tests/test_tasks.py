@@ -23,7 +23,8 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     start = world.condition_state("close")
     x, y = cfg.conditions["close"].toy_xy
     area = cfg.scene.area_centre
-    round_it = [(x + 0.04, y + 0.12, 0.03), (x - 0.06, y + 0.12, 0.03), (area[0], area[1], 0.03)]
+    # into the area's north strip: the blade reaches the table only north of x = 0.47
+    round_it = [(x + 0.04, y + 0.12, 0.03), (x - 0.06, y + 0.12, 0.03), (area[0] + 0.035, area[1], 0.03)]
     r = rollout_of(world, world.run_trial(blade_path(ik, start.posture, round_it, tilt_deg=40.0,
                                                     yaw_deg=45.0), start))
     assert np.linalg.norm(r.toy_displacement[:2]) < cfg.learning.pull_toy_tolerance

@@ -16,6 +16,8 @@ from tooluse_cli.errors import ConfigError
 from tooluse_cli.sim import kinematics as kin
 
 Vec2 = tuple[float, float]
+# The toy's start in every condition (m): at the far edge of the blade's reach on the table.
+TOY_START = (0.555, -0.26)
 Vec3 = tuple[float, float, float]
 Joints = tuple[float, float, float, float, float, float, float]
 Positive = Annotated[float, Field(gt=0)]
@@ -54,9 +56,10 @@ class CameraConfig(_Section):
 
 
 class SceneConfig(_Section):
-    # Straight south of the toy (R = pull it towards you), where the tool tip can reach at
-    # table height (IK grid), and out of the toy's start (docs/model.md).
-    area_centre: Vec2 = (0.46, -0.33)
+    # South of the toy (R = pull it towards you): its north edge (x = 0.495) 6 cm short of the
+    # toy's start, so that no push an event skill is shaped for brings the toy in (MODEL.md §3a),
+    # and inside the blade's reach at table height (x >= 0.47), so P can bring the tip in.
+    area_centre: Vec2 = (0.445, -0.27)
     area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.10
 
 
@@ -97,19 +100,37 @@ class ConditionConfig(_Section):
 
 
 def default_conditions() -> dict[str, ConditionConfig]:
-    """Paper Fig. 3. Postures solved by inverse kinematics for the blade centre at: `close` 16 mm
-    behind (north of) the toy's far edge, 2 cm up, clear of toy and table (hooked, not touching);
-    `far_near_above` 3 cm above the toy's near half; `far_above` 11 cm away towards the robot's
-    right, raised; `far_side` 13 cm to the left, level with the toy's far edge, 10 cm up. The toy
-    lies at the same place in all four, as in the paper's Fig. 5."""
-    toy = (0.55, -0.28)
+    """Paper Fig. 3. Postures solved by inverse kinematics (`sim.scripted.solve_posture`) for the
+    blade-centre targets in `sim.scripted.CONDITION_BLADE`: `close` hooked 6 mm behind (north
+    of) the toy's far edge, 2.3 cm up, clear of toy and table; `far_near_above` 9 cm above the
+    toy's near half; `far_above` 11 cm away towards the robot's right, raised; `far_side` 13 cm
+    to the left, beyond the toy's far edge, 10 cm up. The toy lies at the same place in all
+    four, as in the paper's Fig. 5: at the far edge of where the blade reaches the table (its
+    centre reaches x = 0.595 m there), so that it must travel 6 cm to enter the area."""
+    toy = TOY_START
     postures = {
-        "close": (-46.6, 34.4, 27.8, 21.6, 12.5, -3.0, -0.5),
-        "far_near_above": (-12.6, 32.1, 32.8, 36.1, 7.0, -48.8, -18.8),
-        "far_above": (-0.9, 33.5, 24.0, 34.5, 12.9, -56.4, -20.0),
-        "far_side": (-25.1, 30.0, 40.0, 50.6, 0.5, -30.3, -7.2),
+        "close": (-46.7, 33.4, 28.0, 22.0, 12.4, -2.6, -0.9),
+        "far_near_above": (-12.7, 31.5, 33.5, 36.7, 7.5, -48.5, -19.4),
+        "far_above": (-1.2, 32.9, 25.1, 35.5, 13.8, -56.2, -20.0),
+        "far_side": (-25.7, 30.0, 40.0, 51.4, 0.7, -27.0, -7.5),
     }
     return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, q in postures.items()}
+
+
+def default_hooked_starts() -> dict[str, ConditionConfig]:
+    """States like those a hooking skill leaves (the toy pushed a few cm, the blade behind it),
+    from which R practises besides `close` (MODEL.md §3: R retrieves whatever is at the tool,
+    wherever a hooking skill leaves it). Postures solved by inverse kinematics for
+    `sim.scripted.HOOKED_BLADE` (toy offset from its start, blade offset from the toy)."""
+    starts = {
+        "south_2": ((-32.9, 43.0, 27.9, 27.0, 11.2, 0.0, -17.7), (-0.02, 0.0)),
+        "south_3_left": ((-26.5, 46.3, 28.3, 33.6, 10.4, 0.0, -20.0), (-0.03, 0.015)),
+        "south_3_right": ((-29.6, 45.9, 27.7, 28.7, 10.9, 0.0, -20.0), (-0.03, -0.015)),
+        "left_4": ((-38.3, 37.4, 28.5, 26.9, 11.5, 0.0, -11.3), (-0.005, 0.04)),
+        "raised": ((-30.4, 45.9, 27.2, 30.5, 10.5, 0.0, -20.0), (-0.025, 0.0)),
+    }
+    return {name: ConditionConfig(posture_deg=q, toy_xy=(TOY_START[0] + dx, TOY_START[1] + dy))
+            for name, (q, (dx, dy)) in starts.items()}
 
 
 class LearningConfig(_Section):
@@ -152,6 +173,14 @@ class LearningConfig(_Section):
     # (0: the cheapest evaluated, on its single noisy run).
     final_candidates: Annotated[int, Field(ge=0)] = 3
     final_repeats: Annotated[int, Field(ge=1)] = 2
+    # An event skill's shaping: the toy's shift along its direction counts up to this (m), well
+    # below the 6 cm the toy must travel to the area, so an event skill is a push, not a
+    # retrieval (MODEL.md §3a); the success bonus then rewards producing the event reliably.
+    event_shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
+    # R practises from `close` (counted this many times) and from every `hooked_starts` state,
+    # so that it retrieves from wherever a hooking skill leaves the tool (false: `close` alone).
+    retrieve_from_hooked: bool = True
+    retrieve_close_weight: Annotated[int, Field(ge=1, le=10)] = 2
     # R and P (extrinsic) get their own budget of updates: every infant practises them.
     extrinsic_updates: Annotated[int, Field(ge=0)] = 10
     # ... starting from the best of this many of the best exploratory actions under their cost.
@@ -234,6 +263,8 @@ class Config(_Section):
     lab: LabConfig = LabConfig()
     study: StudyConfig = StudyConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
+    # The states besides `close` that R practises from (learning.retrieve_from_hooked).
+    hooked_starts: dict[str, ConditionConfig] = Field(default_factory=default_hooked_starts)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"
 
@@ -314,9 +345,10 @@ def load_config(profile: str | None = None, config_file: Path | None = None,
     for item in overrides:
         path, value = parse_override(item)
         data = _merge(data, _nest(path, value))
-    if "conditions" in data:  # a partial condition table refines the defaults, not replaces them
-        defaults = {k: v.model_dump() for k, v in default_conditions().items()}
-        data["conditions"] = _merge(defaults, data["conditions"])
+    # A partial condition table refines the defaults, not replaces them.
+    for key, default in (("conditions", default_conditions), ("hooked_starts", default_hooked_starts)):
+        if key in data:
+            data[key] = _merge({k: v.model_dump() for k, v in default().items()}, data[key])
     try:
         return Config.model_validate(data)
     except ValidationError as err:

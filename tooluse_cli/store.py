@@ -21,7 +21,8 @@ from tooluse_cli.mind.library import SCHEMA as LIBRARY_SCHEMA, SkillLibrary
 STORE_SCHEMA = 2
 DEFAULT_STORE = Path("tooluse-runs")
 # What free play depends on (not seed-like study settings, not the lab).
-LIBRARY_SECTIONS = ("physics", "camera", "scene", "perception", "trial", "learning", "conditions")
+LIBRARY_SECTIONS = ("physics", "camera", "scene", "perception", "trial", "learning", "conditions",
+                    "hooked_starts")
 
 
 def library_key(cfg: Config, seed: int, detectors) -> str:

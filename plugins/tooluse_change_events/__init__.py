@@ -39,6 +39,7 @@ class ChangeEventDetector:
     """Detects one event class; the skill it drives carries the same name."""
     name: str
     jerk_shift: float
+    shaping_cap: float = 0.025   # m: see `score`
 
     @property
     def description(self) -> str:
@@ -51,7 +52,9 @@ class ChangeEventDetector:
 
     def score(self, change: ChangeObservation) -> float:
         """Shaping for learning the skill (higher is better, ~metres): the toy's shift along
-        this direction minus half the sideways shift; for T, change without displacement."""
+        this direction minus half the sideways shift, each counted up to `shaping_cap`
+        (`learning.event_shaping_cap`: a push, not a drag to the area); for T, change without
+        displacement."""
         if not change.changed or not np.all(np.isfinite(change.shift_m)):
             return 0.0
         east, north = change.shift_m
@@ -59,9 +62,11 @@ class ChangeEventDetector:
             return 0.03 * min(change.distance / 12.0, 1.0) - max(0.0, np.hypot(east, north) - self.jerk_shift)
         along, across = {"N": (north, east), "S": (-north, east), "E": (east, north),
                          "W": (-east, north)}[self.name]
-        return float(np.clip(along, -0.1, 0.1) - 0.5 * min(abs(across), 0.1))
+        cap = self.shaping_cap
+        return float(np.clip(along, -cap, cap) - 0.5 * min(abs(across), cap))
 
 
 @hookimpl
 def tooluse_event_detectors(config):
-    return [ChangeEventDetector(name, config.perception.jerk_shift) for name in EVENT_CLASSES]
+    return [ChangeEventDetector(name, config.perception.jerk_shift, config.learning.event_shaping_cap)
+            for name in EVENT_CLASSES]

@@ -42,6 +42,8 @@ class FreePlay:
         self.progress = progress or (lambda *a, **k: None)
         self.explore_rng = np.random.default_rng([seed, 0x1AB])
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
+        # Where skills may practise: the conditions, and R's hooked starts.
+        self.practice_states = {**self.states, **{h: condition_state(cfg, h) for h in cfg.hooked_starts}}
         self.trials = self.diverged = 0
 
     # ---------------------------------------------------------------- helpers --
@@ -76,7 +78,7 @@ class FreePlay:
         if len(conditions) == 1:
             conditions = conditions * self.L.single_condition_repeats
         noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice_with_noise else (lambda th: th)
-        rs = self._run([(noisy(th), self.states[c]) for th in thetas for c in conditions],
+        rs = self._run([(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
                        return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
@@ -217,6 +219,12 @@ class FreePlay:
                 first_focus(name)
         return learned, log, tips, extrinsic_start, explored
 
+    def retrieve_conditions(self) -> list[str]:
+        """The starts R practises from, one entry per run of each sample."""
+        if not self.L.retrieve_from_hooked:
+            return ["close"]
+        return ["close"] * self.L.retrieve_close_weight + list(self.cfg.hooked_starts)
+
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
         event skills lead to (two-step data: the lab chains skills).
@@ -254,12 +262,14 @@ class FreePlay:
         t0 = time.perf_counter()
         learned, log, tips, extrinsic_start, explored = self.explore()
         thetas = {n: th for n, (th, *_) in learned.items()}
-        # R is rewarded with the toy at the tool tip (close); P, pulling the tool in, when the
-        # tool is away from the toy (the far conditions), as the paper's young infants do. Each
-        # starts from the most robust of the best random actions of exploration (not from
-        # event skills, so that R and P are the same whichever IM events an infant has).
+        # R is rewarded with the toy at the tool tip: from `close` and, where hooking skills
+        # leave the tool, the hooked starts (MODEL.md §3: R retrieves what is at the tool,
+        # wherever it is); P, pulling the tool in, when the tool is away from the toy (the far
+        # conditions), as the paper's young infants do. Each starts from the most robust of the
+        # best random actions of exploration (not from event skills, so that R and P are the
+        # same whichever IM events an infant has).
         far = [c for c in self.states if c != "close"]
-        for name, conditions in (("R", ["close"]), ("P", far)):
+        for name, conditions in (("R", self.retrieve_conditions()), ("P", far)):
             starts = [theta for *_, theta in extrinsic_start[name]]
             if not starts:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]

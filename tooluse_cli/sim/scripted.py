@@ -77,9 +77,65 @@ SCRIPTED_ACTIONS = {
 }
 
 
+# Where each initial condition puts the blade centre, relative to the toy's (x, y) (m), and how
+# far from upright and across the table the blade may be (deg). The postures in
+# config.default_conditions are these, solved by `solve_posture` (a test checks they still are).
+CONDITION_BLADE = {
+    "close": ((0.037, 0.0, 0.023), 20.0),          # hooked: 6 mm behind the toy's far edge
+    "far_near_above": ((-0.019, -0.018, 0.092), 40.0),
+    "far_above": ((-0.073, -0.082, 0.087), 40.0),
+    "far_side": ((0.045, 0.13, 0.10), 40.0),
+}
+# R's hooked starts (config.default_hooked_starts): the toy's offset from its start, and the
+# blade centre's from the toy, as event skills leave them (a push of 2-4 cm, the blade behind).
+HOOKED_BLADE = {
+    "south_2": ((-0.02, 0.0), (0.037, 0.0, 0.027)),
+    "south_3_left": ((-0.03, 0.015), (0.04, 0.0, 0.03)),
+    "south_3_right": ((-0.03, -0.015), (0.04, 0.005, 0.03)),
+    "left_4": ((-0.005, 0.04), (0.037, -0.01, 0.025)),
+    "raised": ((-0.025, 0.0), (0.045, 0.0, 0.05)),
+}
+
+
+def solve_posture(ik: BladeIK, blade_xyz, tolerance_deg: float, guess: np.ndarray) -> np.ndarray:
+    """The posture (rad) putting the blade centre at blade_xyz (within 2 mm) near `guess`."""
+    q = ik.solve(blade_xyz, guess, tilt_deg=tolerance_deg, yaw_deg=tolerance_deg, tol=0.002,
+                 stay_near=0.1, tries=40)
+    if q is None:
+        raise RuntimeError(f"no posture puts the blade at {np.round(blade_xyz, 3).tolist()}")
+    return q
+
+
+def solve_scene_postures(toy_xy) -> dict[str, dict[str, tuple]]:
+    """{"conditions" | "hooked_starts": {name: (posture_deg rounded to 0.1, toy_xy)}} for a toy
+    starting at toy_xy: what config's defaults hold (`python -m tooluse_cli.sim.scripted`)."""
+    from tooluse_cli.config import default_conditions
+
+    ik, tx, ty = BladeIK(), *toy_xy
+    guesses = {n: np.deg2rad(c.posture_deg) for n, c in default_conditions().items()}
+    out: dict[str, dict[str, tuple]] = {"conditions": {}, "hooked_starts": {}}
+    for name, ((dx, dy, z), tol) in CONDITION_BLADE.items():
+        q = solve_posture(ik, (tx + dx, ty + dy, z), tol, guesses[name])
+        out["conditions"][name] = (tuple(np.round(np.rad2deg(q), 1)), (tx, ty))
+    for name, ((ox, oy), (dx, dy, z)) in HOOKED_BLADE.items():
+        toy = (round(tx + ox, 4), round(ty + oy, 4))
+        q = solve_posture(ik, (toy[0] + dx, toy[1] + dy, z), 25.0, guesses["close"])
+        out["hooked_starts"][name] = (tuple(np.round(np.rad2deg(q), 1)), toy)
+    return out
+
+
 def scripted_action(ik: BladeIK, start_posture: np.ndarray, toy_xy, kind: str, samples: int = 101
                     ) -> np.ndarray:
     """A known push (N, E, W, S), top strike (T) or miss, as a 7 x samples trajectory."""
     x, y = toy_xy
     waypoints = [(x + dx, y + dy, z) for dx, dy, z in SCRIPTED_ACTIONS[kind]]
     return blade_path(ik, start_posture, waypoints, samples, tilt_deg=40.0, yaw_deg=45.0)
+
+
+if __name__ == "__main__":
+    from tooluse_cli.config import TOY_START
+
+    for group, items in solve_scene_postures(TOY_START).items():
+        print(group)
+        for name, (q, toy) in items.items():
+            print(f"  {name}: posture_deg={list(map(float, q))} toy_xy={list(toy)}")

@@ -79,8 +79,8 @@ def toy_rest_pose(xy) -> ToyPose:
 
 
 def condition_state(cfg: Config, name: str) -> WorldState:
-    """The start state of an initial condition (no World needed)."""
-    c = cfg.conditions[name]
+    """The start state of an initial condition, or of one of R's hooked starts (no World needed)."""
+    c = cfg.conditions[name] if name in cfg.conditions else cfg.hooked_starts[name]
     return WorldState(np.deg2rad(np.array(c.posture_deg)), toy_rest_pose(c.toy_xy))
 
 
@@ -112,24 +112,27 @@ MAX_START_OVERLAP = 0.0005
 
 
 def check_conditions(cfg: Config) -> None:
-    """UserError for a condition the config changed or added whose robot starts inside the toy
-    or the table (the defaults are checked by the tests)."""
-    from tooluse_cli.config import default_conditions
+    """UserError for a condition or hooked start the config changed or added whose robot starts
+    inside the toy or the table (the defaults are checked by the tests)."""
+    from tooluse_cli.config import default_conditions, default_hooked_starts
     from tooluse_cli.errors import UserError
 
-    defaults = default_conditions()
-    changed = [n for n, c in cfg.conditions.items() if defaults.get(n) != c]
+    changed = [(group, n) for group, given, defaults in (
+        ("conditions", cfg.conditions, default_conditions()),
+        ("hooked_starts", cfg.hooked_starts, default_hooked_starts()))
+        for n, c in given.items() if defaults.get(n) != c]
     if not changed:
         return
     builder = DiagramBuilder()
     scene = add_scene(builder, cfg, robot=True)
     context = builder.Build().CreateDefaultContext()
-    for name in changed:
+    for group, name in changed:
         gaps = robot_clearance(scene, context, condition_state(cfg, name))
         what = min(gaps, key=gaps.get)
         if gaps[what] < -MAX_START_OVERLAP:
-            raise UserError(f"condition {name!r} starts with the robot {-gaps[what] * 1000:.1f} mm "
-                            f"inside the {what}: change conditions.{name}.posture_deg or toy_xy")
+            kind = "condition" if group == "conditions" else "hooked start"
+            raise UserError(f"{kind} {name!r} starts with the robot {-gaps[what] * 1000:.1f} mm "
+                            f"inside the {what}: change {group}.{name}.posture_deg or toy_xy")
 
 
 class World:
