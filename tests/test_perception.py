@@ -34,7 +34,7 @@ def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
     half of it, the abstraction's toy channel all of it (perception.toy_view = "change")."""
     from tooluse_cli.sim.world import WorldState, toy_rest_pose
     posture = world.condition_state("close").posture
-    under_arm = WorldState(posture, toy_rest_pose((0.495, -0.30)))
+    under_arm = WorldState(posture, toy_rest_pose((0.46, -0.25)))   # where a drag leaves it
     eye, change = world.cameras.eye(under_arm), world.cameras.change(under_arm)
     seen = abstraction(eye, change, cfg.perception)[0].sum()
     as_eye = abstraction(eye, change, cfg.perception.model_copy(update={"toy_view": "eye"}))[0].sum()

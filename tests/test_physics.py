@@ -240,3 +240,20 @@ def test_hooked_starts_are_behind_the_toy_clear_and_at_rest(world, cfg, name):
     assert world.tip_position(start.posture)[0] > start.toy.xyz[0] + 0.03
     out = world.run_trial(hold(start), start, images=False)
     assert np.linalg.norm(out.toy_path - start.toy.xyz, axis=1).max() < 1e-3
+
+
+def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
+    """A learned N skill (paper seed 0, from `far_side`, one noisy run) whose trajectory asks for
+    the blade 25 cm below the table: with soft contact (2e4 N/m) the arm pressed it 6 cm into
+    the 4 cm top and under the toy. The rake and table contacts are stiff (modelgen
+    RIGID_STIFFNESS): the blade centre stays above the top (its half-height is 1.5 cm)."""
+    from pathlib import Path
+
+    from tooluse_cli.phases.rollouts import dmp_of
+    from tooluse_cli.sim.world import condition_state
+
+    z = np.load(Path(__file__).parent / "data" / "pressed_into_table.npz")
+    start = condition_state(cfg, "far_side")
+    np.testing.assert_allclose(z["posture"], start.posture)
+    out = world.run_trial(dmp_of(cfg).rollout(z["theta"], start.posture), start, images=False)
+    assert out.tip_path[:, 2].min() > 0.01
