@@ -1,5 +1,6 @@
 """What the skills' outcomes and costs are, on real trials: P is a pull; an event skill's cost."""
 import numpy as np
+import pytest
 
 from tooluse_cli.config import load_config
 from tooluse_cli.mind.tasks import PullTask, detour, make_tasks
@@ -35,12 +36,21 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     assert PullTask(cfg).cost(r) > PullTask(loose).cost(r)
 
 
-def test_no_outcome_costs_an_event_skill_more_than_nothing_happening(world, ik, cfg):
+def test_no_outcome_costs_an_event_skill_more_than_nothing_happening_but_a_long_push(world, ik, cfg):
     """N's cost: a push north earns, a push the wrong way (south) costs no more than a miss,
-    so a skill whose event comes from some conditions only is not pushed to do nothing."""
+    so a skill whose event comes from some conditions only is not pushed to do nothing; except
+    that moving the toy further than `event_push_limit` (the scripted S drags it ~10 cm) costs
+    what it goes beyond, whatever the event (an event skill is a push, not a retrieval)."""
+    from tooluse_cli.mind.tasks import seen_shift
     start = world.condition_state("close")
     xy = cfg.conditions["close"].toy_xy
+    rs = {kind: rollout_of(world, world.run_trial(scripted_action(ik, start.posture, xy, kind), start))
+          for kind in ("N", "S", "miss")}
     task = make_tasks(cfg, resolve_detectors(cfg, ["N"]))["N"]
-    cost = {kind: task.cost(rollout_of(world, world.run_trial(scripted_action(ik, start.posture, xy, kind), start)))
-            for kind in ("N", "S", "miss")}
-    assert cost["N"] < -0.2 and cost["S"] == cost["miss"] == 0.0
+    cost = {kind: task.cost(r) for kind, r in rs.items()}
+    shift = seen_shift(rs["S"].change)
+    assert shift > 0.08
+    assert cost["N"] < -0.2 and cost["miss"] == 0.0
+    assert cost["S"] == pytest.approx(shift - cfg.learning.event_push_limit)
+    no_limit = load_config(overrides=["learning.event_push_limit=0.2"])
+    assert make_tasks(no_limit, resolve_detectors(no_limit, ["N"]))["N"].cost(rs["S"]) == 0.0

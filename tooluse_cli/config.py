@@ -177,12 +177,20 @@ class LearningConfig(_Section):
     # below the 6 cm the toy must travel to the area, so an event skill is a push, not a
     # retrieval (MODEL.md §3a); the success bonus then rewards producing the event reliably.
     event_shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
+    # Any event skill's run that moves the toy further than this (m, as the eye sees it) costs
+    # what it goes beyond, whatever its event: with the cap alone nothing stopped a push from
+    # going on into the area (seed 1's S retrieved from far_side in 5 of 20 noisy runs, seed
+    # 3's T in 3). Below the 6 cm to the area, twice the cap.
+    event_push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
     # R practises from `close` (counted this many times) and from every `hooked_starts` state,
     # so that it retrieves from wherever a hooking skill leaves the tool (false: `close` alone).
     retrieve_from_hooked: bool = True
-    retrieve_close_weight: Annotated[int, Field(ge=1, le=10)] = 2
-    # R and P (extrinsic) get their own budget of updates: every infant practises them.
-    extrinsic_updates: Annotated[int, Field(ge=0)] = 10
+    retrieve_close_weight: Annotated[int, Field(ge=1, le=10)] = 4
+    # R and P (extrinsic) get their own budget of updates: every infant practises them. 20: R
+    # practising from close (x4) and five hooked starts retrieved from close in 0.95, 0.95,
+    # 0.8, 1.0 of 20 noisy runs (seeds 0-3) against 0.8, 0.8, 0.7, 0.6 with 10 updates and
+    # close counted twice.
+    extrinsic_updates: Annotated[int, Field(ge=0)] = 20
     # ... starting from the best of this many of the best exploratory actions under their cost.
     extrinsic_starts: Annotated[int, Field(ge=1)] = 5
     # Practice runs with the infant's motor noise, so skills come out robust to it; a skill

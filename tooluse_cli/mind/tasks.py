@@ -34,10 +34,19 @@ def _area_distance(cfg: Config, xy) -> float:
     return float(np.linalg.norm(np.asarray(xy)[:2] - np.asarray(cfg.scene.area_centre)))
 
 
+def seen_shift(change) -> float:
+    """How far the toy moved on the table as the eye saw it (m); inf when it left the view."""
+    if not change.changed:
+        return 0.0
+    shift = np.asarray(change.shift_m, float)
+    return float(np.hypot(*shift)) if np.all(np.isfinite(shift)) else np.inf
+
+
 @dataclass(frozen=True)
 class EventTask:
     name: str
     detector: object
+    push_limit: float = np.inf      # learning.event_push_limit (m)
 
     def success(self, r) -> bool:
         return bool(self.detector.detect(r.change))
@@ -49,7 +58,10 @@ class EventTask:
         # condition over pushing further from one. No outcome costs more than nothing happening:
         # the cost is a mean over conditions, and punishing a wrong move from a condition the
         # event does not come from made touching nothing anywhere PI^BB's best (docs/model.md).
-        return min(0.0, -(shaping + 0.2 * self.success(r)))
+        # The exception: moving the toy further than a push, whatever the event (MODEL.md §3a:
+        # an event skill is a push, not a retrieval), costs what it goes beyond the limit.
+        overshoot = min(seen_shift(r.change) - self.push_limit, 0.1)
+        return min(0.0, -(shaping + 0.2 * self.success(r))) + max(0.0, overshoot)
 
 
 @dataclass(frozen=True)
@@ -98,6 +110,6 @@ class PullTask:
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:
-    tasks = {name: EventTask(name, det) for name, det in detectors.items()}
+    tasks = {name: EventTask(name, det, cfg.learning.event_push_limit) for name, det in detectors.items()}
     tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
     return tasks
