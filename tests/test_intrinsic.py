@@ -207,14 +207,16 @@ def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
 
 
 def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
-    """Shares of the runs from every condition, the same with two workers; a skill that holds
-    still achieves nothing from anywhere, whatever the library's own rates say."""
+    """Shares of the runs from every condition, the same with two workers; an S that only
+    moves the rake to `far_side`'s raised posture (zero DMP weights) never pushes the toy
+    south, whatever the library's own rates say."""
     import dataclasses
 
     from tooluse_cli.phases.reliability import success_rates
+    from tooluse_cli.sim.world import condition_state
 
     lib = serial_library
-    still = np.r_[np.zeros(70), lib.skills["S"].theta[-7:]]
+    still = np.r_[np.zeros(70), condition_state(tiny_cfg, "far_side").posture]
     held = dataclasses.replace(lib, skills={**lib.skills, "S": dataclasses.replace(lib.skills["S"], theta=still)})
     detectors = resolve_detectors(tiny_cfg, TINY_DETECTORS)
     with SerialExecutor(tiny_cfg) as ex:
