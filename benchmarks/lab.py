@@ -63,12 +63,15 @@ def main() -> None:
     walls = {d: mean([r[d][c]["wall_s"] for r in per_seed.values() if r[d] for c in ("close", "far")])
              for d in designs}
     p50, te = means["planning_50"]["far"], means["trial_and_error_50"]["far"]
+    far = {n: means[f"planning_{n}"]["far"] for n in PLANNING_LEVELS}
+    # The targets of the two-step model (issue 6; MODEL.md §3a)
     claims = {
-        "full_infant_close_ge_0.9": means["planning_50"]["close"] >= 0.9,
-        "full_infant_far_ge_0.7": p50 >= 0.7,
-        "zero_planning_far_le_half": means["planning_0"]["far"] <= p50 / 2,
-        "far_rises_with_planning": all(means[f"planning_{a}"]["far"] <= means[f"planning_{b}"]["far"] + 0.05
-                                       for a, b in zip(PLANNING_LEVELS, PLANNING_LEVELS[1:])),
+        "planning_50_close_ge_0.9": means["planning_50"]["close"] >= 0.9,
+        "planning_50_far_ge_0.7": p50 >= 0.7,
+        "planning_0_far_le_0.2": far[0] <= 0.2,
+        "planning_0_close_ge_0.85": means["planning_0"]["close"] >= 0.85,
+        "far_rises_0_lt_10_lt_30_le_50": far[0] < far[10] < far[30] <= far[50],
+        "far_50_minus_0_ge_0.3": p50 - far[0] >= 0.3,
         "trial_and_error_within_0.2_not_above": p50 - 0.2 <= te <= p50,
         "PRT_far_le_0.1": means["planning_50_PRT"]["far"] <= 0.1,
         "PRT_close_ge_0.9": means["planning_50_PRT"]["close"] >= 0.9,
