@@ -54,3 +54,5 @@ def test_no_outcome_costs_an_event_skill_more_than_nothing_happening_but_a_long_
     assert cost["S"] == pytest.approx(shift - cfg.learning.event_push_limit)
     no_limit = load_config(overrides=["learning.event_push_limit=0.2"])
     assert make_tasks(no_limit, resolve_detectors(no_limit, ["N"]))["N"].cost(rs["S"]) == 0.0
+    stiff = load_config(overrides=["learning.event_push_penalty=10"])
+    assert make_tasks(stiff, resolve_detectors(stiff, ["N"]))["N"].cost(rs["S"]) == pytest.approx(10 * cost["S"])

@@ -178,10 +178,12 @@ class LearningConfig(_Section):
     # retrieval (MODEL.md §3a); the success bonus then rewards producing the event reliably.
     event_shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
     # Any event skill's run that moves the toy further than this (m, as the eye sees it) costs
-    # what it goes beyond, whatever its event: with the cap alone nothing stopped a push from
-    # going on into the area (seed 1's S retrieved from far_side in 5 of 20 noisy runs, seed
-    # 3's T in 3). Below the 6 cm to the area, twice the cap.
+    # in proportion to what it goes beyond, whatever its event: with the cap alone nothing
+    # stopped a push from going on into the area (seed 1's S retrieved from far_side in 5 of
+    # 20 noisy runs, seed 3's T in 3). Below the 6 cm to the area, twice the cap.
     event_push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
+    # ... at this cost per metre beyond it (the success bonus is 0.2).
+    event_push_penalty: Annotated[float, Field(ge=0, le=100)] = 1.0
     # R practises from `close` (counted this many times) and from every `hooked_starts` state,
     # so that it retrieves from wherever a hooking skill leaves the tool (false: `close` alone).
     retrieve_from_hooked: bool = True

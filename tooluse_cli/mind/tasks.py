@@ -47,6 +47,7 @@ class EventTask:
     name: str
     detector: object
     push_limit: float = np.inf      # learning.event_push_limit (m)
+    push_penalty: float = 1.0       # learning.event_push_penalty (per m beyond the limit)
 
     def success(self, r) -> bool:
         return bool(self.detector.detect(r.change))
@@ -59,9 +60,10 @@ class EventTask:
         # the cost is a mean over conditions, and punishing a wrong move from a condition the
         # event does not come from made touching nothing anywhere PI^BB's best (docs/model.md).
         # The exception: moving the toy further than a push, whatever the event (MODEL.md §3a:
-        # an event skill is a push, not a retrieval), costs what it goes beyond the limit.
-        overshoot = min(seen_shift(r.change) - self.push_limit, 0.1)
-        return min(0.0, -(shaping + 0.2 * self.success(r))) + max(0.0, overshoot)
+        # an event skill is a push, not a retrieval), costs in proportion to what it goes
+        # beyond the limit.
+        overshoot = max(0.0, min(seen_shift(r.change) - self.push_limit, 0.1))
+        return min(0.0, -(shaping + 0.2 * self.success(r))) + self.push_penalty * overshoot
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,8 @@ class PullTask:
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:
-    tasks = {name: EventTask(name, det, cfg.learning.event_push_limit) for name, det in detectors.items()}
+    L = cfg.learning
+    tasks = {name: EventTask(name, det, L.event_push_limit, L.event_push_penalty)
+             for name, det in detectors.items()}
     tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
     return tasks
