@@ -167,10 +167,8 @@ PUSHES = {"S_short": [(0.04, 0, _UP), (0.037, 0, _DOWN), (0.0, 0, _DOWN)],
 
 
 def _along(ik, world, start, waypoints, xy):
-    from tooluse_cli.sim.scripted import blade_path
-    q = blade_path(ik, start.posture, [(xy[0] + dx, xy[1] + dy, z) for dx, dy, z in waypoints],
-                   tilt_deg=40.0, yaw_deg=45.0)
-    return world.run_trial(q, start, images=False)
+    from tooluse_cli.sim.scripted import path_around
+    return world.run_trial(path_around(ik, start.posture, xy, waypoints), start, images=False)
 
 
 def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
@@ -211,22 +209,24 @@ def test_a_hook_then_a_drag_retrieves_from_far(world, ik, cfg, condition):
     assert drag.toy_displacement[0] < -0.06
 
 
-def test_default_postures_put_the_blade_where_the_scene_says(cfg):
-    """config's default postures are sim.scripted's blade targets solved (within 4 mm: the IK tolerance and 0.1 deg rounding), so the
-    geometry and the postures cannot drift apart (`python -m tooluse_cli.sim.scripted`)."""
-    from tooluse_cli.sim.modelgen import BLADE_SIZE, NECK_DROP, STICK_LENGTH
+def test_default_postures_put_the_blade_where_the_scene_says(world, cfg):
+    """config's default postures are sim.scripted's blade targets solved (within 4 mm: the IK
+    tolerance and 0.1 deg rounding), so the geometry and the postures cannot drift apart
+    (`python -m tooluse_cli.sim.scripted`)."""
+    from tooluse_cli.config import HOOKED_TOY_OFFSETS
     from tooluse_cli.sim.scripted import CONDITION_BLADE, HOOKED_BLADE
 
     def blade(posture_deg):
-        X = kin.rake_in_world(np.deg2rad(posture_deg))
-        return X[:3, :3] @ [STICK_LENGTH + BLADE_SIZE[0] / 2, 0, -NECK_DROP] + X[:3, 3]
+        return world.tip_position(np.deg2rad(posture_deg))
 
     for name, ((dx, dy, z), _) in CONDITION_BLADE.items():
         c = cfg.conditions[name]
         assert np.linalg.norm(blade(c.posture_deg) - [c.toy_xy[0] + dx, c.toy_xy[1] + dy, z]) < 0.004, name
-    for name, ((ox, oy), (dx, dy, z)) in HOOKED_BLADE.items():
+    assert set(HOOKED_BLADE) == set(cfg.hooked_starts)
+    for name, (dx, dy, z) in HOOKED_BLADE.items():
         h = cfg.hooked_starts[name]
-        np.testing.assert_allclose(h.toy_xy, np.add(cfg.conditions["close"].toy_xy, (ox, oy)), atol=1e-9)
+        np.testing.assert_allclose(h.toy_xy, np.add(cfg.conditions["close"].toy_xy, HOOKED_TOY_OFFSETS[name]),
+                                   atol=1e-9)
         assert np.linalg.norm(blade(h.posture_deg) - [h.toy_xy[0] + dx, h.toy_xy[1] + dy, z]) < 0.004, name
 
 

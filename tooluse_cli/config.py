@@ -117,20 +117,28 @@ def default_conditions() -> dict[str, ConditionConfig]:
     return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, q in postures.items()}
 
 
+# R's hooked starts: how far a hooking skill has pushed the toy from its start (m): 2 cm south,
+# 3 cm south and 1.5 cm either way, 4 cm west, 2.5 cm south (with the blade raised).
+HOOKED_TOY_OFFSETS = {"south_2": (-0.02, 0.0), "south_3_left": (-0.03, 0.015),
+                      "south_3_right": (-0.03, -0.015), "left_4": (-0.005, 0.04),
+                      "raised": (-0.025, 0.0)}
+
+
 def default_hooked_starts() -> dict[str, ConditionConfig]:
     """States like those a hooking skill leaves (the toy pushed a few cm, the blade behind it),
     from which R practises besides `close` (MODEL.md §3: R retrieves whatever is at the tool,
-    wherever a hooking skill leaves it). Postures solved by inverse kinematics for
-    `sim.scripted.HOOKED_BLADE` (toy offset from its start, blade offset from the toy)."""
-    starts = {
-        "south_2": ((-32.9, 43.0, 27.9, 27.0, 11.2, 0.0, -17.7), (-0.02, 0.0)),
-        "south_3_left": ((-26.5, 46.3, 28.3, 33.6, 10.4, 0.0, -20.0), (-0.03, 0.015)),
-        "south_3_right": ((-29.6, 45.9, 27.7, 28.7, 10.9, 0.0, -20.0), (-0.03, -0.015)),
-        "left_4": ((-38.3, 37.4, 28.5, 26.9, 11.5, 0.0, -11.3), (-0.005, 0.04)),
-        "raised": ((-30.4, 45.9, 27.2, 30.5, 10.5, 0.0, -20.0), (-0.025, 0.0)),
+    wherever a hooking skill leaves it). Postures solved by inverse kinematics for the blade
+    targets `sim.scripted.HOOKED_BLADE` (relative to the toy)."""
+    postures = {
+        "south_2": (-32.9, 43.0, 27.9, 27.0, 11.2, 0.0, -17.7),
+        "south_3_left": (-26.5, 46.3, 28.3, 33.6, 10.4, 0.0, -20.0),
+        "south_3_right": (-29.6, 45.9, 27.7, 28.7, 10.9, 0.0, -20.0),
+        "left_4": (-38.3, 37.4, 28.5, 26.9, 11.5, 0.0, -11.3),
+        "raised": (-30.4, 45.9, 27.2, 30.5, 10.5, 0.0, -20.0),
     }
-    return {name: ConditionConfig(posture_deg=q, toy_xy=(TOY_START[0] + dx, TOY_START[1] + dy))
-            for name, (q, (dx, dy)) in starts.items()}
+    return {name: ConditionConfig(posture_deg=q, toy_xy=(TOY_START[0] + HOOKED_TOY_OFFSETS[name][0],
+                                                         TOY_START[1] + HOOKED_TOY_OFFSETS[name][1]))
+            for name, q in postures.items()}
 
 
 class LearningConfig(_Section):

@@ -26,7 +26,7 @@ def classify(change: ChangeObservation, jerk_shift: float) -> str | None:
     jerk_shift: table-plane shift (m) below which a change is a jerk on the spot."""
     if not change.changed or not np.all(np.isfinite(change.shift_m)):
         return None
-    if np.hypot(*change.shift_m) < jerk_shift or change.residual > TRANSLATION_SHARE * change.distance:
+    if change.shift_distance < jerk_shift or change.residual > TRANSLATION_SHARE * change.distance:
         return "T"
     east, north = change.shift_m
     if abs(north) >= abs(east):
@@ -59,7 +59,7 @@ class ChangeEventDetector:
             return 0.0
         east, north = change.shift_m
         if self.name == "T":
-            return 0.03 * min(change.distance / 12.0, 1.0) - max(0.0, np.hypot(east, north) - self.jerk_shift)
+            return 0.03 * min(change.distance / 12.0, 1.0) - max(0.0, change.shift_distance - self.jerk_shift)
         along, across = {"N": (north, east), "S": (-north, east), "E": (east, north),
                          "W": (-east, north)}[self.name]
         cap = self.shaping_cap

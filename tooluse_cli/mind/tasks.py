@@ -35,11 +35,9 @@ def _area_distance(cfg: Config, xy) -> float:
 
 
 def seen_shift(change) -> float:
-    """How far the toy moved on the table as the eye saw it (m); inf when it left the view."""
-    if not change.changed:
-        return 0.0
-    shift = np.asarray(change.shift_m, float)
-    return float(np.hypot(*shift)) if np.all(np.isfinite(shift)) else np.inf
+    """How far the toy moved on the table as the eye saw it (m): 0 when nothing changed, inf
+    when it left the view."""
+    return change.shift_distance if change.changed else 0.0
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,11 @@ class ChangeObservation:
     residual: float
     changed: bool
 
+    @property
+    def shift_distance(self) -> float:
+        """How far the toy's image moved, on the table (m); inf when a mask was empty."""
+        return float(np.hypot(*self.shift_m)) if np.all(np.isfinite(self.shift_m)) else np.inf
+
 
 def _centroid(mask: np.ndarray) -> np.ndarray:
     ys, xs = np.nonzero(mask)

@@ -86,14 +86,14 @@ CONDITION_BLADE = {
     "far_above": ((-0.073, -0.082, 0.087), 40.0),
     "far_side": ((0.045, 0.13, 0.10), 40.0),
 }
-# R's hooked starts (config.default_hooked_starts): the toy's offset from its start, and the
-# blade centre's from the toy, as event skills leave them (a push of 2-4 cm, the blade behind).
+# R's hooked starts (config.default_hooked_starts, the toy pushed by config.HOOKED_TOY_OFFSETS):
+# the blade centre relative to the toy, as event skills leave it (behind the toy, a little up).
 HOOKED_BLADE = {
-    "south_2": ((-0.02, 0.0), (0.037, 0.0, 0.027)),
-    "south_3_left": ((-0.03, 0.015), (0.04, 0.0, 0.03)),
-    "south_3_right": ((-0.03, -0.015), (0.04, 0.005, 0.03)),
-    "left_4": ((-0.005, 0.04), (0.037, -0.01, 0.025)),
-    "raised": ((-0.025, 0.0), (0.045, 0.0, 0.05)),
+    "south_2": (0.037, 0.0, 0.027),
+    "south_3_left": (0.04, 0.0, 0.03),
+    "south_3_right": (0.04, 0.005, 0.03),
+    "left_4": (0.037, -0.01, 0.025),
+    "raised": (0.045, 0.0, 0.05),
 }
 
 
@@ -109,7 +109,7 @@ def solve_posture(ik: BladeIK, blade_xyz, tolerance_deg: float, guess: np.ndarra
 def solve_scene_postures(toy_xy) -> dict[str, dict[str, tuple]]:
     """{"conditions" | "hooked_starts": {name: (posture_deg rounded to 0.1, toy_xy)}} for a toy
     starting at toy_xy: what config's defaults hold (`python -m tooluse_cli.sim.scripted`)."""
-    from tooluse_cli.config import default_conditions
+    from tooluse_cli.config import HOOKED_TOY_OFFSETS, default_conditions
 
     ik, tx, ty = BladeIK(), *toy_xy
     guesses = {n: np.deg2rad(c.posture_deg) for n, c in default_conditions().items()}
@@ -117,19 +117,27 @@ def solve_scene_postures(toy_xy) -> dict[str, dict[str, tuple]]:
     for name, ((dx, dy, z), tol) in CONDITION_BLADE.items():
         q = solve_posture(ik, (tx + dx, ty + dy, z), tol, guesses[name])
         out["conditions"][name] = (tuple(np.round(np.rad2deg(q), 1)), (tx, ty))
-    for name, ((ox, oy), (dx, dy, z)) in HOOKED_BLADE.items():
+    for name, (dx, dy, z) in HOOKED_BLADE.items():
+        ox, oy = HOOKED_TOY_OFFSETS[name]
         toy = (round(tx + ox, 4), round(ty + oy, 4))
         q = solve_posture(ik, (toy[0] + dx, toy[1] + dy, z), 25.0, guesses["close"])
         out["hooked_starts"][name] = (tuple(np.round(np.rad2deg(q), 1)), toy)
     return out
 
 
+def path_around(ik: BladeIK, start_posture: np.ndarray, toy_xy, waypoints, samples: int = 101
+                ) -> np.ndarray:
+    """`blade_path` through waypoints given as (dx, dy, z) from the toy's (x, y), the blade
+    within 40 deg of upright and 45 deg of across the table."""
+    x, y = toy_xy
+    return blade_path(ik, start_posture, [(x + dx, y + dy, z) for dx, dy, z in waypoints], samples,
+                      tilt_deg=40.0, yaw_deg=45.0)
+
+
 def scripted_action(ik: BladeIK, start_posture: np.ndarray, toy_xy, kind: str, samples: int = 101
                     ) -> np.ndarray:
     """A known push (N, E, W, S), top strike (T) or miss, as a 7 x samples trajectory."""
-    x, y = toy_xy
-    waypoints = [(x + dx, y + dy, z) for dx, dy, z in SCRIPTED_ACTIONS[kind]]
-    return blade_path(ik, start_posture, waypoints, samples, tilt_deg=40.0, yaw_deg=45.0)
+    return path_around(ik, start_posture, toy_xy, SCRIPTED_ACTIONS[kind], samples)
 
 
 if __name__ == "__main__":
