@@ -15,9 +15,22 @@ def test_defaults_validate_and_profiles_exist():
 
 def test_precedence_profile_file_then_set(tmp_path):
     f = tmp_path / "c.toml"
-    f.write_text("seed = 5\n[physics]\ntime_step = 0.002\n")
+    f.write_text("[lab]\ntests = 7\n[physics]\ntime_step = 0.002\n")
     cfg = load_config("paper", f, ["physics.time_step=0.001"])
-    assert cfg.seed == 5 and cfg.physics.time_step == 0.001
+    assert cfg.lab.tests == 7 and cfg.physics.time_step == 0.001
+    assert cfg.learning.pibb_samples == load_config("paper").learning.pibb_samples   # the profile's
+
+
+def test_a_partial_nested_table_keeps_its_other_fields():
+    cfg = load_config(overrides=["perception.toy.saturation_min=130"])
+    assert cfg.perception.toy.saturation_min == 130 and cfg.perception.toy.hue == (170, 8)
+
+
+def test_the_resolved_config_is_the_same_whichever_way_defaults_are_reached():
+    # Merging onto the schema's defaults must not change what an empty config resolves to
+    # (the run store's keys depend on it).
+    from tooluse_cli.config import Config
+    assert load_config().model_dump() == Config().model_dump()
 
 
 def test_override_values_are_toml_typed():

@@ -3,7 +3,7 @@ import pytest
 
 from tooluse_cli.config import load_config
 from tooluse_cli.errors import ConfigError
-from tooluse_cli.plugins import hypotheses
+from tooluse_cli.plugins import PluginError, hypotheses
 
 EVENTS = ["E", "N", "S", "T", "W"]
 
@@ -36,7 +36,8 @@ def test_h2_grows_and_keeps_what_it_had(hyp):
 def test_age_mapping_is_config(hyp):
     cfg = load_config(overrides=["study.h1_sequences=[0, 0, 50, 50, 50, 50]"])
     assert hypotheses(cfg)["h1"].at_age(18, 0, EVENTS).sequences == 50
-    with pytest.raises(ValueError, match="not one of the study's ages"):
+    with pytest.raises(PluginError, match="hypothesis 'h1' of plugin 'hypotheses' raised in at_age"
+                                          r"\(\): ValueError: age 15 is not one of the study's ages"):
         hyp["h1"].at_age(15, 0, EVENTS)
     with pytest.raises(ConfigError, match="needs one value per age"):
         load_config(overrides=["study.h2_skills=[3, 7]"])

@@ -190,7 +190,7 @@ def test_test_lab_command(stored_library, tmp_path):
 
 @pytest.mark.parametrize("extra, message", [
     (["--strategy", "magic"], "unknown lab strategy 'magic' (installed: planning, trial-and-error"),
-    (["--skills", "P,R,N"], "lacks skill 'N'"),
+    (["--skills", "P,R,N"], "--skills 'P,R,N': unknown skill 'N' (this infant has P, R"),
     (["--condition", "middle"], "unknown condition 'middle'"),
 ])
 def test_test_lab_bad_input(stored_library, extra, message):

@@ -61,7 +61,7 @@ def test_store_keys_and_reuse(tmp_path):
     cfg = load_config()
     key = library_key(cfg, 3, ["S"])
     assert key != library_key(cfg, 4, ["S"]) and key != library_key(cfg, 3, ["S", "N"])
-    assert key == library_key(load_config(overrides=["seed=9"]), 3, ["S"])   # seed field is not free play's
+    assert key == library_key(load_config(overrides=["lab.tests=3"]), 3, ["S"])   # the lab is not free play
     assert key != library_key(load_config(overrides=["learning.pibb_updates=2"]), 3, ["S"])
     store = RunStore(tmp_path / "store")
     assert store.get_library(key) is None

@@ -154,12 +154,16 @@ def _alive(pid: int) -> bool:
         return False
 
 
-def test_a_study_killed_with_sigkill_resumes_to_the_same_numbers(study, tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_path, sig):
+    """kill -9 of the parent alone, or Ctrl-C (SIGINT to the whole process group, as a terminal
+    sends it): no orphan workers, nothing finished lost, the rerun gives the same numbers."""
     root, s = study
     store, out = tmp_path / "store", tmp_path / "out"
     cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--store", str(store), "--out", str(out),
            "--workers", "2", *SET]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    err_file = tmp_path / "stderr.txt"
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file.open("w"), start_new_session=True)
     deadline = time.time() + 240
     while time.time() < deadline and proc.poll() is None:     # kill once some lab results exist
         if (store / "index.sqlite").exists() and len(_rows(store, "lab_results")) >= 3:
@@ -168,8 +172,15 @@ def test_a_study_killed_with_sigkill_resumes_to_the_same_numbers(study, tmp_path
     assert proc.poll() is None, "the study finished before it could be killed"
     workers = _children(proc.pid)
     assert workers
-    os.kill(proc.pid, signal.SIGKILL)             # the parent only: its workers must not live on
-    proc.wait()
+    if sig == signal.SIGKILL:
+        os.kill(proc.pid, signal.SIGKILL)         # the parent only: its workers must not live on
+        proc.wait()
+    else:
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=60)
+        err = err_file.read_text()
+        assert proc.returncode == 130, err
+        assert err.strip().splitlines()[-1].startswith("error: interrupted"), err
     deadline = time.time() + 10
     while time.time() < deadline and any(_alive(w) for w in workers):
         time.sleep(0.2)

@@ -68,13 +68,17 @@ def plugins() -> None:
     for col in ("plugin", "distribution", "version", "hooks"):
         table.add_column(col)
     for info in plugin_infos(manager()):
-        table.add_row(info.name, info.distribution, info.version, ", ".join(info.hooks))
+        hooks = f"[red]skipped: {info.problem}[/]" if info.problem else ", ".join(info.hooks)
+        table.add_row(info.name, info.distribution, info.version, hooks)
     console.print(table)
 
 
+# Seeds go into SQLite (64-bit) and numpy's seed sequences; 2**32 - 1 keeps first_seed + infants
+# far inside both.
+MAX_SEED = 2**32 - 1
 StoreOpt = Annotated[Path, typer.Option("--store", help="Run store directory.",
                                          rich_help_panel="Execution")]
-WorkersOpt = Annotated[Optional[int], typer.Option("--workers", min=1,
+WorkersOpt = Annotated[Optional[int], typer.Option("--workers", min=1, max=256,
                                                    help="Worker processes (default: all cores).",
                                                    rich_help_panel="Execution")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")]
@@ -86,12 +90,12 @@ def _executor_factory(cfg, workers):
 
 
 @app.command()
-def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant's seed.")] = 0,
+def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed.")] = 0,
             detectors: Annotated[Optional[str], typer.Option(
                 "--detectors", help="Comma-separated IM-event detectors (default: all installed).")] = None,
             out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json and figures.")] = None,
             reliability_runs: Annotated[int, typer.Option(
-                "--reliability-runs", min=0,
+                "--reliability-runs", min=0, max=1000,
                 help="Also run every skill this many times from every condition with motor noise "
                      "and report those success rates (0: only the library's own).")] = 0,
             json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
@@ -106,7 +110,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
     from tooluse_cli.store import RunStore
 
     cfg = _run_config(profile, config, set_)
-    names = [n.strip() for n in detectors.split(",") if n.strip()] if detectors is not None else None
+    names = _detector_names(detectors)
     chosen = resolve_detectors(cfg, names)
     out_dir = _output_dir(out) if out is not None else None
     run_store = RunStore(store)
@@ -154,6 +158,32 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, help="The infant'
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
 
+def _detector_names(option: Optional[str]) -> Optional[list[str]]:
+    """--detectors: None (all installed), "none" (an infant with R and P only) or a list."""
+    if option is None:
+        return None
+    if option.strip().lower() == "none":
+        return []
+    names = [n.strip() for n in option.split(",")]
+    if not all(names):
+        raise UserError(f"--detectors {option!r}: give comma-separated detector names, or none")
+    if len(set(names)) != len(names):
+        raise UserError(f"--detectors {option!r}: a detector is named twice")
+    return names
+
+
+def _skill_names(option: Optional[str], known, whose: str = "this infant has") -> list[str]:
+    """--skills: the skills to use in the lab, among `known` (default: all of them)."""
+    if option is None:
+        return sorted(known)
+    names = [n.strip() for n in option.split(",")]
+    unknown = [n for n in names if n not in known]
+    if not all(names) or unknown or len(set(names)) != len(names):
+        what = f"unknown skill {unknown[0]!r}" if unknown and unknown[0] else "give comma-separated skill names"
+        raise UserError(f"--skills {option!r}: {what} ({whose} {', '.join(sorted(known))})")
+    return names
+
+
 def _load_library(cfg, library: Optional[str], seed: Optional[int], store: Path, workers, err):
     """--library DIR|KEY, or --seed S (from the store, learned first when absent)."""
     from tooluse_cli.mind.library import SkillLibrary
@@ -177,11 +207,11 @@ def _load_library(cfg, library: Optional[str], seed: Optional[int], store: Path,
 @app.command("test-lab")
 def test_lab(
         library: Annotated[Optional[str], typer.Option("--library", help="A skill library: its directory or store key.")] = None,
-        seed: Annotated[Optional[int], typer.Option("--seed", min=0, help="The infant's seed (library from the store).")] = None,
+        seed: Annotated[Optional[int], typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store).")] = None,
         condition: Annotated[str, typer.Option("--condition", help="close, far or both.")] = "both",
         strategy: Annotated[str, typer.Option("--strategy", help="planning, trial-and-error or a plugin's.")] = "planning",
-        sequences: Annotated[int, typer.Option("--sequences", min=0, help="Planning or learning sequences.")] = 50,
-        tests: Annotated[Optional[int], typer.Option("--tests", min=1, help="Test sequences per condition.")] = None,
+        sequences: Annotated[int, typer.Option("--sequences", min=0, max=10_000, help="Planning or learning sequences.")] = 50,
+        tests: Annotated[Optional[int], typer.Option("--tests", min=1, max=1000, help="Test sequences per condition.")] = None,
         skills: Annotated[Optional[str], typer.Option("--skills", help="Restrict the infant to these skills, e.g. P,R,T.")] = None,
         out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json.")] = None,
         json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
@@ -191,20 +221,23 @@ def test_lab(
     import json
 
     from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
-    from tooluse_cli.plugins import lab_strategies
+    from tooluse_cli.plugins import lab_strategies, pick
 
     cfg = _run_config(profile, config, set_)
     strategies = lab_strategies(cfg)
-    if strategy not in strategies:
-        raise UserError(f"unknown lab strategy {strategy!r} (installed: {', '.join(sorted(strategies))})")
+    pick(strategies, strategy, "lab strategy")
     names = {"close": ["close"], "far": [cfg.lab_far_condition],
              "both": ["close", cfg.lab_far_condition]}.get(condition)
     if names is None:
         raise UserError(f"unknown condition {condition!r} (choose close, far or both)")
     out_dir = _output_dir(out) if out is not None else None
+    if skills is not None:     # checked before a library is learned for them
+        from tooluse_cli.mind.tasks import EXTRINSIC
+        from tooluse_cli.plugins import event_detectors
+        _skill_names(skills, [*EXTRINSIC, *event_detectors(cfg)], "installed:")
     err = Console(stderr=True)
     lib = _load_library(cfg, library, seed, store, workers, err)
-    chosen = [s.strip() for s in skills.split(",") if s.strip()] if skills else sorted(lib.skills)
+    chosen = _skill_names(skills, lib.skills)
     n_tests = tests or cfg.lab.tests
     results = {}
     with _executor_factory(cfg, workers)() as ex:
@@ -245,9 +278,9 @@ ExecutorOpt = Annotated[str, typer.Option("--executor", help="local (worker proc
                                            rich_help_panel="Execution")]
 SchedulerOpt = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (with --executor dask).",
                                                      rich_help_panel="Execution")]
-FirstSeedOpt = Annotated[int, typer.Option("--first-seed", min=0,
+FirstSeedOpt = Annotated[int, typer.Option("--first-seed", min=0, max=MAX_SEED - 1000,
                                            help="Shift every infant's seed (infants nobody tuned on).")]
-InfantsOpt = Annotated[Optional[int], typer.Option("--infants", min=1, help="Infants per age (default: study.infants).")]
+InfantsOpt = Annotated[Optional[int], typer.Option("--infants", min=1, max=1000, help="Infants per age (default: study.infants).")]
 
 
 def _study_executor(cfg, executor: str, scheduler: Optional[str], workers):
@@ -375,21 +408,55 @@ def compare(
     console.print(f"report: {out_dir / 'report.md'}")
 
 
+def _usage_line(exc: typer.TyperException) -> str:
+    """A command-line usage error as one line: what is wrong, and where the allowed forms are."""
+    message = " ".join(exc.format_message().split())
+    ctx = getattr(exc, "ctx", None)
+    where = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+    return f"error: {message}{where}"
+
+
+def _interrupted() -> None:
+    print("error: interrupted; what was finished is in the store, rerun the same command to "
+          "resume", file=sys.stderr)
+    sys.exit(130)
+
+
+def _empty_option(argv: list[str]) -> Optional[str]:
+    """The first option given an empty value (`--store ""` would become the current folder)."""
+    for i, arg in enumerate(argv):
+        if arg.startswith("--") and arg.endswith("=") and len(arg) > 3:
+            return arg[:-1]
+        if arg == "" and i > 0 and argv[i - 1].startswith("--") and "=" not in argv[i - 1]:
+            return argv[i - 1]
+    return None
+
+
 def main() -> None:
+    """Bad input -> one line on stderr and exit 2; Ctrl-C -> exit 130 (Typer turns it into an
+    Exit(130) that non-standalone mode returns rather than raises)."""
+    empty = _empty_option(sys.argv[1:])
+    if empty is not None:
+        print(f"error: {empty} was given an empty value", file=sys.stderr)
+        sys.exit(2)
     try:
-        app(standalone_mode=False)
+        rv = app(standalone_mode=False)
     except UserError as exc:
+        from tooluse_cli.plugins import debug
+        if debug():     # TOOLUSE_DEBUG=1: the traceback, for whoever writes the plugin
+            raise
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(2)
     except typer.Exit as exc:
+        if exc.exit_code == 130:
+            _interrupted()
         sys.exit(exc.exit_code)
     except (typer.Abort, KeyboardInterrupt):
-        print("error: interrupted", file=sys.stderr)
-        sys.exit(130)
-    except Exception as exc:  # click usage errors come through here in non-standalone mode
-        import click
-
-        if isinstance(exc, click.exceptions.ClickException):
-            exc.show()
-            sys.exit(exc.exit_code)
-        raise
+        _interrupted()
+    except typer.TyperException as exc:   # Typer's (vendored click's) usage errors
+        print(_usage_line(exc), file=sys.stderr)
+        sys.exit(getattr(exc, "exit_code", 2))
+    if rv == 130:
+        _interrupted()
+    if isinstance(rv, int) and rv:
+        sys.exit(rv)

@@ -15,17 +15,22 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from tooluse_cli.errors import ConfigError
 from tooluse_cli.sim import kinematics as kin
 
-Vec2 = tuple[float, float]
+# Every number is finite (`allow_inf_nan=False` below) and bounded: a value far outside what
+# the model can use is refused at load time, before any work, not met as a crash or a hang later.
+Metres = Annotated[float, Field(ge=-10, le=10)]     # a position in the world frame
+Vec2 = tuple[Metres, Metres]
 # The toy's start in every condition (m): at the far edge of the blade's reach on the table.
 TOY_START = (0.555, -0.26)
-Vec3 = tuple[float, float, float]
+Vec3 = tuple[Metres, Metres, Metres]
 Joints = tuple[float, float, float, float, float, float, float]
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
+Positive = Annotated[float, Field(gt=0, le=1e6)]
+NonNegative = Annotated[float, Field(ge=0, le=1e6)]
+Sigma = Annotated[float, Field(gt=0, le=10)]         # a noise or kernel width (rad or image units)
+Count = Annotated[int, Field(ge=1, le=1000)]
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class PhysicsConfig(_Section):
@@ -46,7 +51,7 @@ class CameraConfig(_Section):
     keep that field of view."""
     width: Annotated[int, Field(ge=16, le=1280)] = 160
     height: Annotated[int, Field(ge=12, le=960)] = 120
-    fx_at_320: Positive = 257.34
+    fx_at_320: Annotated[float, Field(gt=0, le=10_000)] = 257.34
     eye: Vec3 = (0.07, -0.034, 0.47)
     look_at: Vec3 = (0.50, -0.29, 0.0)
     overview_width: Annotated[int, Field(ge=64, le=2048)] = 640
@@ -65,7 +70,7 @@ class SceneConfig(_Section):
 
 class HsvRange(_Section):
     """OpenCV HSV bounds (H 0-179, S and V 0-255); hue may wrap (lower > upper)."""
-    hue: tuple[int, int]
+    hue: tuple[Annotated[int, Field(ge=0, le=179)], Annotated[int, Field(ge=0, le=179)]]
     saturation_min: Annotated[int, Field(ge=0, le=255)] = 120
     value_min: Annotated[int, Field(ge=0, le=255)] = 40
 
@@ -75,14 +80,14 @@ class PerceptionConfig(_Section):
     tip: HsvRange = HsvRange(hue=(45, 75))
     area: HsvRange = HsvRange(hue=(105, 130))
     # The abstraction: each mask downsampled to this grid (rows, cols).
-    abstraction_shape: tuple[Annotated[int, Field(ge=2)], Annotated[int, Field(ge=2)]] = (24, 32)
+    abstraction_shape: tuple[Annotated[int, Field(ge=2, le=240)], Annotated[int, Field(ge=2, le=320)]] = (24, 32)
     # Which view the abstraction's toy channel is filtered from: "change" (arm and rake out of
     # the scene: the toy unoccluded) or "eye" (as the eye sees it, hidden parts and all).
     toy_view: Literal["change", "eye"] = "change"
     # Change distance (Euclidean, on toy masks in [0, 1]) above which the world "changed".
-    change_threshold: Positive = 4.0
+    change_threshold: Annotated[float, Field(gt=0, le=1000)] = 4.0
     # Toy shift on the table (m) below which a change is a jerk on the spot (T).
-    jerk_shift: Positive = 0.015
+    jerk_shift: Annotated[float, Field(gt=0, le=1)] = 0.015
 
 
 class ConditionConfig(_Section):
@@ -146,17 +151,17 @@ class LearningConfig(_Section):
     n_basis: Annotated[int, Field(ge=2, le=50)] = 10
     dmp_samples: Annotated[int, Field(ge=11, le=1001)] = 101
     # Exploration: goal = current posture + N(0, goal_sigma) rad, weights ~ N(0, weight_sigma).
-    explore_trials: Annotated[int, Field(ge=0)] = 600
-    explore_weight_sigma: Positive = 0.5
-    explore_goal_sigma: Positive = 0.4
+    explore_trials: Annotated[int, Field(ge=0, le=100_000)] = 600
+    explore_weight_sigma: Sigma = 0.5
+    explore_goal_sigma: Sigma = 0.4
     explore_batch: Annotated[int, Field(ge=1, le=256)] = 8
     # PI^BB on each skill: K samples per update, each run from every condition.
     # An event's skill is learned once the event has occurred this many times, from the best
     # of the actions that produced it (1, the paper's: at its first occurrence; docs/model.md).
-    event_starts: Annotated[int, Field(ge=1)] = 1
+    event_starts: Count = 1
     # Each PI^BB sample of an event skill is run once from every condition and this many times
     # more from the condition where its start produced the event (0: every condition alike).
-    focus_repeats: Annotated[int, Field(ge=0)] = 2
+    focus_repeats: Annotated[int, Field(ge=0, le=50)] = 2
     # Competence-based inhibition (the paper's infant "actively exercises multiple times to
     # cause the event so as to learn to produce it reliably"): after a focus the skill is run
     # competence_runs times from every condition with motor noise; the event is inhibited once
@@ -167,20 +172,20 @@ class LearningConfig(_Section):
     # rates reads high, by about one standard error (0.09) for a skill at 0.8. Ten refocuses:
     # in the paper infants only T ever needs more than five, and two of the four T skills
     # still short after five pass a later check (docs/model.md).
-    refocus_limit: Annotated[int, Field(ge=0)] = 10
-    competence_runs: Annotated[int, Field(ge=1)] = 20
+    refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
+    competence_runs: Count = 20
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
-    pibb_samples: Annotated[int, Field(ge=2)] = 8
-    pibb_updates: Annotated[int, Field(ge=0)] = 6
-    pibb_h: Positive = 10.0
+    pibb_samples: Annotated[int, Field(ge=2, le=256)] = 8
+    pibb_updates: Annotated[int, Field(ge=0, le=500)] = 6
+    pibb_h: Annotated[float, Field(gt=0, le=1000)] = 10.0
     pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
-    pibb_weight_sigma: Positive = 0.25
-    pibb_goal_sigma: Positive = 0.15
+    pibb_weight_sigma: Sigma = 0.25
+    pibb_goal_sigma: Sigma = 0.15
     # The skill kept: the final_candidates cheapest evaluated parameter vectors and PI^BB's
     # mean, each run final_repeats more times from every condition; the cheapest on those runs
     # (0: the cheapest evaluated, on its single noisy run).
-    final_candidates: Annotated[int, Field(ge=0)] = 3
-    final_repeats: Annotated[int, Field(ge=1)] = 2
+    final_candidates: Annotated[int, Field(ge=0, le=100)] = 3
+    final_repeats: Annotated[int, Field(ge=1, le=100)] = 2
     # An event skill's shaping: the toy's shift along its direction counts up to this (m), well
     # below the 6 cm the toy must travel to the area, so an event skill is a push, not a
     # retrieval (MODEL.md §3a); the success bonus then rewards producing the event reliably.
@@ -200,54 +205,55 @@ class LearningConfig(_Section):
     # practising from close (x4) and five hooked starts retrieved from close in 0.95, 0.95,
     # 0.8, 1.0 of 20 noisy runs (seeds 0-3) against 0.8, 0.8, 0.7, 0.6 with 10 updates and
     # close counted twice.
-    extrinsic_updates: Annotated[int, Field(ge=0)] = 20
+    extrinsic_updates: Annotated[int, Field(ge=0, le=500)] = 20
     # ... starting from the best of this many of the best exploratory actions under their cost.
-    extrinsic_starts: Annotated[int, Field(ge=1)] = 5
+    extrinsic_starts: Count = 5
     # Practice runs with the infant's motor noise, so skills come out robust to it; a skill
     # learned from one condition (R) runs each sample this many times.
     practice_with_noise: bool = True
-    single_condition_repeats: Annotated[int, Field(ge=1)] = 3
+    single_condition_repeats: Annotated[int, Field(ge=1, le=100)] = 3
     # Motor noise of the executions that train affordances and forward models.
-    motor_noise_weight: Annotated[float, Field(ge=0)] = 0.05
-    motor_noise_goal: Annotated[float, Field(ge=0)] = 0.03
-    affordance_repeats: Annotated[int, Field(ge=1)] = 3
+    motor_noise_weight: Annotated[float, Field(ge=0, le=10)] = 0.05
+    motor_noise_goal: Annotated[float, Field(ge=0, le=10)] = 0.03
+    affordance_repeats: Annotated[int, Field(ge=1, le=100)] = 3
     affordance_threshold: Annotated[float, Field(gt=0, lt=1)] = 0.5
     # Gaussian-kernel width on the abstraction (Euclidean distance of the (2, 24, 32) images).
-    kernel_bandwidth: Positive = 0.5
+    kernel_bandwidth: Annotated[float, Field(gt=0, le=1000)] = 0.5
     # P brings the tool tip in "without the object": the toy must move less than this (m).
-    pull_toy_tolerance: Positive = 0.01
+    pull_toy_tolerance: Annotated[float, Field(gt=0, le=1)] = 0.01
     # ... and it is a pull: the tip rises at most this much above where it started (m).
-    pull_max_lift: Positive = 0.03
+    pull_max_lift: Annotated[float, Field(gt=0, le=1)] = 0.03
     # ... nor sideways: the tip strays at most this far from the straight line between where it
     # started and ended (m). Below the 7.5 cm (the blade's half-width and the toy's radius) a
     # blade hooked behind the toy must stray to get past it, so from `close` a pull drags the toy.
-    pull_max_detour: Positive = 0.06
+    pull_max_detour: Annotated[float, Field(gt=0, le=1)] = 0.06
 
 
 class LabConfig(_Section):
     """The lab test (docs/model.md): sequences, action selection, Q-learning."""
     max_actions: Annotated[int, Field(ge=1, le=20)] = 5
-    tests: Annotated[int, Field(ge=1)] = 10
+    tests: Count = 10
     # Softmax preferences: beta_affordance * affordance + beta_q * Q over the afforded skills.
-    beta_affordance: float = 2.0
-    beta_q: float = 8.0
+    beta_affordance: Annotated[float, Field(ge=-1000, le=1000)] = 2.0
+    beta_q: Annotated[float, Field(ge=-1000, le=1000)] = 8.0
     alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
     motor_noise: bool = True
     # Real sequences run side by side (trial and error learns from each batch in order).
-    batch_sequences: Annotated[int, Field(ge=1)] = 2
+    batch_sequences: Annotated[int, Field(ge=1, le=256)] = 2
 
 
 class StudyConfig(_Section):
     """Ages and how each hypothesis maps them (docs/model.md)."""
-    ages: tuple[int, ...] = (14, 16, 18, 20, 22, 24)
+    ages: Annotated[tuple[Annotated[int, Field(ge=0, le=1200)], ...], Field(min_length=2, max_length=50)] = (
+        14, 16, 18, 20, 22, 24)
     # H1: planning sequences per age (paper: 0 to 50 in steps of 10).
-    h1_sequences: tuple[int, ...] = (0, 10, 20, 30, 40, 50)
+    h1_sequences: tuple[Annotated[int, Field(ge=0, le=10_000)], ...] = (0, 10, 20, 30, 40, 50)
     # H2: skills per age, P and R included (paper: 3 to 7; five levels over six ages, so the
     # last two ages share the full set), with planning (or learning) sequences fixed.
-    h2_skills: tuple[int, ...] = (3, 4, 5, 6, 7, 7)
-    h2_sequences: Annotated[int, Field(ge=0)] = 50
-    infants: Annotated[int, Field(ge=1)] = 10
+    h2_skills: tuple[Annotated[int, Field(ge=2, le=100)], ...] = (3, 4, 5, 6, 7, 7)
+    h2_sequences: Annotated[int, Field(ge=0, le=10_000)] = 50
+    infants: Count = 10
     # The designs `compare` runs, as hypothesis:strategy (paper Figs. 8a, 8b, 9, 11a-c).
     designs: tuple[str, ...] = ("h1:planning", "h2:planning", "h2:trial-and-error")
     # Cross-section infants: distinct seeds at every age (independent groups, as in the infant
@@ -255,7 +261,7 @@ class StudyConfig(_Section):
     cross_section_seeds: Literal["distinct", "shared"] = "distinct"
     # Suddenness: an individual far curve must rise at least this much to count; bootstrap size.
     min_rise: Annotated[float, Field(gt=0, le=1)] = 0.2
-    bootstrap: Annotated[int, Field(ge=100)] = 2000
+    bootstrap: Annotated[int, Field(ge=100, le=1_000_000)] = 2000
 
     @field_validator("h1_sequences", "h2_skills")
     @classmethod
@@ -271,7 +277,6 @@ class TrialConfig(_Section):
 
 
 class Config(_Section):
-    seed: Annotated[int, Field(ge=0)] = 0
     physics: PhysicsConfig = PhysicsConfig()
     camera: CameraConfig = CameraConfig()
     scene: SceneConfig = SceneConfig()
@@ -291,6 +296,14 @@ class Config(_Section):
     def _four_conditions(cls, v: dict[str, ConditionConfig]) -> dict[str, ConditionConfig]:
         if "close" not in v or len(v) < 2:
             raise ValueError("needs `close` and at least one far condition")
+        return v
+
+    @field_validator("lab_far_condition")
+    @classmethod
+    def _a_far_condition(cls, v: str, info) -> str:
+        names = sorted(set(info.data.get("conditions", {})) - {"close"})
+        if v not in names:
+            raise ValueError(f"must name a far condition ({', '.join(names)})")
         return v
 
 
@@ -344,29 +357,36 @@ def _describe(err: ValidationError) -> str:
     return f"config: `{loc}`: {msg} (got {e.get('input')!r})"
 
 
+def _read_config_file(path: Path) -> dict[str, Any]:
+    path = Path(path)
+    if not path.is_file():     # a directory or a FIFO would fail late or block the read
+        what = "No such file or directory" if not path.exists() else "is not a regular file"
+        raise ConfigError(f"config file {path}: {what}")
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8"))
+    except OSError as exc:
+        raise ConfigError(f"config file {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {path}: not UTF-8 text (byte {exc.start})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"config file {path}: not valid TOML ({exc})") from None
+
+
 def load_config(profile: str | None = None, config_file: Path | None = None,
                 overrides: list[str] | tuple[str, ...] = ()) -> Config:
-    """Resolve defaults < profile < file < overrides into a validated `Config`."""
-    data: dict[str, Any] = {}
+    """Resolve defaults < profile < file < overrides into a validated `Config`. Every layer
+    refines the defaults (a partial table keeps the other fields of its section)."""
+    data: dict[str, Any] = Config().model_dump()
     if profile is not None:
         known = profiles()
         if profile not in known:
             raise ConfigError(f"unknown profile {profile!r} (known: {', '.join(sorted(known))})")
         data = _merge(data, known[profile])
     if config_file is not None:
-        try:
-            data = _merge(data, tomllib.loads(Path(config_file).read_text()))
-        except OSError as exc:
-            raise ConfigError(f"config file {config_file}: {exc.strerror or exc}") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"config file {config_file}: not valid TOML ({exc})") from None
+        data = _merge(data, _read_config_file(config_file))
     for item in overrides:
         path, value = parse_override(item)
         data = _merge(data, _nest(path, value))
-    # A partial condition table refines the defaults, not replaces them.
-    for key, default in (("conditions", default_conditions), ("hooked_starts", default_hooked_starts)):
-        if key in data:
-            data[key] = _merge({k: v.model_dump() for k, v in default().items()}, data[key])
     try:
         return Config.model_validate(data)
     except ValidationError as err:

@@ -304,17 +304,12 @@ class FreePlay:
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:
     """The installed detectors, or the named subset of them (unknown names are an error)."""
-    from tooluse_cli.errors import UserError
-    from tooluse_cli.plugins import event_detectors
+    from tooluse_cli.plugins import event_detectors, pick
 
     installed = event_detectors(cfg)
     if names is None:
         return installed
-    unknown = [n for n in names if n not in installed]
-    if unknown:
-        raise UserError(f"unknown IM-event detector {unknown[0]!r} "
-                        f"(installed: {', '.join(sorted(installed)) or 'none'})")
-    return {n: installed[n] for n in names}
+    return {n: pick(installed, n, "IM-event detector") for n in names}
 
 
 def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_executor,

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from tooluse_cli.config import Config
 from tooluse_cli.errors import UserError
+from tooluse_cli.plugins import pick
 
 CONDITIONS = ("close", "far")
 
@@ -43,10 +44,8 @@ def parse_designs(items, hypotheses: dict, strategies: dict) -> list[Design]:
         hyp, sep, strat = item.partition(":")
         if not sep:
             raise UserError(f"design {item!r} is not hypothesis:strategy")
-        if hyp not in hypotheses:
-            raise UserError(f"unknown hypothesis {hyp!r} (installed: {', '.join(sorted(hypotheses))})")
-        if strat not in strategies:
-            raise UserError(f"unknown lab strategy {strat!r} (installed: {', '.join(sorted(strategies))})")
+        pick(hypotheses, hyp, "hypothesis")
+        pick(strategies, strat, "lab strategy")
         out.append(Design(hyp, strat))
     return out
 

@@ -12,6 +12,7 @@ CSV schema (header required, one row per point):
 from __future__ import annotations
 
 import csv
+import io
 import tomllib
 from dataclasses import dataclass
 from importlib import resources
@@ -41,12 +42,18 @@ class Point:
 
 def load_csv(path: Path) -> list[Point]:
     """Digitised infant data; any row that does not fit the schema is an error naming it."""
+    path = Path(path)
+    if path.exists() and not path.is_file():   # a directory, or a FIFO that would block the read
+        raise UserError(f"infant data {path}: is not a regular file")
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-            header = tuple(rows[0].keys()) if rows else ()
+        rows = list(csv.DictReader(io.StringIO(path.read_bytes().decode("utf-8"), newline="")))
+        header = tuple(rows[0].keys()) if rows else ()
     except OSError as exc:
         raise UserError(f"infant data {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise UserError(f"infant data {path}: not UTF-8 text (byte {exc.start})") from None
+    except csv.Error as exc:
+        raise UserError(f"infant data {path}: not a CSV file ({exc})") from None
     if header[: len(COLUMNS)] != COLUMNS:
         raise UserError(f"infant data {path}: header must be {','.join(COLUMNS)}")
     points = []
@@ -62,6 +69,10 @@ def load_csv(path: Path) -> list[Point]:
             raise UserError(f"{where}: design must be one of {DESIGNS}, condition one of {CONDITIONS}")
         if not 0.0 <= p.success <= 1.0:
             raise UserError(f"{where}: success {p.success} is outside [0, 1]")
+        if p.se is not None and not 0.0 <= p.se <= 1.0:
+            raise UserError(f"{where}: se {p.se} is outside [0, 1]")
+        if not 0 <= p.age_months <= 1200:
+            raise UserError(f"{where}: age_months {p.age_months} is outside [0, 1200]")
         if p.design == "longitudinal" and p.infant is None:
             raise UserError(f"{where}: longitudinal rows need an infant identifier")
         points.append(p)
