@@ -13,6 +13,7 @@ from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+                  rich_markup_mode="markdown",   # docstrings: one paragraph per blank line
                   help="Intrinsic motivations and planning in tool-use development, simulated.")
 console = Console()
 
@@ -158,6 +159,44 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
 
+store_app = typer.Typer(no_args_is_help=True, help="Check the run store, or remove an entry from it.")
+app.add_typer(store_app, name="store")
+
+
+@store_app.command("check")
+def store_check(store: StoreOpt = Path("tooluse-runs")) -> None:
+    """Check every library and lab result as a run would read it (loads, validates, content
+    hashes, unindexed libraries); exit 1 when any is bad."""
+    from tooluse_cli.store import RunStore
+
+    if not store.is_dir():
+        raise UserError(f"no run store at {store}")
+    run_store = RunStore(store)
+    problems = run_store.check()
+    libraries = len(set(run_store.stored_dirs()))
+    results = run_store._db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
+    for _, problem in problems:
+        console.print(f"[red]bad[/]: {problem}", soft_wrap=True)
+    console.print(f"run store {store}: {libraries} libraries, {results} lab results, "
+                  f"{len(problems)} bad", soft_wrap=True)
+    if problems:
+        raise typer.Exit(1)
+
+
+@store_app.command("forget")
+def store_forget(key: Annotated[str, typer.Argument(help="A library key or a lab result key.")],
+                 store: StoreOpt = Path("tooluse-runs")) -> None:
+    """Remove a library (with its lab results) or one lab result, so the next run recomputes it."""
+    from tooluse_cli.store import RunStore
+
+    if not store.is_dir():
+        raise UserError(f"no run store at {store}")
+    removed = RunStore(store).forget(key)
+    if not removed:
+        raise UserError(f"run store {store} has no entry {key!r}")
+    console.print(f"removed from {store}: {', '.join(removed)}", soft_wrap=True)
+
+
 def _detector_names(option: Optional[str]) -> Optional[list[str]]:
     """--detectors: None (all installed), "none" (an infant with R and P only) or a list."""
     if option is None:
@@ -194,10 +233,12 @@ def _load_library(cfg, library: Optional[str], seed: Optional[int], store: Path,
     if (library is None) == (seed is None):
         raise UserError("give exactly one of --library RUN or --seed S")
     if library is not None:
-        path = Path(library)
-        if not path.exists():
-            path = RunStore(store).library_dir(library)
-        return SkillLibrary.load(path)
+        if Path(library).exists():
+            return SkillLibrary.load(Path(library))
+        found = RunStore(store).get_library(library)     # a key: checked as the store reads it
+        if found is None:
+            raise UserError(f"no skill library at {library}, nor under that key in the run store {store}")
+        return found
     with free_play_progress(err, cfg.learning.explore_trials, f"infant {seed} (free play)") as progress:
         lib, _ = get_or_learn_library(cfg, seed, resolve_detectors(cfg, None), RunStore(store),
                                       _executor_factory(cfg, workers), progress)
@@ -454,6 +495,8 @@ def main() -> None:
     except (typer.Abort, KeyboardInterrupt):
         _interrupted()
     except typer.TyperException as exc:   # Typer's (vendored click's) usage errors
+        if type(exc).__name__ == "NoArgsIsHelpError":    # a bare group: its help is shown
+            sys.exit(0)
         print(_usage_line(exc), file=sys.stderr)
         sys.exit(getattr(exc, "exit_code", 2))
     if rv == 130:

@@ -4,12 +4,21 @@ A skill library is keyed by everything it depends on (seed, detector set, the co
 that shape free play, the code version), so every command that needs the same infant reuses it
 instead of learning it again; a lab result by its library, the lab settings and the job. An
 artifact is written completely before its index row, and an infant's results are committed in
-one transaction, so an interrupted run leaves either a finished entry or none."""
+one transaction, so an interrupted run leaves either a finished entry or none.
+
+What is read back is checked, never trusted: a library must load and validate, and match the
+content hash its index row recorded; a lab result must have the fields and ranges the analysis
+reads. A bad entry is an error that names it and says how to recover (`tooluse store forget`),
+never silently recomputed over. A library written but not indexed (a run killed between the
+two, or a lost index) is adopted when its content reproduces its key."""
 from __future__ import annotations
 
 import hashlib
 import json
+import math
+import shutil
 import sqlite3
+import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -26,10 +35,32 @@ LIBRARY_SECTIONS = ("physics", "camera", "scene", "perception", "trial", "learni
 
 
 def library_key(cfg: Config, seed: int, detectors) -> str:
-    data = cfg.model_dump(mode="json")
+    return _library_key(cfg.model_dump(mode="json"), seed, detectors)
+
+
+def _library_key(config_data: dict, seed: int, detectors) -> str:
     payload = {"seed": seed, "detectors": sorted(detectors), "schema": LIBRARY_SCHEMA,
-               "version": __version__, **{k: data[k] for k in LIBRARY_SECTIONS}}
+               "version": __version__, **{k: config_data[k] for k in LIBRARY_SECTIONS}}
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def content_digest(directory: Path) -> str:
+    """sha256 over a stored library's two files (what the index records and checks)."""
+    h = hashlib.sha256()
+    for name in ("library.json", "arrays.npz"):
+        h.update((directory / name).read_bytes())
+    return h.hexdigest()
+
+
+def check_lab_result(result) -> None:
+    """ValueError unless a stored lab result has what the analysis reads."""
+    ok = (isinstance(result, dict) and isinstance(result.get("seed"), int)
+          and isinstance(result.get("success"), (int, float)) and math.isfinite(result["success"])
+          and 0.0 <= result["success"] <= 1.0 and isinstance(result.get("skills"), list)
+          and all(isinstance(k, str) for k in result["skills"]))
+    m = result.get("mean_actions_to_success") if isinstance(result, dict) else None
+    if not ok or not (m is None or (isinstance(m, (int, float)) and math.isfinite(m) and m >= 0)):
+        raise ValueError("fields or ranges")
 
 
 def lab_result_key(cfg: Config, lib_key: str, job_key: str) -> str:
@@ -57,17 +88,105 @@ class RunStore:
             elif row[0] != str(STORE_SCHEMA):
                 raise UserError(f"run store {self.root} has schema {row[0]}, this tooluse "
                                 f"reads schema {STORE_SCHEMA}; use another --store")
+            columns = [r[1] for r in self._db.execute("PRAGMA table_info(libraries)")]
+            if "digest" not in columns:     # stores written before digests: rows stay unhashed
+                with self._db:
+                    self._db.execute("ALTER TABLE libraries ADD COLUMN digest TEXT")
+            indexed = {r[0] for r in self._db.execute("SELECT key FROM libraries")}
         except sqlite3.DatabaseError as exc:
             raise UserError(f"run store {self.root} is unreadable: {exc}") from None
         except OSError as exc:
             raise UserError(f"run store {self.root} cannot be opened: {exc.strerror or exc}") from None
+        unindexed = [k for k in self.stored_dirs() if k not in indexed]
+        if unindexed:
+            print(f"note: run store {self.root}: {len(unindexed)} stored libraries are not in its "
+                  f"index (an interrupted run, or a lost index); each is checked and adopted when "
+                  f"needed", file=sys.stderr)
 
     def library_dir(self, key: str) -> Path:
         return self.root / "libraries" / key
 
+    def stored_dirs(self) -> list[str]:
+        """Keys of the complete library directories (library.json is written last)."""
+        return sorted(p.parent.name for p in (self.root / "libraries").glob("*/library.json"))
+
+    def _forget_hint(self, key: str) -> str:
+        return f"remove it with `tooluse store forget {key} --store {self.root}` and rerun to relearn it"
+
     def get_library(self, key: str) -> SkillLibrary | None:
-        row = self._db.execute("SELECT key FROM libraries WHERE key=?", (key,)).fetchone()
-        return SkillLibrary.load(self.library_dir(key)) if row else None
+        """The stored library `key`, checked; None when there is none (a directory an
+        interrupted write left without its library.json holds nothing finished)."""
+        row = self._db.execute("SELECT seed, digest FROM libraries WHERE key=?", (key,)).fetchone()
+        directory = self.library_dir(key)
+        if row is None:
+            return self._adopt(key) if (directory / "library.json").exists() else None
+        where = f"run store {self.root}: library {key} (infant {row[0]})"
+        if not (directory / "library.json").exists():
+            raise UserError(f"{where} is indexed but {directory / 'library.json'} is missing; "
+                            f"{self._forget_hint(key)}")
+        try:
+            library = SkillLibrary.load(directory)
+        except UserError as exc:
+            raise UserError(f"{where}: {exc}; {self._forget_hint(key)}") from None
+        if row[1] is not None and content_digest(directory) != row[1]:
+            raise UserError(f"{where} differs from what was stored (content hash): it was changed "
+                            f"or damaged; {self._forget_hint(key)}")
+        return library
+
+    def _adopt(self, key: str) -> SkillLibrary:
+        """A complete but unindexed library: indexed if it loads and reproduces its key."""
+        directory = self.library_dir(key)
+        try:
+            library = SkillLibrary.load(directory)
+            genuine = _library_key(library.provenance["config"], library.seed, library.detectors) == key
+        except (UserError, KeyError, TypeError) as exc:
+            raise UserError(f"run store {self.root}: {directory} is not indexed and does not load "
+                            f"({exc}); {self._forget_hint(key)}") from None
+        if not genuine:
+            raise UserError(f"run store {self.root}: {directory} is not indexed and its content does "
+                            f"not reproduce its key; {self._forget_hint(key)}")
+        with self._db:
+            self._index_library(key, library)
+        print(f"note: run store {self.root}: library {key} (infant {library.seed}) was stored but not "
+              f"indexed; checked and adopted", file=sys.stderr)
+        return library
+
+    def _index_library(self, key: str, library: SkillLibrary) -> None:
+        now = datetime.now(timezone.utc).isoformat(timespec="seconds")
+        self._db.execute("INSERT OR REPLACE INTO libraries (key, seed, detectors, created, version, digest) "
+                         "VALUES (?, ?, ?, ?, ?, ?)", (key, library.seed, ",".join(library.detectors), now,
+                                                       __version__, content_digest(self.library_dir(key))))
+
+    def forget(self, key: str) -> list[str]:
+        """Remove a library (its directory, index row and lab results) or one lab result.
+        -> what was removed."""
+        removed = []
+        with self._db:
+            if self._db.execute("DELETE FROM libraries WHERE key=?", (key,)).rowcount:
+                removed.append(f"library {key}")
+            n = self._db.execute("DELETE FROM lab_results WHERE library=? OR key=?", (key, key)).rowcount
+            if n:
+                removed.append(f"{n} lab result{'s' if n > 1 else ''}")
+        if self.library_dir(key).exists():
+            shutil.rmtree(self.library_dir(key))
+            removed.append(f"directory {self.library_dir(key)}")
+        return removed
+
+    def check(self) -> list[tuple[str, str]]:
+        """Every entry checked as a run would read it: [(key, problem)] ("" problems: none)."""
+        problems = []
+        keys = {r[0] for r in self._db.execute("SELECT key FROM libraries")} | set(self.stored_dirs())
+        for key in sorted(keys):
+            try:
+                self.get_library(key)
+            except UserError as exc:
+                problems.append((key, str(exc)))
+        for key, text in self._db.execute("SELECT key, result FROM lab_results").fetchall():
+            try:
+                check_lab_result(json.loads(text))
+            except (ValueError, RecursionError, TypeError):
+                problems.append((key, f"lab result {key} is corrupt; {self._forget_hint(key)}"))
+        return problems
 
     def put_library(self, key: str, library: SkillLibrary) -> None:
         self.put_infant(key, library, {})
@@ -83,8 +202,10 @@ class RunStore:
             for key, text in rows:
                 try:
                     found[key] = json.loads(text)
-                except json.JSONDecodeError:
-                    raise UserError(f"run store {self.root}: lab result {key} is corrupt") from None
+                    check_lab_result(found[key])
+                except (ValueError, RecursionError, TypeError):
+                    raise UserError(f"run store {self.root}: lab result {key} is corrupt; "
+                                    f"{self._forget_hint(key)}") from None
         return found
 
     def put_infant(self, lib_key: str, library: SkillLibrary | None,
@@ -96,8 +217,7 @@ class RunStore:
             library.save(self.library_dir(lib_key))
         with self._db:
             if library is not None:
-                self._db.execute("INSERT OR REPLACE INTO libraries VALUES (?, ?, ?, ?, ?)",
-                                 (lib_key, library.seed, ",".join(library.detectors), now, __version__))
+                self._index_library(lib_key, library)
             self._db.executemany(
                 "INSERT OR REPLACE INTO lab_results VALUES (?, ?, ?, ?, ?, ?, ?)",
                 [(key, lib_key, int(res["seed"]), job, json.dumps(res), now, __version__)

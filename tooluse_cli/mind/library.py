@@ -5,6 +5,7 @@ validates both, so a corrupt or foreign file is an error that says what is wrong
 from __future__ import annotations
 
 import json
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -139,14 +140,63 @@ class SkillLibrary:
                 arrays = {k: z[k] for k in z.files}
         except FileNotFoundError:
             raise UserError(f"no skill library at {directory}") from None
-        except (OSError, ValueError, json.JSONDecodeError) as exc:
-            raise UserError(f"skill library at {directory} is corrupt: {exc}") from None
+        except (OSError, ValueError, RecursionError, EOFError, zipfile.BadZipFile) as exc:
+            raise UserError(f"skill library at {directory} is corrupt: {type(exc).__name__}: "
+                            f"{' '.join(str(exc).split())[:200]}") from None
         if not isinstance(meta, dict) or meta.get("schema") != SCHEMA:
             raise UserError(f"skill library at {directory} has schema {meta.get('schema') if isinstance(meta, dict) else None!r}, expected {SCHEMA!r}")
         try:
-            return cls._from(meta, arrays)
-        except (KeyError, TypeError, ValueError) as exc:
+            library = cls._from(meta, arrays)
+            library.validate()
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise UserError(f"skill library at {directory} is corrupt: missing or bad {exc}") from None
+        return library
+
+    def validate(self) -> None:
+        """ValueError unless every part has the shape, type and range the model uses: a
+        library that loads is one the lab can run (no NaN affordance, no θ of another size)."""
+        def check(ok, what):
+            if not ok:
+                raise ValueError(what)
+
+        def finite(a, what, ndim):
+            check(isinstance(a, np.ndarray) and a.ndim == ndim and a.dtype.kind == "f"
+                  and np.isfinite(a).all(), f"{what} (a finite {ndim}-D float array)")
+
+        check(isinstance(self.seed, int) and self.seed >= 0, "seed")
+        check(all(isinstance(d, str) for d in self.detectors), "detectors")
+        check(isinstance(self.trials, int) and self.trials >= 0, "trials")
+        check(0.0 < self.affordance_threshold < 1.0, "affordance_threshold")
+        conds = set(self.condition_images)
+        check("close" in conds, "condition images (close is missing)")
+        shapes = {img.shape for img in self.condition_images.values()}
+        for c, img in self.condition_images.items():
+            finite(img, f"condition image {c}", 3)
+        check(len(shapes) == 1, "condition images (of different shapes)")
+        size = int(np.prod(next(iter(shapes))))
+        sizes = set()
+        for name, s in self.skills.items():
+            finite(s.theta, f"theta of {name}", 1)
+            sizes.add(s.theta.size)
+            check(s.theta.size > 7 and (s.theta.size - 7) % 7 == 0, f"theta of {name} (7 goals + 7 x basis weights)")
+            check(s.origin in ("event", "extrinsic"), f"origin of {name}")
+            check(set(s.success) == conds and all(isinstance(v, (int, float)) and 0.0 <= v <= 1.0
+                                                  for v in s.success.values()), f"success rates of {name}")
+            check(set(s.afforded) == conds and all(isinstance(v, bool) for v in s.afforded.values()),
+                  f"afforded of {name}")
+            check(s.competence is None or (isinstance(s.competence, (int, float)) and 0 <= s.competence <= 1),
+                  f"competence of {name}")
+            for kind, model in (("affordance", s.affordance), ("forward model", s.forward_model)):
+                check(model is not None, f"{kind} of {name} (absent)")
+                finite(model.inputs, f"{kind} inputs of {name}", 2)
+                finite(model.targets, f"{kind} targets of {name}", 2)
+                check(model.inputs.shape[1] == size and len(model.targets) == len(model.inputs),
+                      f"{kind} of {name} (rows or image size)")
+                check(np.isfinite(model.bandwidth) and model.bandwidth > 0, f"bandwidth of {name}")
+            check(s.affordance.targets.shape[1] == 1 and ((s.affordance.targets >= 0) & (s.affordance.targets <= 1)).all(),
+                  f"affordance targets of {name} (probabilities)")
+            check(s.forward_model.targets.shape[1] == size, f"forward model targets of {name} (images)")
+        check(len(sizes) <= 1, "theta sizes (differ between skills)")
 
     @classmethod
     def _from(cls, meta: dict, arrays: dict) -> "SkillLibrary":
