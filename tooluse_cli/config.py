@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from tooluse_cli.errors import ConfigError
+from tooluse_cli.errors import ConfigError, read_user_text
 from tooluse_cli.sim import kinematics as kin
 
 # Every number is finite (`allow_inf_nan=False` below) and bounded: a value far outside what
@@ -358,16 +358,9 @@ def _describe(err: ValidationError) -> str:
 
 
 def _read_config_file(path: Path) -> dict[str, Any]:
-    path = Path(path)
-    if not path.is_file():     # a directory or a FIFO would fail late or block the read
-        what = "No such file or directory" if not path.exists() else "is not a regular file"
-        raise ConfigError(f"config file {path}: {what}")
+    text = read_user_text(path, "config file", ConfigError)
     try:
-        return tomllib.loads(path.read_bytes().decode("utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"config file {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError(f"config file {path}: not UTF-8 text (byte {exc.start})") from None
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"config file {path}: not valid TOML ({exc})") from None
 

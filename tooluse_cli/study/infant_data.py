@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from tooluse_cli.errors import UserError
+from tooluse_cli.errors import UserError, read_user_text
 
 COLUMNS = ("design", "age_months", "condition", "success", "se", "infant")
 DESIGNS = ("cross-section", "longitudinal")
@@ -42,16 +42,10 @@ class Point:
 
 def load_csv(path: Path) -> list[Point]:
     """Digitised infant data; any row that does not fit the schema is an error naming it."""
-    path = Path(path)
-    if path.exists() and not path.is_file():   # a directory, or a FIFO that would block the read
-        raise UserError(f"infant data {path}: is not a regular file")
+    text = read_user_text(path, "infant data")
     try:
-        rows = list(csv.DictReader(io.StringIO(path.read_bytes().decode("utf-8"), newline="")))
+        rows = list(csv.DictReader(io.StringIO(text, newline="")))
         header = tuple(rows[0].keys()) if rows else ()
-    except OSError as exc:
-        raise UserError(f"infant data {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise UserError(f"infant data {path}: not UTF-8 text (byte {exc.start})") from None
     except csv.Error as exc:
         raise UserError(f"infant data {path}: not a CSV file ({exc})") from None
     if header[: len(COLUMNS)] != COLUMNS:
