@@ -64,17 +64,19 @@ def main() -> None:
              for d in designs}
     p50, te = means["planning_50"]["far"], means["trial_and_error_50"]["far"]
     far = {n: means[f"planning_{n}"]["far"] for n in PLANNING_LEVELS}
-    # The targets of the two-step model (issue 6; MODEL.md §3a)
+    # The targets of the two-step model (issue 6; MODEL.md §3a), thresholds from cfg.claims
+    t = cfg.claims
+    prt = means["planning_50_PRT"]
     claims = {
-        "planning_50_close_ge_0.9": means["planning_50"]["close"] >= 0.9,
-        "planning_50_far_ge_0.7": p50 >= 0.7,
-        "planning_0_far_le_0.2": far[0] <= 0.2,
-        "planning_0_close_ge_0.85": means["planning_0"]["close"] >= 0.85,
+        f"planning_50_close_ge_{t.close_min}": means["planning_50"]["close"] >= t.close_min,
+        f"planning_50_far_ge_{t.far_old_min}": p50 >= t.far_old_min,
+        f"planning_0_far_le_{t.far_young_max}": far[0] <= t.far_young_max,
+        f"planning_0_close_ge_{t.close_no_planning_min}": means["planning_0"]["close"] >= t.close_no_planning_min,
         "far_rises_0_lt_10_lt_30_le_50": far[0] < far[10] < far[30] <= far[50],
-        "far_50_minus_0_ge_0.3": p50 - far[0] >= 0.3,
-        "trial_and_error_within_0.2_not_above": p50 - 0.2 <= te <= p50,
-        "PRT_far_le_0.1": means["planning_50_PRT"]["far"] <= 0.1,
-        "PRT_close_ge_0.9": means["planning_50_PRT"]["close"] >= 0.9,
+        f"far_50_minus_0_ge_{t.far_rise_min}": p50 - far[0] >= t.far_rise_min,
+        f"trial_and_error_within_{t.te_gap_max}_not_above": p50 - t.te_gap_max <= te <= p50,
+        f"PRT_far_le_{t.far_without_hook_max}": prt["far"] <= t.far_without_hook_max,
+        f"PRT_close_ge_{t.close_min}": prt["close"] >= t.close_min,
     }
     result = {"benchmark": "lab", "profile": args.profile, "seeds": seeds, "tests": cfg.lab.tests,
               "mean_success": means, "claims": claims,

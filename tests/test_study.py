@@ -250,3 +250,34 @@ def test_compare_with_digitised_infant_data_records_and_draws_it(study, tmp_path
     assert len(got["infant_data"]) == 4 and got["cross_section"] == s["cross_section"]
     assert got["pearson_r"] == {d: None for d in s["cross_section"]}    # two common ages < three
     assert (tmp_path / "out" / "fig7_10_infant_data.png").stat().st_size > 1000
+
+
+def test_compare_check_fails_when_a_claim_fails_and_verify_compares_runs(study, tmp_path):
+    """The CI checks: `compare --check` exits 1 naming the claims that fail (the tiny study holds
+    few); `verify` finds a rerun bit-identical (wall times aside) and a changed number not."""
+    root, s = study
+    failed = [k for k, v in s["claims"].items() if not v]
+    assert failed, "the tiny study holds every claim: this test cannot see --check fail"
+    out = tooluse("compare", "--store", str(root / "store"), "--out", str(tmp_path / "again"), "--check", *SET)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1] == \
+        f"check: {len(failed)} of {len(s['claims'])} claims do not hold: {', '.join(failed)}"
+    assert "does not hold" in out.stdout                   # the claims table is printed
+    rerun = tmp_path / "again" / "summary.json"
+    same = tooluse("verify", str(rerun), "--against", str(root / "out"))
+    assert same.returncode == 0 and "agree within 0" in same.stdout, same.stdout
+    changed = json.loads(rerun.read_text())
+    changed["cross_section"]["h1-planning"]["24"]["far"]["mean"] += 0.01
+    changed["provenance"]["config"]["lab"]["tests"] = 99
+    changed["provenance"]["config_hash"] = "x"
+    (tmp_path / "changed.json").write_text(json.dumps(changed))
+    diff = tooluse("verify", str(tmp_path / "changed.json"), "--against", str(rerun))
+    assert diff.returncode == 1
+    assert "cross_section.h1-planning.24.far.mean" in diff.stdout and "config.lab.tests" in diff.stdout
+    assert tooluse("verify", str(tmp_path / "changed.json"), "--against", str(rerun),
+                   "--tolerance", "0.02").returncode == 0
+    other = tooluse("verify", str(tmp_path / "changed.json"), "--against", str(tmp_path / "nothing.json"))
+    assert other.returncode == 2 and len(other.stderr.strip().splitlines()) == 1
+    code = s["provenance"]["code"]
+    assert (code["commit"] is None and code["dirty"] is None) or (len(code["commit"]) == 40 and isinstance(code["dirty"], bool))
+    assert len(s["provenance"]["config_hash"]) == 64

@@ -1,6 +1,7 @@
 """The `tooluse` command line. Each command is thin: parse -> load config -> run -> render."""
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -103,7 +104,6 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
-    import json
 
     from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
     from tooluse_cli.progress import free_play_progress
@@ -157,6 +157,46 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
                   "; * = afforded there")
     if library.missing:
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
+
+
+@app.command()
+def verify(run: Annotated[Path, typer.Argument(help="A summary.json, or the directory holding it.")],
+           against: Annotated[Path, typer.Option("--against", help="The reference result (same command).")],
+           tolerance: Annotated[float, typer.Option("--tolerance", min=0.0, max=1e6,
+                                                    help="Largest gap between two numbers that still counts as the same (0: bit for bit).")] = 0.0) -> None:
+    """Compare a result with a reference, number by number (wall times excluded), and show how
+    the two were made where that differs. Exit 0 same, 1 different, 2 cannot compare."""
+    from tooluse_cli.verify import differences, load_summary, provenance_differences
+
+    a, kind = load_summary(run)
+    b, ref_kind = load_summary(against)
+    if kind != ref_kind:
+        raise UserError(f"cannot compare a {kind} result with a {ref_kind} one")
+    found = differences(a, b, tolerance)
+    made = provenance_differences(a, b)
+    if made:
+        table = Table(title="How they were made (differences)")
+        for col in ("what", "run", "reference"):
+            table.add_column(col, overflow="fold")
+        for d in made:
+            table.add_row(d.path, _short(d.run), _short(d.reference))
+        console.print(table)
+    if found:
+        table = Table(title=f"{len(found)} differences beyond {tolerance:g} ({kind})")
+        for col in ("where", "run", "reference", "gap"):
+            table.add_column(col, overflow="fold")
+        for d in found[:200]:
+            table.add_row(d.path, _short(d.run), _short(d.reference), "-" if d.gap is None else f"{d.gap:.4g}")
+        console.print(table)
+        if len(found) > 200:
+            console.print(f"... and {len(found) - 200} more")
+        raise typer.Exit(1)
+    console.print(f"same: {run} and {against} agree within {tolerance:g} ({kind})", soft_wrap=True)
+
+
+def _short(x) -> str:
+    text = json.dumps(x) if not isinstance(x, str) else x
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 store_app = typer.Typer(no_args_is_help=True, help="Check the run store, or remove an entry from it.")
@@ -259,10 +299,10 @@ def test_lab(
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """The lab: bring the toy into the area with at most five skills, chosen by a softmax over
     the afforded ones; the strategy learns Q first (planning in imagination, or trial and error)."""
-    import json
 
     from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
     from tooluse_cli.plugins import lab_strategies, pick
+    from tooluse_cli.provenance import provenance
 
     cfg = _run_config(profile, config, set_)
     strategies = lab_strategies(cfg)
@@ -292,7 +332,7 @@ def test_lab(
                "success": {label[c]: r["success"] for c, r in results.items()},
                "mean_actions_to_success": {label[c]: r["mean_actions_to_success"] for c, r in results.items()},
                "traces": {label[c]: r["traces"] for c, r in results.items()},
-               "conditions": {label[c]: c for c in results}}
+               "conditions": {label[c]: c for c in results}, "provenance": provenance(cfg)}
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if json_out:
@@ -351,7 +391,6 @@ def _run_config(profile, config, set_):
 
 
 def _write_json(path: Path, data) -> None:
-    import json
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(data, indent=2) + "\n")
     tmp.replace(path)
@@ -368,7 +407,6 @@ def longitudinal(
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """The same infants at every age under one hypothesis and strategy: individual far curves
     (paper Fig. 11) and how sudden each is. Resumes from the store."""
-    import json
 
     from tooluse_cli.progress import study_progress
     from tooluse_cli.store import RunStore
@@ -409,11 +447,11 @@ def compare(
         out: Annotated[Path, typer.Option("--out", help="Directory for summary.json, report.md and figures.")] = Path("compare"),
         json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
         executor: ExecutorOpt = "local", scheduler: SchedulerOpt = None,
+        check: Annotated[bool, typer.Option("--check", help="Exit 1 unless every claim holds (for CI); the thresholds are the claims.* settings.")] = False,
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Both hypotheses against the infant data: cross-section and longitudinal designs, figures
     (paper Figs. 7/10, 8a, 8b, 9, 11a-c, 12), report.md, and the verdict on each claim. Resumes
     from the store."""
-    import json
 
     from tooluse_cli.progress import study_progress
     from tooluse_cli.store import RunStore
@@ -430,9 +468,18 @@ def compare(
     _write_json(out_dir / "summary.json", summary)
     compare_figures(summary, out_dir)
     (out_dir / "report.md").write_text(report_markdown(summary))
+    failed = [name for name, holds in summary["claims"].items() if not holds]
     if json_out:
         print(json.dumps(summary, indent=2))
-        return
+    else:
+        _compare_tables(summary, out_dir)
+    if check and failed:
+        print(f"check: {len(failed)} of {len(summary['claims'])} claims do not hold: {', '.join(failed)}",
+              file=sys.stderr)
+        raise typer.Exit(1)
+
+
+def _compare_tables(summary: dict, out_dir: Path) -> None:
     table = Table(title=f"Cross-section, far success (mean) by age ({out_dir})")
     ages = summary["ages"]
     for col in ("design", *map(str, ages), "suddenness [CI]", "r"):

@@ -272,6 +272,23 @@ class StudyConfig(_Section):
         return v
 
 
+class ClaimsConfig(_Section):
+    """The thresholds of the paper's claims and of the lab's targets (MODEL.md §3a), held once:
+    `compare` (its verdicts and `--check`) and benchmarks/lab.py read them from here."""
+    # Close success at every age, both hypotheses (and planning 50 in the lab).
+    close_min: Annotated[float, Field(ge=0, le=1)] = 0.9
+    # Far success at the youngest age (planning 0) at most, at the oldest (planning 50) at least.
+    far_young_max: Annotated[float, Field(ge=0, le=1)] = 0.2
+    far_old_min: Annotated[float, Field(ge=0, le=1)] = 0.7
+    # Trial and error's far success below planning's by at most this (mean over the ages).
+    te_gap_max: Annotated[float, Field(ge=0, le=1)] = 0.2
+    # The lab: close with affordances alone (planning 0) at least; far at planning 50 at least
+    # this above planning 0; far with P, R and T alone (no hooking skill) at most.
+    close_no_planning_min: Annotated[float, Field(ge=0, le=1)] = 0.85
+    far_rise_min: Annotated[float, Field(ge=0, le=1)] = 0.3
+    far_without_hook_max: Annotated[float, Field(ge=0, le=1)] = 0.1
+
+
 class TrialConfig(_Section):
     duration: Annotated[float, Field(gt=0, le=20)] = 5.0
 
@@ -285,6 +302,7 @@ class Config(_Section):
     learning: LearningConfig = LearningConfig()
     lab: LabConfig = LabConfig()
     study: StudyConfig = StudyConfig()
+    claims: ClaimsConfig = ClaimsConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
     # The states besides `close` that R practises from (learning.retrieve_from_hooked).
     hooked_starts: dict[str, ConditionConfig] = Field(default_factory=default_hooked_starts)

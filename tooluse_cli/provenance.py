@@ -5,8 +5,13 @@ numpy picks its vectorised math by the CPU's features at run time, and the conta
 amplifies a last-bit difference into a different trial (docs/model.md, Reproducibility)."""
 from __future__ import annotations
 
+import hashlib
+import json
 import platform
+import subprocess
+from functools import lru_cache
 from importlib import metadata
+from pathlib import Path
 from typing import Any
 
 from tooluse_cli.config import Config, config_to_dict
@@ -41,5 +46,28 @@ def machine() -> dict[str, Any]:
     return {"arch": platform.machine(), "cpu": cpu, "numpy_simd": simd}
 
 
+@lru_cache(maxsize=1)
+def code() -> dict[str, Any]:
+    """The git commit of the code when it runs from a checkout, and whether the tree had
+    uncommitted changes (None for both when it is not a checkout, e.g. a wheel install)."""
+    root = Path(__file__).resolve().parent.parent
+    def git(*args):
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, timeout=10)
+    try:
+        head = git("rev-parse", "HEAD")
+        if head.returncode != 0:
+            return {"commit": None, "dirty": None}
+        dirty = git("status", "--porcelain", "--untracked-files=no").stdout.strip() != ""
+        return {"commit": head.stdout.strip(), "dirty": dirty}
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+
+
+def config_hash(cfg: Config) -> str:
+    """sha256 of the resolved config (sorted JSON): equal hashes, equal settings."""
+    return hashlib.sha256(json.dumps(config_to_dict(cfg), sort_keys=True).encode()).hexdigest()
+
+
 def provenance(cfg: Config) -> dict[str, Any]:
-    return {"versions": versions(), "machine": machine(), "config": config_to_dict(cfg)}
+    return {"versions": versions(), "machine": machine(), "code": code(),
+            "config_hash": config_hash(cfg), "config": config_to_dict(cfg)}

@@ -110,4 +110,5 @@ def explore_summary(library) -> dict:
         "diverged_trials": library.diverged_trials,
         "wall_s": library.wall_s,
         "events": len(library.event_log),
+        "provenance": library.provenance,     # how the library was made (free play's config)
     }

@@ -59,9 +59,11 @@ def _num(x: float) -> float | None:
     return None if x is None or not np.isfinite(x) else round(float(x), 4)
 
 
-def claims(cfg: Config, cross: dict, sudden: dict, thresholds=None) -> dict[str, dict]:
-    """The paper's claims as tests on the results: {name: {holds, because}}."""
-    t = {"close": 0.9, "far_young": 0.2, "far_old": 0.7, "te_gap": 0.2, **(thresholds or {})}
+def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
+    """The paper's claims as tests on the results, with the thresholds of `cfg.claims`:
+    {name: {holds, because}}."""
+    c = cfg.claims
+    t = {"close": c.close_min, "far_young": c.far_young_max, "far_old": c.far_old_min, "te_gap": c.te_gap_max}
     ages = list(cfg.study.ages)
     young, old = ages[0], ages[-1]
     out = {}
