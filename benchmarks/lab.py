@@ -17,7 +17,7 @@ import numpy as np
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
-from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
+from tooluse_cli.phases.lab import lab_condition, run_infant_lab
 from tooluse_cli.plugins import lab_strategies
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
@@ -28,11 +28,9 @@ PLANNING_LEVELS = (0, 10, 20, 30, 40, 50)
 def run(cfg, lib, ex, strategy, sequences, skills=None) -> dict:
     out = {}
     skills = skills or sorted(lib.skills)
-    for label, c in (("close", "close"), ("far", cfg.lab_far_condition)):
-        # the same stream as `tooluse test-lab` and the study give this setting
-        lab = Lab(cfg, lib, skills, ex, lab_rng(lib.seed, strategy.name, sequences, skills, c))
-        t0 = time.perf_counter()
-        r = run_condition(lab, strategy, c, sequences, cfg.lab.tests)
+    for label in ("close", "far"):
+        t0 = time.perf_counter()     # the same numbers as `tooluse test-lab` and the study give
+        r = run_infant_lab(cfg, lib, skills, strategy, lab_condition(cfg, label), sequences, cfg.lab.tests, ex)
         out[label] = {"success": r["success"], "mean_actions": r["mean_actions_to_success"],
                       "wall_s": round(time.perf_counter() - t0, 2)}
     return out

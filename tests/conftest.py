@@ -1,7 +1,29 @@
-"""Shared fixtures: one real World (Drake diagram + renderers) and one IK solver per session."""
+"""Shared fixtures: one real World (Drake diagram + renderers) and one IK solver per session.
+
+Every test is marked `sim` (it runs Drake: physics, rendering, or the CLI that does) except those
+of the numpy-only modules below: `pytest -m "not sim"` runs those in seconds, and fails if any of
+them imported pydrake after all. A new module is `sim` until it is listed here."""
 from __future__ import annotations
 
+import sys
+
 import pytest
+
+NUMPY_ONLY = {"test_config", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
+              "test_plugins", "test_statistics"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.module.__name__.rsplit(".", 1)[-1] not in NUMPY_ONLY:
+            item.add_marker(pytest.mark.sim)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    markexpr = session.config.getoption("-m") or ""
+    if markexpr.replace(" ", "") == "notsim" and "pydrake" in sys.modules and exitstatus == 0:
+        print("\nerror: a test outside the `sim` mark imported pydrake", file=sys.stderr)
+        session.exitstatus = 1
 
 from tooluse_cli.config import Config, load_config
 

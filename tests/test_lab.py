@@ -40,6 +40,17 @@ def lab(cfg, library, ex, skills=None, seed=0):
     return Lab(cfg, library, skills or sorted(library.skills), ex, np.random.default_rng(seed))
 
 
+def test_only_afforded_skills_are_candidates_and_all_when_none_is(tiny_cfg, tiny_library, ex):
+    L = lab(tiny_cfg, tiny_library, ex)
+    gated = 0
+    for c, img in tiny_library.condition_images.items():
+        aff = L.affordances(img)
+        above = [a for a, p in aff.items() if p > tiny_cfg.learning.affordance_threshold]
+        assert L.afforded(img) == (above or list(L.skills)), c
+        gated += 0 < len(above) < len(L.skills)
+    assert gated, "no condition affords some skills and not others: the gate is not exercised"
+
+
 def test_sequences_follow_the_protocol(tiny_cfg, tiny_library, ex):
     L = lab(tiny_cfg, tiny_library, ex)
     traces = L.run_sequences("far_side", L.new_q(), 3, learn=False)
@@ -205,19 +216,26 @@ def test_missing_library_is_a_clear_error(tmp_path):
 
 
 @pytest.fixture
-def lookahead_installed():
-    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
-    subprocess.run([*pip, "install", "--no-deps", "-e", str(EXAMPLE)],
-                   check=True, capture_output=True, timeout=300)
-    yield
-    subprocess.run([*pip, "uninstall", "-y", "tooluse-lookahead"], capture_output=True, timeout=300)
+def lookahead_installed(tmp_path):
+    """The example package installed as a user installs it (pip builds and installs it), into
+    a folder of its own that the commands see on PYTHONPATH: the test environment is left as
+    it was, whatever happens to the test."""
+    import os
+    import shutil
+    src, site = tmp_path / "src", tmp_path / "site"
+    shutil.copytree(EXAMPLE, src, ignore=shutil.ignore_patterns("build", "*.egg-info"))
+    subprocess.run([sys.executable, "-m", "pip", "--disable-pip-version-check", "-q", "install",
+                    "--no-deps", "--target", str(site), str(src)], check=True, capture_output=True, timeout=300)
+    return {"PYTHONPATH": os.pathsep.join([str(site), os.environ.get("PYTHONPATH", "")])}
 
 
 def test_third_party_strategy_installs_lists_and_runs(lookahead_installed, stored_library):
-    listed = tooluse("plugins")
+    listed = tooluse("plugins", env=lookahead_installed)
     assert "lookahead" in listed.stdout and "tooluse-lookahead" in listed.stdout
+    assert "lookahead" not in tooluse("plugins").stdout          # nothing left in the environment
     out = tooluse(*_set(["test-lab", "--library", str(stored_library), "--strategy", "lookahead",
-                         "--sequences", "0", "--tests", "2", "--json", "--workers", "1"]))
+                         "--sequences", "0", "--tests", "2", "--json", "--workers", "1"]),
+                  env=lookahead_installed)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["strategy"] == "lookahead"
 

@@ -30,7 +30,7 @@ def _library():
               "R": Skill("R", rng.random(77), "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm)}
     return SkillLibrary(3, ["S"], skills, [], [{"trial": 12, "condition": "close", "events": ["S"],
                                                 "novel": ["S"]}], 40, 1.5,
-                        {"close": rng.random((2, 2, 4))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
+                        {"close": rng.random((2, 2, 2))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
 
 
 def test_library_round_trip(tmp_path):

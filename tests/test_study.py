@@ -119,11 +119,12 @@ def test_compare_writes_the_summary_figures_and_report(study):
 
 def test_longitudinal_reuses_the_store_and_agrees_with_compare(study):
     root, s = study
-    t0 = time.perf_counter()
+    before = {t: _rows(root / "store", t) for t in ("libraries", "lab_results")}
     out = tooluse("longitudinal", "--hypothesis", "h2", "--strategy", "trial-and-error", "--store",
                   str(root / "store"), "--out", str(root / "long"), "--json", *SET)
     assert out.returncode == 0, out.stderr
-    assert time.perf_counter() - t0 < 30          # nothing learned or tested again
+    # nothing learned or tested again: the store is exactly as compare left it
+    assert {t: _rows(root / "store", t) for t in before} == before
     long = json.loads(out.stdout)
     assert long["curves"] == s["longitudinal"]["h2-trial-and-error"]
     assert set(long["suddenness"]) == {"0", "1"}

@@ -300,7 +300,7 @@ def test_lab(
     """The lab: bring the toy into the area with at most five skills, chosen by a softmax over
     the afforded ones; the strategy learns Q first (planning in imagination, or trial and error)."""
 
-    from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
+    from tooluse_cli.phases.lab import run_infant_lab
     from tooluse_cli.plugins import lab_strategies, pick
     from tooluse_cli.provenance import provenance
 
@@ -323,9 +323,9 @@ def test_lab(
     results = {}
     with _executor_factory(cfg, workers)() as ex:
         for c in names:
-            lab = Lab(cfg, lib, chosen, ex, lab_rng(lib.seed, strategy, sequences, chosen, c))
             with err.status(f"{strategy}: {c} ({sequences} sequences, {n_tests} tests)"):
-                results[c] = run_condition(lab, strategies[strategy], c, sequences, n_tests)
+                results[c] = run_infant_lab(cfg, lib, chosen, strategies[strategy], c, sequences,
+                                            n_tests, ex)
     label = {"close": "close", cfg.lab_far_condition: "far"}
     summary = {"seed": lib.seed, "strategy": strategy, "sequences": sequences, "tests": n_tests,
                "skills": chosen,

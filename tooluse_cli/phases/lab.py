@@ -138,6 +138,21 @@ def lab_rng(seed: int, strategy: str, sequences: int, skills, condition: str) ->
     return np.random.default_rng([seed, name_code(key), 0x1AB5])
 
 
+def lab_condition(cfg, label: str) -> str:
+    """The lab's `close` or `far` -> the condition it runs from (`lab_far_condition` for far)."""
+    return "close" if label == "close" else cfg.lab_far_condition
+
+
+def run_infant_lab(cfg, library, skills, strategy, condition: str, sequences: int, tests: int,
+                   executor) -> dict:
+    """One infant's lab in one setting: its Lab on the setting's own random stream, the
+    strategy's learning, then the test sequences. Every command and the study call this, so
+    the same setting gives the same numbers whichever asks."""
+    lab = Lab(cfg, library, skills, executor,
+              lab_rng(library.seed, strategy.name, sequences, skills, condition))
+    return run_condition(lab, strategy, condition, sequences, tests)
+
+
 def summarise(traces: list[list[Step]]) -> dict:
     wins = [len(t) for t in traces if t and t[-1].reward > 0]
     return {"success": len(wins) / len(traces) if traces else 0.0,

@@ -33,7 +33,7 @@ def run_task(task: Task) -> dict:
     """In a worker: free play with all detectors, or one lab job on the given library."""
     from tooluse_cli.executors import InWorker, ensure_world
     from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
-    from tooluse_cli.phases.lab import Lab, lab_rng, run_condition
+    from tooluse_cli.phases.lab import lab_condition, run_infant_lab
     from tooluse_cli.plugins import lab_strategies
 
     t0 = time.perf_counter()
@@ -44,9 +44,8 @@ def run_task(task: Task) -> dict:
         return {"seed": task.seed, "library": library, "wall_s": round(time.perf_counter() - t0, 2)}
     job, library = task.job, task.library
     skills = [s for s in job.skills if s in library.skills]   # events it never found are absent
-    condition = "close" if job.condition == "close" else cfg.lab_far_condition
-    lab = Lab(cfg, library, skills, ex, lab_rng(task.seed, job.strategy, job.sequences, skills, condition))
-    res = run_condition(lab, lab_strategies(cfg)[job.strategy], condition, job.sequences, cfg.lab.tests)
+    res = run_infant_lab(cfg, library, skills, lab_strategies(cfg)[job.strategy],
+                         lab_condition(cfg, job.condition), job.sequences, cfg.lab.tests, ex)
     wall = round(time.perf_counter() - t0, 2)
     # wall_s is kept with the result (what the study benchmark breaks its time down by); no
     # analysis reads it, so a resumed study's numbers do not depend on it.
