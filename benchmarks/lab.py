@@ -62,7 +62,7 @@ def main() -> None:
              for d in designs}
     p50, te = means["planning_50"]["far"], means["trial_and_error_50"]["far"]
     far = {n: means[f"planning_{n}"]["far"] for n in PLANNING_LEVELS}
-    # The targets of the two-step model (issue 6; MODEL.md §3a), thresholds from cfg.claims
+    # The targets of the two-step model (docs/model.md, the two-step structure), thresholds from cfg.claims
     t = cfg.claims
     prt = means["planning_50_PRT"]
     claims = {

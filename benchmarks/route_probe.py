@@ -1,4 +1,4 @@
-"""The two-step structure per infant (MODEL.md §3a), in seconds instead of a lab run's minutes:
+"""The two-step structure per infant (docs/model.md, the two-step structure), in seconds instead of a lab run's minutes:
 from the lab's far posture every single skill and every (skill, R) pair, from `close` R alone,
 each on `--runs` noisy executions (phases/routes.py).
 
@@ -6,7 +6,7 @@ each on `--runs` noisy executions (phases/routes.py).
         [--store DIR] [--set KEY=VALUE ...] [--out FILE]
 
 Libraries come from the run store (learned first where absent, with the keys `tooluse explore`
-uses). Writes benchmarks/results/route_probe_<profile>.json. The targets (issue 6): from far
+uses). Writes benchmarks/results/route_probe_<profile>.json. The targets: from far
 every single skill <= 0.1 in every infant; some h then R >= 0.7 in >= 8 of 10; from close
 R >= 0.9 in every infant.
 """

@@ -12,7 +12,7 @@ def test_committed_models_are_what_the_generator_writes():
 
 
 def test_home_posture_matches_the_published_reach():
-    # MODEL.md: at home the hand is ~0.19 m in front of the root, 0.24 m right, 0.10 m below.
+    # docs/model.md, Frames and robot: at home the hand is ~0.19 m in front of the root, 0.24 m right, 0.10 m below.
     p = kin.forward_kinematics(kin.Q_HOME)[-1][:3, 3]   # root frame: x back, y right, z up
     np.testing.assert_allclose([-p[0], p[1], p[2]], [0.19, 0.24, -0.10], atol=0.01)
 

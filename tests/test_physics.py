@@ -155,7 +155,7 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
     np.testing.assert_allclose(r.end.posture, start.posture, atol=0.02)
 
 
-# ------------------------------------------------- the two-step far route (MODEL.md §3a) --
+# ------------------------------------------------- the two-step far route (docs/model.md) -----
 FAR = ["far_near_above", "far_above", "far_side"]
 _UP, _DOWN = 0.09, 0.017
 # Pushes of the size event skills are shaped for (the toy moved 1-5 cm), each from where a

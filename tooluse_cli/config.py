@@ -62,7 +62,7 @@ class CameraConfig(_Section):
 
 class SceneConfig(_Section):
     # South of the toy (R = pull it towards you): its north edge (x = 0.495) 6 cm short of the
-    # toy's start, so that no push an event skill is shaped for brings the toy in (MODEL.md §3a),
+    # toy's start, so that no push an event skill is shaped for brings the toy in (docs/model.md, the two-step structure),
     # and inside the blade's reach at table height (x >= 0.47), so P can bring the tip in.
     area_centre: Vec2 = (0.445, -0.27)
     area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.10
@@ -131,7 +131,7 @@ HOOKED_TOY_OFFSETS = {"south_2": (-0.02, 0.0), "south_3_left": (-0.03, 0.015),
 
 def default_hooked_starts() -> dict[str, ConditionConfig]:
     """States like those a hooking skill leaves (the toy pushed a few cm, the blade behind it),
-    from which R practises besides `close` (MODEL.md §3: R retrieves whatever is at the tool,
+    from which R practises besides `close` (docs/model.md, R's hooked starts: R retrieves whatever is at the tool,
     wherever a hooking skill leaves it). Postures solved by inverse kinematics for the blade
     targets `sim.scripted.HOOKED_BLADE` (relative to the toy)."""
     postures = {
@@ -188,7 +188,7 @@ class LearningConfig(_Section):
     final_repeats: Annotated[int, Field(ge=1, le=100)] = 2
     # An event skill's shaping: the toy's shift along its direction counts up to this (m), well
     # below the 6 cm the toy must travel to the area, so an event skill is a push, not a
-    # retrieval (MODEL.md §3a); the success bonus then rewards producing the event reliably.
+    # retrieval (docs/model.md, the two-step structure); the success bonus then rewards producing the event reliably.
     event_shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
     # Any event skill's run that moves the toy further than this (m, as the eye sees it) costs
     # in proportion to what it goes beyond, whatever its event: with the cap alone nothing
@@ -273,7 +273,7 @@ class StudyConfig(_Section):
 
 
 class ClaimsConfig(_Section):
-    """The thresholds of the paper's claims and of the lab's targets (MODEL.md §3a), held once:
+    """The thresholds of the paper's claims and of the lab's targets (docs/model.md, the two-step structure), held once:
     `compare` (its verdicts and `--check`) and benchmarks/lab.py read them from here."""
     # Close success at every age, both hypotheses (and planning 50 in the lab).
     close_min: Annotated[float, Field(ge=0, le=1)] = 0.9

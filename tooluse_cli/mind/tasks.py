@@ -57,7 +57,7 @@ class EventTask:
         # condition over pushing further from one. No outcome costs more than nothing happening:
         # the cost is a mean over conditions, and punishing a wrong move from a condition the
         # event does not come from made touching nothing anywhere PI^BB's best (docs/model.md).
-        # The exception: moving the toy further than a push, whatever the event (MODEL.md §3a:
+        # The exception: moving the toy further than a push, whatever the event (docs/model.md, the two-step structure:
         # an event skill is a push, not a retrieval), costs in proportion to what it goes
         # beyond the limit.
         overshoot = max(0.0, min(seen_shift(r.change) - self.push_limit, 0.1))

@@ -263,7 +263,7 @@ class FreePlay:
         learned, log, tips, extrinsic_start, explored = self.explore()
         thetas = {n: th for n, (th, *_) in learned.items()}
         # R is rewarded with the toy at the tool tip: from `close` and, where hooking skills
-        # leave the tool, the hooked starts (MODEL.md §3: R retrieves what is at the tool,
+        # leave the tool, the hooked starts (docs/model.md, R's hooked starts: R retrieves what is at the tool,
         # wherever it is); P, pulling the tool in, when the tool is away from the toy (the far
         # conditions), as the paper's young infants do. Each starts from the most robust of the
         # best random actions of exploration (not from event skills, so that R and P are the

@@ -1,4 +1,4 @@
-"""The routes to the toy an infant's skills open (MODEL.md §3a): from a start, how often each
+"""The routes to the toy an infant's skills open (docs/model.md, the two-step structure): from a start, how often each
 single skill retrieves the toy, and each skill h followed by R, under motor noise.
 
 The far condition needs two steps: no single skill (R included) may retrieve from it, and some

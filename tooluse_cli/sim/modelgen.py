@@ -17,7 +17,7 @@ STICK_LENGTH, STICK_RADIUS = 0.30, 0.008
 NECK_DROP = 0.04             # stick axis -> blade centre
 BLADE_SIZE = (0.012, 0.10, 0.03)   # along stick, across, height
 RAKE_MASS = 0.10
-# Toy: small red cylinder; its table contact is carried by rim spheres (see DRAKE_NOTES).
+# Toy: small red cylinder; its table contact is carried by rim spheres (docs/model.md, Rake, toy, table).
 TOY_RADIUS, TOY_HEIGHT, TOY_MASS = 0.025, 0.05, 0.05
 TOY_RIM_SPHERES, TOY_RIM_RADIUS = 8, 0.002
 # Table top: its upper face is the world's z = 0.
@@ -35,7 +35,7 @@ COLOURS = {"toy": "0.85 0.05 0.05 1", "tip": "0.05 0.75 0.05 1", "stick": "0.40 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 
 
-# Point-contact material (see DRAKE_NOTES): stiff enough to keep the toy within ~1 mm.
+# Point-contact material (docs/model.md, Rake, toy, table): stiff enough to keep the toy within ~1 mm.
 CONTACT = {"stiffness": 2e4, "dissipation": 20.0}
 # The rake and the table are stiffer (Drake combines two stiffnesses in series): at 2e4 the arm
 # pressed the blade up to 6 cm into the table (hundreds of N through a near-straight arm), under

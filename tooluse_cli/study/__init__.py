@@ -1,1 +1,1 @@
-"""The study (issue 5): hypotheses across ages, designs, infant data and statistics."""
+"""The study: hypotheses across ages, designs, infant data and statistics."""

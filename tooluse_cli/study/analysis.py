@@ -1,5 +1,5 @@
 """From lab results to what the paper reports: individual and group curves, suddenness with
-bootstrap CIs, Pearson r against infant data, and the verdict on each claim (MODEL.md §7)."""
+bootstrap CIs, Pearson r against infant data, and the verdict on each claim (docs/model.md, The study)."""
 from __future__ import annotations
 
 import numpy as np
