@@ -93,13 +93,13 @@ def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
     key = library_key(cfg, 2, ["T"])
     store.library_dir(key).mkdir(parents=True)
     (store.library_dir(key) / "library.json").write_text("{")
-    store._db.execute("INSERT INTO libraries VALUES (?, 2, 'T', 'now', 'x')", (key,))
+    store._db.execute("INSERT INTO libraries (key, seed, detectors, created, version) VALUES (?, 2, 'T', 'now', 'x')", (key,))
     store._db.commit()
     args = ["explore", "--seed", "2", "--detectors", "T", "--store", str(tmp_path / "s")]
     for item in TINY:
         args += ["--set", item]
     out = tooluse(*args)
-    assert out.returncode == 2 and "is corrupt" in out.stderr
+    assert out.returncode == 2 and "is corrupt" in out.stderr and "tooluse store forget" in out.stderr
 
 
 def _occurrences(lib):    # exploration does not depend on what was learned, only novelty does

@@ -4,6 +4,7 @@
 validates both, so a corrupt or foreign file is an error that says what is wrong."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import zipfile
 from dataclasses import dataclass, field
@@ -75,10 +76,11 @@ class SkillLibrary:
             s = self.skills[name]
             rows = [i for i, src in enumerate(s.sources) if src == "" or src in keep]
             aff, fm = s.affordance, s.forward_model
-            out[name] = Skill(name, s.theta, s.origin, s.discovered_at_trial, dict(s.success), {},
-                              KernelRegressor(aff.inputs[rows], aff.targets[rows], aff.bandwidth),
-                              KernelRegressor(fm.inputs[rows], fm.targets[rows], fm.bandwidth),
-                              [s.sources[i] for i in rows], s.competence)
+            out[name] = dataclasses.replace(
+                s, success=dict(s.success), afforded={},
+                affordance=KernelRegressor(aff.inputs[rows], aff.targets[rows], aff.bandwidth),
+                forward_model=KernelRegressor(fm.inputs[rows], fm.targets[rows], fm.bandwidth),
+                sources=[s.sources[i] for i in rows])
         detectors = [d for d in self.detectors if d in keep]
         log = []
         for entry in self.event_log:
@@ -87,9 +89,8 @@ class SkillLibrary:
                 log.append({**entry, "events": events, "novel": [e for e in entry["novel"] if e in keep],
                             **({"competence": {e: v for e, v in entry["competence"].items() if e in keep}}
                                if "competence" in entry else {})})
-        lib = SkillLibrary(self.seed, detectors, out, [m for m in self.missing if m in keep], log,
-                           self.trials, self.wall_s, self.condition_images, self.exploration_tips,
-                           self.provenance, self.affordance_threshold, self.diverged_trials)
+        lib = dataclasses.replace(self, detectors=detectors, skills=out,
+                                  missing=[m for m in self.missing if m in keep], event_log=log)
         lib.update_afforded()
         return lib
 
@@ -207,17 +208,20 @@ class SkillLibrary:
         skills = {}
         for name, s in meta["skills"].items():
             bw = s["bandwidth"]
-            skills[name] = Skill(name, arrays[f"theta/{name}"], s["origin"], s["discovered_at_trial"],
-                                 dict(s["success"]), dict(s["afforded"]),
-                                 model("affordance", name, bw), model("forward_model", name, bw),
-                                 list(s["sources"]), s.get("competence"))
+            skills[name] = Skill(name=name, theta=arrays[f"theta/{name}"], origin=s["origin"],
+                                 discovered_at_trial=s["discovered_at_trial"], success=dict(s["success"]),
+                                 afforded=dict(s["afforded"]), affordance=model("affordance", name, bw),
+                                 forward_model=model("forward_model", name, bw),
+                                 sources=list(s["sources"]), competence=s.get("competence"))
             rows = len(skills[name].affordance.inputs) if skills[name].affordance else 0
             if len(skills[name].sources) != rows:
                 raise ValueError(f"sources of {name} ({len(skills[name].sources)} for {rows} rows)")
         prefix = "condition_image/", "exploration_tips/"
-        return cls(int(meta["seed"]), list(meta["detectors"]), skills, list(meta["missing"]),
-                   list(meta["event_log"]), int(meta["trials"]), float(meta["wall_s"]),
-                   {k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
-                   {k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
-                   dict(meta.get("provenance", {})), float(meta["affordance_threshold"]),
-                   int(meta.get("diverged_trials", 0)))
+        return cls(
+            seed=int(meta["seed"]), detectors=list(meta["detectors"]), skills=skills,
+            missing=list(meta["missing"]), event_log=list(meta["event_log"]), trials=int(meta["trials"]),
+            wall_s=float(meta["wall_s"]),
+            condition_images={k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
+            exploration_tips={k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
+            provenance=dict(meta.get("provenance", {})), affordance_threshold=float(meta["affordance_threshold"]),
+            diverged_trials=int(meta.get("diverged_trials", 0)))

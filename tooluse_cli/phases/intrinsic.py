@@ -131,93 +131,9 @@ class FreePlay:
         return success_by_condition(task, self._map(jobs), list(self.states), n)
 
     # ------------------------------------------------------------------ phases --
-    def explore(self):
-        """Random actions for the whole budget. A detected event that is still novel makes the
-        infant focus once it has occurred `event_starts` times (1: at its first occurrence):
-        PI^BB learns its skill from the best of the actions that produced it, from every
-        condition and most from the one where that action produced it. Then the event is
-        inhibited, once the skill produces it reliably (competence: `competence_threshold` from
-        some condition) or after `refocus_limit` further focuses: until then each new occurrence
-        makes the infant focus again, from the better of its skill and the new action.
-        Events seen fewer than `event_starts` times are learned after exploration from what
-        there is."""
-        learned: dict[str, tuple[np.ndarray, int, float | None]] = {}   # theta, found, competence
-        producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}  # (trial, theta, condition)
-        inhibited: set[str] = set()
-        focuses: dict[str, list[dict[str, float]]] = {}      # each focus's competence by condition
-        log, tips = [], {c: [] for c in self.states}
-        extrinsic_start: dict[str, list] = {"R": [], "P": []}   # (cost, order, theta), best first
-        explored = 0
-
-        def kept_rates(name: str) -> dict[str, float]:
-            """The check rates of the skill kept: its first most competent focus."""
-            return max(focuses[name], key=lambda f: max(f.values()))
-
-        def focus(name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
-            """Learn `name`'s skill; -> its competence (None when not measured). The skill kept
-            is the most competent of its focuses."""
-            attempt = len(focuses.setdefault(name, []))
-            theta = self.learn(self.tasks[name], starts, list(self.states), self.L.pibb_updates,
-                               seen_in, attempt)
-            if self.L.refocus_limit == 0:       # nothing to decide: no runs spent on it
-                learned[name] = (theta, producers[name][0][0], None)
-                inhibited.add(name)
-                return None
-            rates = self.competence(self.tasks[name], theta, attempt)
-            best = max(rates.values())
-            if not focuses[name] or best > max(kept_rates(name).values()):
-                learned[name] = (theta, producers[name][0][0], best)
-            focuses[name].append(rates)
-            if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
-                inhibited.add(name)
-            return best
-
-        def first_focus(name: str) -> float | None:
-            return focus(name, [th for _, th, _ in producers[name]], [c for *_, c in producers[name]])
-
-        def occurred(fired: list[str], theta: np.ndarray, c: str) -> None:
-            """Events seen at trial `explored`: log them, focus on the ones still novel."""
-            entry = {"trial": explored, "condition": c, "events": fired,
-                     "novel": [n for n in fired if n not in inhibited]}
-            log.append(entry)
-            for name in entry["novel"]:
-                if name not in producers:
-                    self.progress("event", skill=name, trial=explored, trials=self.trials)
-                producers.setdefault(name, []).append((explored, theta, c))
-                if name in learned:     # not yet competent: practise again, from the better of
-                    rates = kept_rates(name)            # the kept skill and this new action
-                    competence = focus(name, [learned[name][0], theta], [max(rates, key=rates.get), c])
-                elif len(producers[name]) == self.L.event_starts:
-                    competence = first_focus(name)
-                else:
-                    continue
-                if competence is not None:
-                    entry.setdefault("competence", {})[name] = competence
-
-        while explored < self.L.explore_trials:
-            batch = [self._random_action() for _ in range(min(self.L.explore_batch,
-                                                              self.L.explore_trials - explored))]
-            rollouts = self._run([(th, self.states[c]) for th, c in batch])
-            for (theta, c), r in zip(batch, rollouts):
-                explored += 1
-                if len(tips[c]) < TIPS_PER_CONDITION:
-                    tips[c].append(r.tip_path)
-                for name in EXTRINSIC:   # the best random start for R (from close) and P
-                    if name == "R" and c != "close":
-                        continue
-                    best = extrinsic_start[name]
-                    best.append((self.tasks[name].cost(r), explored, theta))
-                    best.sort(key=lambda item: item[:2])
-                    del best[self.L.extrinsic_starts:]
-                fired = [n for n, det in self.detectors.items() if det.detect(r.change)]
-                if fired:
-                    occurred(fired, theta, c)
-                self.progress("explore", explored=explored, budget=self.L.explore_trials,
-                              found=sorted(learned), trials=self.trials)
-        for name in producers:
-            if name not in learned:
-                first_focus(name)
-        return learned, log, tips, extrinsic_start, explored
+    def explore(self) -> "Exploration":
+        """Random actions for the whole budget, focusing on novel events (`Exploration`)."""
+        return Exploration(self).run()
 
     def retrieve_conditions(self) -> list[str]:
         """The starts R practises from, one entry per run of each sample."""
@@ -260,46 +176,155 @@ class FreePlay:
 
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
-        learned, log, tips, extrinsic_start, explored = self.explore()
+        explored = self.explore()
+        learned = explored.learned
         thetas = {n: th for n, (th, *_) in learned.items()}
         # R is rewarded with the toy at the tool tip: from `close` and, where hooking skills
-        # leave the tool, the hooked starts (docs/model.md, R's hooked starts: R retrieves what is at the tool,
-        # wherever it is); P, pulling the tool in, when the tool is away from the toy (the far
-        # conditions), as the paper's young infants do. Each starts from the most robust of the
-        # best random actions of exploration (not from event skills, so that R and P are the
-        # same whichever IM events an infant has).
+        # leave the tool, the hooked starts (docs/model.md, R's hooked starts: R retrieves what
+        # is at the tool, wherever it is); P, pulling the tool in, when the tool is away from
+        # the toy (the far conditions), as the paper's young infants do. Each starts from the
+        # most robust of the best random actions of exploration (not from event skills, so that
+        # R and P are the same whichever IM events an infant has).
         far = [c for c in self.states if c != "close"]
         for name, conditions in (("R", self.retrieve_conditions()), ("P", far)):
-            starts = [theta for *_, theta in extrinsic_start[name]]
+            starts = [theta for *_, theta in explored.extrinsic_start[name]]
             if not starts:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
-            self.progress("event", skill=name, trial=explored, trials=self.trials)
+            self.progress("event", skill=name, trial=explored.explored, trials=self.trials)
             thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
         for name, theta in thetas.items():
-            sources = [src for src, _ in data[name]]
             rs = [r for _, r in data[name]]
+            found = learned.get(name)
             skills[name] = Skill(
-                name, theta, "extrinsic" if name in EXTRINSIC else "event",
-                learned[name][1] if name in learned else None,
-                {c: float(np.mean(v)) for c, v in successes[name].items()}, {},
-                KernelRegressor.fit([r.image_before for r in rs],
-                                    [[self.tasks[name].success(r)] for r in rs], self.L.kernel_bandwidth),
-                KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
-                                    self.L.kernel_bandwidth),
-                sources, learned[name][2] if name in learned else None)
+                name=name, theta=theta, origin="extrinsic" if name in EXTRINSIC else "event",
+                discovered_at_trial=found[1] if found else None,
+                success={c: float(np.mean(v)) for c, v in successes[name].items()}, afforded={},
+                affordance=KernelRegressor.fit([r.image_before for r in rs],
+                                               [[self.tasks[name].success(r)] for r in rs],
+                                               self.L.kernel_bandwidth),
+                forward_model=KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
+                                                  self.L.kernel_bandwidth),
+                sources=[src for src, _ in data[name]], competence=found[2] if found else None)
         samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
         shape = (0, samples, 3)      # a condition no exploratory action started from
         library = SkillLibrary(
-            self.seed, list(self.detectors), skills,
-            sorted(set(self.detectors) - set(learned)), log, self.trials,
-            round(time.perf_counter() - t0, 2), images,
-            {c: np.array(v) if v else np.zeros(shape) for c, v in tips.items()},
-            provenance(self.cfg), self.L.affordance_threshold, self.diverged)
+            seed=self.seed, detectors=list(self.detectors), skills=skills,
+            missing=sorted(set(self.detectors) - set(learned)), event_log=explored.log,
+            trials=self.trials, wall_s=round(time.perf_counter() - t0, 2), condition_images=images,
+            exploration_tips={c: np.array(v) if v else np.zeros(shape) for c, v in explored.tips.items()},
+            provenance=provenance(self.cfg), affordance_threshold=self.L.affordance_threshold,
+            diverged_trials=self.diverged)
         library.update_afforded()
         return library
+
+
+class Exploration:
+    """Free play's exploration phase, stepped trial by trial: random actions for the whole
+    budget. A detected event that is still novel makes the infant focus once it has occurred
+    `event_starts` times (1: at its first occurrence): PI^BB learns its skill from the best of
+    the actions that produced it, from every condition and most from the one where that action
+    produced it. Then the event is inhibited, once the skill produces it reliably (competence:
+    `competence_threshold` from some condition) or after `refocus_limit` further focuses: until
+    then each new occurrence makes the infant focus again, from the better of its skill and the
+    new action. Events seen fewer than `event_starts` times are learned after exploration from
+    what there is.
+
+    What it leaves (after `run`): `learned` {event: (theta, trial first seen, competence or
+    None)}, `log` (one entry per trial with events), `tips` {condition: tool-tip paths of the
+    first exploratory actions}, `extrinsic_start` {R, P: [(cost, trial, theta)], best first}
+    and `explored` (trials run)."""
+
+    def __init__(self, play: FreePlay):
+        self.play, self.L = play, play.L
+        self.learned: dict[str, tuple[np.ndarray, int, float | None]] = {}
+        self.producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}   # (trial, theta, condition)
+        self.inhibited: set[str] = set()
+        self.focuses: dict[str, list[dict[str, float]]] = {}    # each focus's competence by condition
+        self.log: list[dict] = []
+        self.tips: dict[str, list] = {c: [] for c in play.states}
+        self.extrinsic_start: dict[str, list] = {"R": [], "P": []}
+        self.explored = 0
+
+    def run(self) -> "Exploration":
+        play = self.play
+        while self.explored < self.L.explore_trials:
+            batch = [play._random_action() for _ in range(min(self.L.explore_batch,
+                                                              self.L.explore_trials - self.explored))]
+            rollouts = play._run([(th, play.states[c]) for th, c in batch])
+            for (theta, c), r in zip(batch, rollouts):
+                self.explored += 1
+                self.observe(theta, c, r)
+                play.progress("explore", explored=self.explored, budget=self.L.explore_trials,
+                              found=sorted(self.learned), trials=play.trials)
+        for name in self.producers:
+            if name not in self.learned:
+                self.first_focus(name)
+        return self
+
+    def observe(self, theta: np.ndarray, c: str, r) -> None:
+        """One exploratory action's outcome: its tip path, the best starts of R (from close)
+        and P, and the events it produced."""
+        if len(self.tips[c]) < TIPS_PER_CONDITION:
+            self.tips[c].append(r.tip_path)
+        for name in EXTRINSIC:
+            if name == "R" and c != "close":
+                continue
+            best = self.extrinsic_start[name]
+            best.append((self.play.tasks[name].cost(r), self.explored, theta))
+            best.sort(key=lambda item: item[:2])
+            del best[self.L.extrinsic_starts:]
+        fired = [n for n, det in self.play.detectors.items() if det.detect(r.change)]
+        if fired:
+            self.occurred(fired, theta, c)
+
+    def occurred(self, fired: list[str], theta: np.ndarray, c: str) -> None:
+        """Events seen at trial `explored`: log them, focus on the ones still novel."""
+        entry = {"trial": self.explored, "condition": c, "events": fired,
+                 "novel": [n for n in fired if n not in self.inhibited]}
+        self.log.append(entry)
+        for name in entry["novel"]:
+            if name not in self.producers:
+                self.play.progress("event", skill=name, trial=self.explored, trials=self.play.trials)
+            self.producers.setdefault(name, []).append((self.explored, theta, c))
+            if name in self.learned:     # not yet competent: practise again, from the better of
+                rates = self.kept_rates(name)       # the kept skill and this new action
+                competence = self.focus(name, [self.learned[name][0], theta], [max(rates, key=rates.get), c])
+            elif len(self.producers[name]) == self.L.event_starts:
+                competence = self.first_focus(name)
+            else:
+                continue
+            if competence is not None:
+                entry.setdefault("competence", {})[name] = competence
+
+    def kept_rates(self, name: str) -> dict[str, float]:
+        """The check rates of the skill kept: its first most competent focus."""
+        return max(self.focuses[name], key=lambda f: max(f.values()))
+
+    def first_focus(self, name: str) -> float | None:
+        return self.focus(name, [th for _, th, _ in self.producers[name]],
+                          [c for *_, c in self.producers[name]])
+
+    def focus(self, name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
+        """Learn `name`'s skill; -> its competence (None when not measured). The skill kept is
+        the most competent of its focuses."""
+        play = self.play
+        attempt = len(self.focuses.setdefault(name, []))
+        theta = play.learn(play.tasks[name], starts, list(play.states), self.L.pibb_updates, seen_in, attempt)
+        if self.L.refocus_limit == 0:       # nothing to decide: no runs spent on it
+            self.learned[name] = (theta, self.producers[name][0][0], None)
+            self.inhibited.add(name)
+            return None
+        rates = play.competence(play.tasks[name], theta, attempt)
+        best = max(rates.values())
+        if not self.focuses[name] or best > max(self.kept_rates(name).values()):
+            self.learned[name] = (theta, self.producers[name][0][0], best)
+        self.focuses[name].append(rates)
+        if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
+            self.inhibited.add(name)
+        return best
 
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:
