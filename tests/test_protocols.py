@@ -47,3 +47,15 @@ def test_executors_meet_theirs():
         assert _params(pool.map)[:2] == ["fn", "items"]
     assert issubclass(executors.InWorker, protocols.TrialMap)
     assert not issubclass(executors.InWorker, protocols.Executor)      # the protocol can tell
+
+
+def test_the_lab_and_the_states_load_neither_drake_nor_opencv():
+    """Imagination (phases/lab.py) and start states (sim/state.py) are numpy: importing them
+    must not pull in pydrake or cv2 (workers load those to run trials)."""
+    import subprocess
+    import sys
+    code = ("import sys, tooluse_cli.phases.lab, tooluse_cli.sim.state, tooluse_cli.phases.routes; "
+            "print(sorted(m for m in ('pydrake', 'cv2') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"

@@ -20,7 +20,7 @@ from tooluse_cli.mind.tasks import in_area
 from tooluse_cli.perception.geometry import grid_to_table
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.sim.modelgen import TOY_HEIGHT
-from tooluse_cli.sim.world import condition_state
+from tooluse_cli.sim.state import condition_state
 
 
 @dataclass

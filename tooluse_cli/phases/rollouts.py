@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import zlib
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,8 +16,9 @@ from tooluse_cli.errors import SimulationError
 from tooluse_cli.executors import worker_world
 from tooluse_cli.mind.tasks import EXTRINSIC
 from tooluse_cli.motor import DMP
-from tooluse_cli.perception.change import ChangeObservation, observe_change
-from tooluse_cli.perception.filters import abstraction
+
+if TYPE_CHECKING:
+    from tooluse_cli.perception.change import ChangeObservation
 
 
 @dataclass(frozen=True)
@@ -101,6 +103,8 @@ def run_dmp(job) -> Rollout:
 
 def rollout_of(world, out, return_to=None) -> Rollout:
     """The Rollout of one trial's outcome in `world` (see run_dmp for return_to)."""
+    from tooluse_cli.perception.change import observe_change     # OpenCV: in the workers only
+    from tooluse_cli.perception.filters import abstraction
     cfg = world.cfg
     if return_to is not None:
         end = type(out.end)(np.asarray(return_to, float), out.end.toy)
