@@ -160,6 +160,43 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
 
 
 @app.command()
+def replay(
+        skill: Annotated[str, typer.Option("--skill", help="The skill to run, e.g. S or R.")],
+        condition: Annotated[Optional[str], typer.Option("--condition", help="A condition or hooked start (default: the lab's far one).")] = None,
+        library: Annotated[Optional[str], typer.Option("--library", help="A skill library: its directory or store key.")] = None,
+        seed: Annotated[Optional[int], typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store).")] = None,
+        noise_run: Annotated[Optional[int], typer.Option("--noise-run", min=0, max=MAX_SEED, help="Add the infant's motor noise, from this stream (default: none).")] = None,
+        out: Annotated[Path, typer.Option("--out", help="Directory for replay.html, camera.gif and replay.json.")] = Path("replay"),
+        store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
+    """Watch one execution of a skill: the 3-D scene as a self-contained HTML animation (Drake's
+    Meshcat; open it from disk) and the robot's camera view as an animated GIF with the outcome."""
+    from tooluse_cli.phases.intrinsic import resolve_detectors
+    from tooluse_cli.provenance import provenance
+    from tooluse_cli.replay import record_skill, write_gif, write_html
+
+    cfg = _run_config(profile, config, set_)
+    condition = condition or cfg.lab_far_condition
+    known = [*cfg.conditions, *cfg.hooked_starts]
+    if condition not in known:
+        raise UserError(f"unknown condition {condition!r} (choose one of {', '.join(known)})")
+    out_dir = _output_dir(out)
+    lib = _load_library(cfg, library, seed, store, workers, Console(stderr=True))
+    _skill_names(skill, lib.skills)
+    with Console(stderr=True).status(f"running {skill} from {condition}"):
+        rec = record_skill(cfg, lib, skill, condition, resolve_detectors(cfg, lib.detectors), noise_run)
+        write_html(cfg, rec, out_dir / "replay.html")
+        write_gif(rec, out_dir / "camera.gif", cfg.physics.record_period)
+    _write_json(out_dir / "replay.json", {
+        "seed": lib.seed, "skill": skill, "condition": condition, "noise_run": noise_run,
+        "events": rec.events, "success": rec.success,
+        "toy_start": rec.states[0].toy.xyz.tolist(), "toy_end": rec.states[-1].toy.xyz.tolist(),
+        "frames": len(rec.states), "provenance": provenance(cfg)})
+    console.print(f"{rec.outcome}; {out_dir / 'replay.html'} (open in a browser), {out_dir / 'camera.gif'}",
+                  soft_wrap=True)
+
+
+@app.command()
 def verify(run: Annotated[Path, typer.Argument(help="A summary.json, or the directory holding it.")],
            against: Annotated[Path, typer.Option("--against", help="The reference result (same command).")],
            tolerance: Annotated[float, typer.Option("--tolerance", min=0.0, max=1e6,

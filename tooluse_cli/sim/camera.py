@@ -107,5 +107,10 @@ class Cameras:
         """The right eye's view with arm and rake out of the scene (the arm does not matter)."""
         return self._remembered("change", state)
 
+    def film_frame(self, state) -> np.ndarray:
+        """The eye's view, not remembered (a replay's many frames would push out the pictures
+        free play reuses)."""
+        return self._view("eye").render(state)
+
     def overview(self, state) -> np.ndarray:
         return self._view("overview").render(state)

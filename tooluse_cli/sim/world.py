@@ -38,6 +38,8 @@ class TrialOutcome:
     tip_path: np.ndarray        # (K, 3) blade-centre positions, sampled every record_period
     toy_path: np.ndarray        # (K, 3)
     images: TrialImages | None
+    # With run_trial(..., frames=True): the state at every record_period, for replays.
+    frames: list[WorldState] | None = None
 
     @property
     def toy_displacement(self) -> np.ndarray:
@@ -131,14 +133,15 @@ class World:
         zeros = np.zeros(7)
         return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q, zeros, zeros)
 
-    def run_trial(self, trajectory: np.ndarray, start: WorldState, *, images: bool = True
-                  ) -> TrialOutcome:
-        """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`."""
+    def run_trial(self, trajectory: np.ndarray, start: WorldState, *, images: bool = True,
+                  frames: bool = False) -> TrialOutcome:
+        """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`; with
+        `frames`, also keep the state at every record period (what a replay draws)."""
         q = np.asarray(trajectory, float)
         if q.ndim != 2 or q.shape[0] != 7 or q.shape[1] < 2:
             raise ValueError(f"trajectory must be 7 x T with T >= 2, got {q.shape}")
         try:
-            return self._track(kin.clip_to_range(q), start, images)
+            return self._track(kin.clip_to_range(q), start, images, frames)
         except RuntimeError as exc:
             if "non-finite" not in str(exc):
                 raise
@@ -148,7 +151,7 @@ class World:
                 f"{np.round(start.toy.xyz, 4).tolist()} m; finished results stay in the store; "
                 f"a smaller physics.time_step may avoid it") from None
 
-    def _track(self, q: np.ndarray, start: WorldState, images: bool) -> TrialOutcome:
+    def _track(self, q: np.ndarray, start: WorldState, images: bool, frames: bool = False) -> TrialOutcome:
         plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
         self._source.UpdateTrajectory(self._desired(q))
@@ -160,18 +163,20 @@ class World:
         self.simulator.Initialize()
         period = self.cfg.physics.record_period
         times = np.arange(0.0, self._duration + 1e-9, period)
-        tips, toys = [], []
+        tips, toys, states = [], [], []
         for t in times:
             if t > 0:
                 self.simulator.AdvanceTo(t)
             tips.append(self.scene.tip_frame.CalcPoseInWorld(pc).translation())
             toys.append(plant.EvalBodyPoseInWorld(pc, self.scene.toy).translation())
+            if frames:
+                states.append(self.current_state())
         if times[-1] < self._duration:
             self.simulator.AdvanceTo(self._duration)
         end = self.current_state()
         after = self._pictures(end) if images else None
         imgs = TrialImages(before[0], after[0], before[1], after[1]) if images else None
-        return TrialOutcome(start, end, np.array(tips), np.array(toys), imgs)
+        return TrialOutcome(start, end, np.array(tips), np.array(toys), imgs, states if frames else None)
 
     def clearance(self, state: WorldState) -> dict[str, float]:
         """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table
