@@ -59,34 +59,63 @@ def abstraction_rgb(image: np.ndarray) -> np.ndarray:
 
 def affordance_figure(library, path: Path) -> list[Path]:
     """Paper Fig. 6 (thin links): which skills each condition's image affords, with the
-    affordance probability on the link."""
+    affordance probability on the link, each label placed along its link where it clears the
+    labels already placed; beside it, every condition x skill affordance as a heat map."""
     conditions = list(library.condition_images)
     skills = [s for s in SKILL_ORDER if s in library.skills] + \
         [s for s in library.skills if s not in SKILL_ORDER]
-    fig = plt.figure(figsize=(7, 1.6 * len(conditions)))
-    ax = fig.add_axes([0.28, 0.02, 0.7, 0.96])
+    value = {(c, s): float(library.skills[s].affordance.predict(library.condition_images[c].ravel())[0])
+             if library.skills[s].affordance else 0.0 for c in conditions for s in skills}
+    fig = plt.figure(figsize=(11, 1.6 * len(conditions)))
+    ax = fig.add_axes([0.18, 0.02, 0.45, 0.9])
     ax.set_xlim(0, 1)
     ax.set_ylim(-0.5, max(len(conditions), len(skills)) - 0.5)
     ax.axis("off")
     ys_c = np.linspace(len(skills) - 1, 0, len(conditions)) if len(conditions) > 1 else [0]
     ys_s = np.arange(len(skills))[::-1]
+    placed: list[tuple[float, float]] = []
     for c, yc in zip(conditions, ys_c):
-        img_ax = fig.add_axes([0.02, 0.02 + 0.96 * (yc + 0.5) / len(skills) - 0.09, 0.24, 0.18])
+        img_ax = fig.add_axes([0.01, 0.02 + 0.9 * (yc + 0.5) / len(skills) - 0.09, 0.16, 0.18])
         img_ax.imshow(abstraction_rgb(library.condition_images[c]), interpolation="nearest")
         img_ax.set_title(c, fontsize=8)
         img_ax.axis("off")
         for s, ys in zip(skills, ys_s):
-            sk = library.skills[s]
-            p = float(sk.affordance.predict(library.condition_images[c].ravel())[0]) if sk.affordance else 0.0
-            if sk.afforded.get(c):
-                ax.plot([0.02, 0.8], [yc, ys], color="0.3", lw=0.8)
-                ax.text(0.02 + 0.7 * 0.78, yc + (ys - yc) * 0.7, f"{p:.2f}", fontsize=6,
-                        color="0.2", ha="center", backgroundcolor="white")
+            if not library.skills[s].afforded.get(c):
+                continue
+            ax.plot([0.02, 0.8], [yc, ys], color="0.3", lw=0.8)
+            x, y = _label_spot(placed, (0.02, yc), (0.8, ys))
+            placed.append((x, y))
+            ax.text(x, y, f"{value[(c, s)]:.2f}", fontsize=6, color="0.2", ha="center", va="center",
+                    bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5})
     ax.scatter([0.82] * len(skills), ys_s, s=160, color="tab:orange", zorder=3)
     for s, ys in zip(skills, ys_s):
         ax.text(0.87, ys, s, va="center", fontsize=11)
+    heat = fig.add_axes([0.72, 0.12, 0.26, 0.7])
+    grid = np.array([[value[(c, s)] for s in skills] for c in conditions])
+    heat.imshow(grid, cmap="Greys", vmin=0, vmax=1, aspect="auto")
+    heat.set_xticks(range(len(skills)), skills)
+    heat.set_yticks(range(len(conditions)), conditions, fontsize=8)
+    for i, c in enumerate(conditions):
+        for j, s in enumerate(skills):
+            heat.text(j, i, f"{grid[i, j]:.2f}", ha="center", va="center", fontsize=7,
+                      color="white" if grid[i, j] > 0.5 else "black",
+                      fontweight="bold" if library.skills[s].afforded.get(c) else "normal")
+    heat.set_title("affordance (bold: afforded)", fontsize=9)
     fig.suptitle("Affordances learned in free play (links: afforded)", fontsize=10)
     return _save(fig, path)
+
+
+def _label_spot(placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47, 0.78), clear=(0.09, 0.3)):
+    """A point along the link a -> b whose label box clears every label already placed (in
+    axis units: x and y apart by at least `clear`); the first fraction that does, else the
+    one farthest from the others."""
+    points = [(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])) for f in fractions]
+    def gap(p):
+        return min((max(abs(p[0] - q[0]) / clear[0], abs(p[1] - q[1]) / clear[1]) for q in placed), default=np.inf)
+    for p in points:
+        if gap(p) >= 1.0:
+            return p
+    return max(points, key=gap)
 
 
 def focuses(library, name: str) -> int:
