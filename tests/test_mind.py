@@ -81,3 +81,14 @@ def test_store_from_another_schema_or_corrupt_is_refused(tmp_path):
     (tmp_path / "t" / "index.sqlite").write_bytes(b"this is not sqlite at all" * 100)
     with pytest.raises(UserError, match="unreadable"):
         RunStore(tmp_path / "t")
+
+
+def test_an_unset_optional_setting_leaves_library_keys_as_they_were():
+    cfg = load_config()
+    assert cfg.learning.extrinsic_samples is None
+    key = library_key(cfg, 3, ["S"])
+    data = cfg.model_dump(mode="json")
+    del data["learning"]["extrinsic_samples"]         # as if the setting did not exist
+    from tooluse_cli.store import _library_key
+    assert _library_key(data, 3, ["S"]) == key
+    assert library_key(load_config(overrides=["learning.extrinsic_samples=16"]), 3, ["S"]) != key

@@ -8,7 +8,7 @@ from __future__ import annotations
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Optional
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
@@ -206,6 +206,8 @@ class LearningConfig(_Section):
     # 0.8, 1.0 of 20 noisy runs (seeds 0-3) against 0.8, 0.8, 0.7, 0.6 with 10 updates and
     # close counted twice.
     extrinsic_updates: Annotated[int, Field(ge=0, le=500)] = 20
+    # ... with this many PI^BB samples per update (None: pibb_samples, as for event skills).
+    extrinsic_samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
     # ... starting from the best of this many of the best exploratory actions under their cost.
     extrinsic_starts: Count = 5
     # Practice runs with the infant's motor noise, so skills come out robust to it; a skill

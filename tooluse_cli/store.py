@@ -38,9 +38,17 @@ def library_key(cfg: Config, seed: int, detectors) -> str:
     return _library_key(cfg.model_dump(mode="json"), seed, detectors)
 
 
+def _without_unset(data):
+    """The settings without those left unset (None): an optional setting added later leaves the
+    keys of the libraries learned before it unchanged."""
+    if isinstance(data, dict):
+        return {k: _without_unset(v) for k, v in data.items() if v is not None}
+    return data
+
+
 def _library_key(config_data: dict, seed: int, detectors) -> str:
     payload = {"seed": seed, "detectors": sorted(detectors), "schema": LIBRARY_SCHEMA,
-               "version": __version__, **{k: config_data[k] for k in LIBRARY_SECTIONS}}
+               "version": __version__, **{k: _without_unset(config_data[k]) for k in LIBRARY_SECTIONS}}
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:20]
 
 

@@ -83,7 +83,7 @@ class FreePlay:
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
     def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int,
-              seen_in: list[str] | None = None, attempt: int = 0) -> np.ndarray:
+              seen_in: list[str] | None = None, attempt: int = 0, samples: int | None = None) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
         random stream (one per attempt: a refocus is a new one) makes it independent of which
         other skills the infant learns.
@@ -98,7 +98,7 @@ class FreePlay:
             conditions = [seen_in[k]] * self.L.focus_repeats + list(conditions)
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
         opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
-                   n_samples=self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
+                   n_samples=samples or self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
                           trials=self.trials)
@@ -191,7 +191,8 @@ class FreePlay:
             if not starts:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
             self.progress("event", skill=name, trial=explored.explored, trials=self.trials)
-            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates)
+            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates,
+                                      samples=self.L.extrinsic_samples)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
