@@ -211,3 +211,15 @@ def test_every_bad_input_is_one_line_and_exit_2(corpus, monkeypatch, capsys, tmp
         print(f"\n{len(cases)} bad inputs, {len(cases) - len(failures)} rejected as they should be")
     assert len(cases) >= 300
     assert not failures, "\n".join(failures)
+
+
+def test_usage_errors_need_no_click():
+    """The README's install has no `click` (Typer 0.29 vendors its own): with click made
+    unimportable, a bad option is still one line and exit 2."""
+    import subprocess
+    code = ("import sys; sys.modules['click'] = None; sys.argv = ['tooluse', 'explore', '--seed', '-1']; "
+            "from tooluse_cli.cli import main; main()")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and out.stderr.strip().splitlines() == [
+        "error: Invalid value for '--seed': Input should be greater than or equal to 0 "
+        "(see 'tooluse explore --help')"], out.stderr
