@@ -29,7 +29,7 @@ def test_replay_writes_the_animation_the_film_and_the_outcome(replayed):
     out, stdout, cfg = replayed
     rec = json.loads((out / "replay.json").read_text())
     frames = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
-    assert rec["skill"] == "R" and rec["condition"] == "close" and rec["frames"] == frames
+    assert rec["replayed"] == "R" and rec["condition"] == "close" and rec["frames"] == frames
     assert isinstance(rec["success"], bool) and f"R from close: " in stdout
     html = (out / "replay.html").read_text()
     assert len(html) > 1_000_000 and "meshcat" in html.lower()       # self-contained: JS inline
@@ -62,3 +62,20 @@ def test_the_replay_page_draws_the_scene_in_a_browser(replayed, tmp_path):
     blue = ((b > 150) & (r < 80) & (g < 80)).sum()           # the retrieval area
     grey = ((abs(r - g) < 12) & (abs(g - b) < 12) & (r > 150) & (r < 235)).sum()   # the arm
     assert red > 50 and blue > 50 and grey > 500, (red, blue, grey)
+
+
+def test_a_lab_replay_is_the_first_test_sequence_of_test_lab(replayed, tmp_path):
+    """--lab films the sequence `test-lab` reports as its example trace (the same stream)."""
+    out, _, cfg = replayed
+    lib = out.parent / "lib"
+    sets = [a for s in TINY for a in ("--set", s)]
+    rep = tooluse("replay", "--lab", "--library", str(lib), "--sequences", "3", "--out", str(tmp_path / "r"), *sets)
+    assert rep.returncode == 0, rep.stderr
+    lab = tooluse("test-lab", "--library", str(lib), "--condition", "far", "--sequences", "3", "--json",
+                  "--workers", "1", *sets)
+    assert lab.returncode == 0, lab.stderr
+    trace = json.loads(lab.stdout)["traces"]["far"][0]
+    rec = json.loads((tmp_path / "r" / "replay.json").read_text())
+    assert rec["lab"]["steps"] == trace
+    per_trial = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
+    assert rec["frames"] == per_trial * len(trace) and rec["success"] == (trace[-1]["reward"] > 0)

@@ -161,7 +161,10 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
 
 @app.command()
 def replay(
-        skill: Annotated[str, typer.Option("--skill", help="The skill to run, e.g. S or R.")],
+        skill: Annotated[Optional[str], typer.Option("--skill", help="The skill to run, e.g. S or R.")] = None,
+        lab: Annotated[bool, typer.Option("--lab", help="Replay the lab's first test sequence instead (as test-lab runs it).")] = False,
+        strategy: Annotated[str, typer.Option("--strategy", help="With --lab: planning, trial-and-error or a plugin's.")] = "planning",
+        sequences: Annotated[int, typer.Option("--sequences", min=0, max=10_000, help="With --lab: planning or learning sequences.")] = 50,
         condition: Annotated[Optional[str], typer.Option("--condition", help="A condition or hooked start (default: the lab's far one).")] = None,
         library: Annotated[Optional[str], typer.Option("--library", help="A skill library: its directory or store key.")] = None,
         seed: Annotated[Optional[int], typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store).")] = None,
@@ -169,26 +172,37 @@ def replay(
         out: Annotated[Path, typer.Option("--out", help="Directory for replay.html, camera.gif and replay.json.")] = Path("replay"),
         store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
-    """Watch one execution of a skill: the 3-D scene as a self-contained HTML animation (Drake's
-    Meshcat; open it from disk) and the robot's camera view as an animated GIF with the outcome."""
+    """Watch one execution of a skill, or the lab's first test sequence (--lab): the 3-D scene as
+    a self-contained HTML animation (Drake's Meshcat; open it from disk) and the robot's camera
+    view as an animated GIF with the outcome written on it."""
     from tooluse_cli.phases.intrinsic import resolve_detectors
+    from tooluse_cli.plugins import lab_strategies, pick
     from tooluse_cli.provenance import provenance
-    from tooluse_cli.replay import record_skill, write_gif, write_html
+    from tooluse_cli.replay import record_lab, record_skill, write_gif, write_html
 
     cfg = _run_config(profile, config, set_)
+    if (skill is None) == (not lab):
+        raise UserError("give exactly one of --skill K or --lab")
+    chosen_strategy = pick(lab_strategies(cfg), strategy, "lab strategy") if lab else None
     condition = condition or cfg.lab_far_condition
-    known = [*cfg.conditions, *cfg.hooked_starts]
+    known = [*cfg.conditions] if lab else [*cfg.conditions, *cfg.hooked_starts]
     if condition not in known:
         raise UserError(f"unknown condition {condition!r} (choose one of {', '.join(known)})")
     out_dir = _output_dir(out)
     lib = _load_library(cfg, library, seed, store, workers, Console(stderr=True))
-    _skill_names(skill, lib.skills)
-    with Console(stderr=True).status(f"running {skill} from {condition}"):
-        rec = record_skill(cfg, lib, skill, condition, resolve_detectors(cfg, lib.detectors), noise_run)
+    detectors = resolve_detectors(cfg, lib.detectors)
+    steps = None
+    with Console(stderr=True).status(f"running {skill or 'the lab'} from {condition}"):
+        if lab:
+            rec, steps = record_lab(cfg, lib, sorted(lib.skills), chosen_strategy, condition, sequences, detectors)
+        else:
+            _skill_names(skill, lib.skills)
+            rec = record_skill(cfg, lib, skill, condition, detectors, noise_run)
         write_html(cfg, rec, out_dir / "replay.html")
         write_gif(rec, out_dir / "camera.gif", cfg.physics.record_period)
     _write_json(out_dir / "replay.json", {
-        "seed": lib.seed, "skill": skill, "condition": condition, "noise_run": noise_run,
+        "seed": lib.seed, "replayed": rec.label, "condition": condition, "noise_run": noise_run,
+        "lab": {"strategy": strategy, "sequences": sequences, "steps": [s.as_dict() for s in steps]} if lab else None,
         "events": rec.events, "success": rec.success,
         "toy_start": rec.states[0].toy.xyz.tolist(), "toy_end": rec.states[-1].toy.xyz.tolist(),
         "frames": len(rec.states), "provenance": provenance(cfg)})

@@ -14,25 +14,44 @@ import numpy as np
 
 from tooluse_cli.config import Config
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.phases.rollouts import dmp_of, name_code, rollout_of, with_motor_noise
+from tooluse_cli.phases.rollouts import name_code, run_job, with_motor_noise
 from tooluse_cli.sim.state import WorldState, condition_state
 
 
 @dataclass(frozen=True)
 class Replay:
-    skill: str
+    label: str                     # what ran: a skill, or a lab sequence's skills in order
     condition: str
-    times: np.ndarray              # (K,) s
+    times: np.ndarray              # (K,) s, over the whole replay
     states: list[WorldState]       # the state at each time
     frames: list[np.ndarray]       # the eye's view at each time (H x W x 3, uint8)
-    events: list[str]              # IM events the change produced
-    success: bool                  # the skill's own success test (its event, or R's / P's reward)
+    events: list[str]              # IM events the (last) action's change produced
+    success: bool                  # the skill's own success test, or the lab's reward
 
     @property
     def outcome(self) -> str:
         ok = "success" if self.success else "no success"
         events = ",".join(self.events) or "no event"
-        return f"{self.skill} from {self.condition}: {events}; {ok}"
+        return f"{self.label} from {self.condition}: {events}; {ok}"
+
+
+class Filming:
+    """A TrialMap that runs every trial here, in one World, keeping each trial's states: the
+    trials are the ones any executor would run (phases.rollouts.run_job)."""
+
+    def __init__(self, world):
+        self.world, self.calls = world, []      # calls: per map call, each trial's states
+
+    def map(self, fn, items) -> list:
+        done = [run_job(self.world, job, frames=True) for job in items]
+        self.calls.append([states for _, states in done])
+        return [rollout for rollout, _ in done]
+
+
+def _replay(cfg, world, label, condition, states, events, success) -> Replay:
+    times = np.arange(len(states)) * cfg.physics.record_period
+    return Replay(label, condition, times, states, [world.cameras.film_frame(s) for s in states],
+                  events, success)
 
 
 def record_skill(cfg: Config, library, skill: str, condition: str, detectors: dict,
@@ -47,13 +66,32 @@ def record_skill(cfg: Config, library, skill: str, condition: str, detectors: di
         theta = with_motor_noise(theta, rng, cfg.learning)
     world = World(cfg)
     start = condition_state(cfg, condition)
-    out = world.run_trial(dmp_of(cfg).rollout(theta, start.posture), start, frames=True)
-    rollout = rollout_of(world, out, start.posture if skill in EXTRINSIC else None)
+    rollout, states = run_job(world, (theta, start, start.posture if skill in EXTRINSIC else None), frames=True)
     tasks = make_tasks(cfg, {n: d for n, d in detectors.items() if n in library.skills})
     events = [n for n, d in detectors.items() if d.detect(rollout.change)]
-    times = np.arange(len(out.frames)) * cfg.physics.record_period
-    return Replay(skill, condition, times, out.frames, [world.cameras.film_frame(s) for s in out.frames],
-                  events, bool(tasks[skill].success(rollout)) if skill in tasks else False)
+    return _replay(cfg, world, skill, condition, states, events,
+                   bool(tasks[skill].success(rollout)) if skill in tasks else False)
+
+
+def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str, sequences: int,
+               detectors: dict) -> tuple[Replay, list]:
+    """The lab's first test sequence in one setting, as `tooluse test-lab` runs it (the same
+    random stream, so the same sequence as its example trace): the strategy learns, then the
+    first batch of test sequences runs here. -> (its replay, its steps)"""
+    from tooluse_cli.phases.lab import Lab, lab_rng
+    from tooluse_cli.sim.world import World
+
+    world = World(cfg)
+    filming = Filming(world)
+    lab = Lab(cfg, library, skills, filming, lab_rng(library.seed, strategy.name, sequences, skills, condition))
+    q = lab.new_q()
+    strategy.learn(lab=lab, condition=condition, sequences=sequences, q=q)
+    filming.calls.clear()
+    steps = lab.run_sequences(condition, q, cfg.lab.batch_sequences, learn=False)[0]
+    # While it runs, the first sequence is the first trial of each batch (phases.lab).
+    states = [s for call in filming.calls[:len(steps)] for s in call[0]]
+    label = " then ".join(step.chosen for step in steps)
+    return _replay(cfg, world, label, condition, states, [], steps[-1].reward > 0), steps
 
 
 def write_html(cfg: Config, replay: Replay, path: Path) -> None:

@@ -87,18 +87,23 @@ def run_dmp(job) -> Rollout:
     """job = (theta, start WorldState, return_to). Runs in an executor worker. With a posture
     in return_to (after P and R: the condition's) the arm goes back there and the toy stays:
     `end` and the after-image are of that state."""
+    return run_job(worker_world(), job)[0]
+
+
+def run_job(world, job, frames: bool = False) -> tuple[Rollout, list | None]:
+    """run_dmp's work in a given World; with `frames`, also the state at every record period
+    (what a replay shows). -> (rollout, states or None)"""
     theta, start, return_to = job
-    world = worker_world()
     try:
-        out = world.run_trial(dmp_of(world.cfg).rollout(theta, start.posture), start)
+        out = world.run_trial(dmp_of(world.cfg).rollout(theta, start.posture), start, frames=frames)
     except SimulationError:
         # A contact the physics step could not resolve (about one trial in tens of thousands).
         # The action is void: the arm holds still for the trial, nothing happens, and the
         # rollout says so, so that learners count it instead of a run ending on it.
         hold = np.tile(np.asarray(start.posture, float)[:, None], (1, 2))
-        return dataclasses.replace(rollout_of(world, world.run_trial(hold, start), return_to),
-                                   diverged=True)
-    return rollout_of(world, out, return_to)
+        out = world.run_trial(hold, start, frames=frames)
+        return dataclasses.replace(rollout_of(world, out, return_to), diverged=True), out.frames
+    return rollout_of(world, out, return_to), out.frames
 
 
 def rollout_of(world, out, return_to=None) -> Rollout:
