@@ -79,3 +79,15 @@ def test_a_lab_replay_is_the_first_test_sequence_of_test_lab(replayed, tmp_path)
     assert rec["lab"]["steps"] == trace
     per_trial = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
     assert rec["frames"] == per_trial * len(trace) and rec["success"] == (trace[-1]["reward"] > 0)
+
+
+def test_meshcat_watching_gives_the_same_numbers(replayed):
+    out, _, _ = replayed
+    lib = out.parent / "lib"
+    args = ["test-lab", "--library", str(lib), "--condition", "close", "--sequences", "0", "--tests", "1",
+            "--json", *[a for s in TINY for a in ("--set", s)]]
+    watched = tooluse(*args, "--meshcat")
+    assert watched.returncode == 0, watched.stderr
+    assert "watching live at http://localhost:" in watched.stderr
+    plain = tooluse(*args, "--workers", "1")
+    assert json.loads(watched.stdout)["traces"] == json.loads(plain.stdout)["traces"]

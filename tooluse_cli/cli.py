@@ -86,7 +86,20 @@ WorkersOpt = Annotated[Optional[int], typer.Option("--workers", min=1, max=256,
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")]
 
 
-def _executor_factory(cfg, workers):
+MeshcatOpt = Annotated[bool, typer.Option(
+    "--meshcat", help="Watch every trial live in the browser (Drake's Meshcat on localhost; the "
+                      "trials then run one by one in this process, same numbers).",
+    rich_help_panel="Execution")]
+
+
+def _executor_factory(cfg, workers, meshcat: bool = False):
+    if meshcat:
+        def watching():
+            from tooluse_cli.replay import Watching
+            live = Watching(cfg)
+            Console(stderr=True).print(f"watching live at {live.url}", soft_wrap=True)
+            return live
+        return watching
     from tooluse_cli.executors import LocalExecutor
     return lambda: LocalExecutor(cfg, workers)
 
@@ -101,6 +114,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
                 help="Also run every skill this many times from every condition with motor noise "
                      "and report those success rates (0: only the library's own).")] = 0,
             json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+            meshcat: MeshcatOpt = False,
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
@@ -118,7 +132,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
     err = Console(stderr=True)
     with free_play_progress(err, cfg.learning.explore_trials, f"infant {seed}") as progress:
         library, reused = get_or_learn_library(cfg, seed, chosen, run_store,
-                                               _executor_factory(cfg, workers), progress)
+                                               _executor_factory(cfg, workers, meshcat), progress)
     summary = explore_summary(library)
     if reliability_runs:
         from tooluse_cli.phases.reliability import success_rates
@@ -347,6 +361,7 @@ def test_lab(
         skills: Annotated[Optional[str], typer.Option("--skills", help="Restrict the infant to these skills, e.g. P,R,T.")] = None,
         out: Annotated[Optional[Path], typer.Option("--out", help="Directory for summary.json.")] = None,
         json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+        meshcat: MeshcatOpt = False,
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """The lab: bring the toy into the area with at most five skills, chosen by a softmax over
     the afforded ones; the strategy learns Q first (planning in imagination, or trial and error)."""
@@ -372,7 +387,7 @@ def test_lab(
     chosen = _skill_names(skills, lib.skills)
     n_tests = tests or cfg.lab.tests
     results = {}
-    with _executor_factory(cfg, workers)() as ex:
+    with _executor_factory(cfg, workers, meshcat)() as ex:
         for c in names:
             with err.status(f"{strategy}: {c} ({sequences} sequences, {n_tests} tests)"):
                 results[c] = run_infant_lab(cfg, lib, chosen, strategies[strategy], c, sequences,

@@ -94,38 +94,81 @@ def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str
     return _replay(cfg, world, label, condition, states, [], steps[-1].reward > 0), steps
 
 
+class Scene3D:
+    """The scene in Meshcat, posed at given states: recorded into a static page (`write_html`)
+    or shown live in the browser (`Watching`)."""
+
+    def __init__(self, cfg: Config):
+        from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+        from pydrake.systems.framework import DiagramBuilder
+
+        from tooluse_cli.sim.scene import add_scene
+
+        logging.getLogger("drake").setLevel(logging.WARNING)     # not "Meshcat listening at ..."
+        self.meshcat = Meshcat()
+        builder = DiagramBuilder()
+        self.scene = add_scene(builder, cfg, robot=True)
+        self.visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, self.scene.scene_graph, self.meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+        self.context = builder.Build().CreateDefaultContext()
+        self._plant = self.scene.plant.GetMyMutableContextFromRoot(self.context)
+        self._vis = self.visualizer.GetMyContextFromRoot(self.context)
+        for item in ("/Background", "/Grid", "/Axes"):
+            self.meshcat.SetProperty(item, "visible", False)
+        self.meshcat.SetCameraPose(np.asarray(cfg.camera.overview_eye, float),
+                                   np.asarray(cfg.camera.overview_look_at, float))
+
+    def pose(self, t: float, state: WorldState) -> None:
+        from tooluse_cli.sim import kinematics as kin
+        self.context.SetTime(float(t))
+        self.scene.plant.SetPositions(self._plant, self.scene.arm, kin.clip_to_range(state.posture))
+        self.scene.plant.SetFreeBodyPose(self._plant, self.scene.toy, state.toy.as_transform())
+        self.visualizer.ForcedPublish(self._vis)
+
+
 def write_html(cfg: Config, replay: Replay, path: Path) -> None:
     """The 3-D scene animated through the replay's states, as one HTML file (Meshcat's static
     page: its JavaScript and the recorded animation inline)."""
-    from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
-    from pydrake.systems.framework import DiagramBuilder
-
-    from tooluse_cli.sim import kinematics as kin
-    from tooluse_cli.sim.scene import add_scene
-
-    logging.getLogger("drake").setLevel(logging.WARNING)     # not "Meshcat listening at ..."
-    meshcat = Meshcat()
-    builder = DiagramBuilder()
-    scene = add_scene(builder, cfg, robot=True)
-    visualizer = MeshcatVisualizer.AddToBuilder(
-        builder, scene.scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
-    diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    plant_context = scene.plant.GetMyMutableContextFromRoot(context)
-    vis_context = visualizer.GetMyContextFromRoot(context)
-    meshcat.SetProperty("/Background", "visible", False)
-    meshcat.SetProperty("/Grid", "visible", False)
-    meshcat.SetProperty("/Axes", "visible", False)
-    meshcat.SetCameraPose(np.asarray(cfg.camera.overview_eye, float), np.asarray(cfg.camera.overview_look_at, float))
-    visualizer.StartRecording(set_transforms_while_recording=False)
+    view = Scene3D(cfg)
+    view.visualizer.StartRecording(set_transforms_while_recording=False)
     for t, state in zip(replay.times, replay.states):
-        context.SetTime(float(t))
-        scene.plant.SetPositions(plant_context, scene.arm, kin.clip_to_range(state.posture))
-        scene.plant.SetFreeBodyPose(plant_context, scene.toy, state.toy.as_transform())
-        visualizer.ForcedPublish(vis_context)
-    visualizer.StopRecording()
-    visualizer.PublishRecording()
-    path.write_text(meshcat.StaticHtml())
+        view.pose(t, state)
+    view.visualizer.StopRecording()
+    view.visualizer.PublishRecording()
+    path.write_text(view.meshcat.StaticHtml())
+
+
+class Watching(Filming):
+    """`--meshcat`: every trial runs here (as any executor would run it, so the numbers are the
+    same) and is shown in the browser as it finishes, at `speed` times real time."""
+
+    def __init__(self, cfg: Config, speed: float = 4.0):
+        from tooluse_cli.sim.world import World
+        super().__init__(World(cfg))
+        self.view, self.period, self.speed = Scene3D(cfg), cfg.physics.record_period, speed
+        self.workers = 1
+
+    @property
+    def url(self) -> str:
+        return self.view.meshcat.web_url()
+
+    def map(self, fn, items) -> list:
+        import time
+        rollouts = super().map(fn, items)
+        for states in self.calls.pop():
+            for k, state in enumerate(states):
+                self.view.pose(k * self.period, state)
+                time.sleep(self.period / self.speed)
+        return rollouts
+
+    def imap_unordered(self, fn, items):
+        yield from (fn(item) for item in items)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
 
 
 def write_gif(replay: Replay, path: Path, period_s: float, scale: int = 3) -> None:
