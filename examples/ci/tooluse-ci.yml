@@ -1,0 +1,31 @@
+# A GitHub Actions workflow for a lab that builds on tooluse: copy it to .github/workflows/.
+# It installs the tool, reruns a small study (examples/ci/ci.toml) with the run store cached
+# between runs, and fails when its numbers differ from the reference committed beside it.
+# The reference must come from the same kind of machine (see reproduce.sh): make it there once
+# with `examples/ci/reproduce.sh --update` and commit it.
+name: tooluse reproducibility
+on: [push, pull_request]
+jobs:
+  reproduce:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v4
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.11"
+      - uses: actions/cache@v4
+        with:
+          path: tooluse-runs
+          key: tooluse-runs-${{ hashFiles('pyproject.toml', 'tooluse_cli/**', 'plugins/**', 'examples/ci/ci.toml') }}
+      - run: python -m venv .venv && .venv/bin/pip install -e .
+      - name: the numbers are the reference's
+        run: TOOLUSE=.venv/bin/tooluse examples/ci/reproduce.sh ci-result
+      - name: the paper's claims hold
+        # Exit 1 while a claim does not hold (a small study holds few; with --profile quick or
+        # paper this is the check that matters: docs/results.md says which hold today).
+        continue-on-error: true
+        run: TOOLUSE=.venv/bin/tooluse examples/ci/reproduce.sh --check ci-result
+      - uses: actions/upload-artifact@v4
+        with:
+          name: ci-result
+          path: ci-result

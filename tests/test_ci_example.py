@@ -1,0 +1,42 @@
+"""The CI example (examples/ci): the test runs the same script the workflow runs. On a machine
+of the reference's kind the committed reference must match bit for bit; on another CPU the
+numbers may differ by design (docs/model.md, Reproducibility), so the test makes its own
+reference first, as a lab does once on its CI machine."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from tooluse_cli.provenance import machine
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "ci"
+
+
+def run(script, *args, env):
+    return subprocess.run(["bash", str(script), *args], capture_output=True, text=True, env=env, timeout=900)
+
+
+def test_the_workflow_runs_the_script_and_the_script_checks_the_numbers(tmp_path):
+    workflow = (EXAMPLE / "tooluse-ci.yml").read_text()
+    assert "examples/ci/reproduce.sh ci-result" in workflow and "reproduce.sh --check" in workflow
+    assert "actions/cache" in workflow and "path: tooluse-runs" in workflow
+    ci = tmp_path / "ci"
+    shutil.copytree(EXAMPLE, ci)                       # --update must not touch the repository
+    env = {**os.environ, "TOOLUSE": f"{sys.executable} -m tooluse_cli", "STORE": str(tmp_path / "store")}
+    reference = json.loads((ci / "reference" / "summary.json").read_text())
+    if reference["provenance"]["machine"] != machine():
+        made = run(ci / "reproduce.sh", "--update", str(tmp_path / "first"), env=env)
+        assert made.returncode == 0, made.stderr
+    same = run(ci / "reproduce.sh", str(tmp_path / "out"), env=env)
+    assert same.returncode == 0, same.stdout + same.stderr
+    assert "agree within 0" in same.stdout
+    changed = json.loads((ci / "reference" / "summary.json").read_text())
+    changed["cross_section"]["h1-planning"]["14"]["close"]["mean"] += 0.5
+    (ci / "reference" / "summary.json").write_text(json.dumps(changed))
+    differs = run(ci / "reproduce.sh", str(tmp_path / "out"), env=env)
+    assert differs.returncode == 1 and "cross_section.h1-planning.14.close.mean" in differs.stdout
+    check = run(ci / "reproduce.sh", "--check", str(tmp_path / "out"), env=env)
+    held = json.loads((tmp_path / "out" / "summary.json").read_text())["claims"]
+    assert check.returncode == (0 if all(held.values()) else 1)
