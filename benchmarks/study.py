@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from common import add_variant_args, config, result_path
+from tooluse_cli.phases.lab import parse_setting_key
 
 
 def compute_breakdown(store: Path, rows) -> dict:
@@ -31,7 +32,7 @@ def compute_breakdown(store: Path, rows) -> dict:
         out["free_play"]["jobs"] += 1
         out["free_play"]["s"] += json.loads((lib / "library.json").read_text())["wall_s"]
     for job, result in rows:
-        strategy, _, _, condition = job.split("|")
+        strategy, _, _, condition = parse_setting_key(job)
         cell = out.setdefault(f"{strategy} {condition}", {"jobs": 0, "s": 0.0})
         cell["jobs"] += 1
         cell["s"] += json.loads(result).get("wall_s", 0.0)

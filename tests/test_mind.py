@@ -92,3 +92,11 @@ def test_an_unset_optional_setting_leaves_library_keys_as_they_were():
     from tooluse_cli.store import _library_key
     assert _library_key(data, 3, ["S"]) == key
     assert library_key(load_config(overrides=["learning.extrinsic_samples=16"]), 3, ["S"]) != key
+
+
+def test_a_lab_setting_key_reads_back():
+    from tooluse_cli.phases.lab import parse_setting_key, setting_key
+    from tooluse_cli.study.designs import LabJob
+    key = setting_key("planning", 50, ["R", "P", "S"], "far")
+    assert key == "planning|50|P,R,S|far" == LabJob(3, ("P", "R", "S"), "planning", 50, "far").key()
+    assert parse_setting_key(key) == ("planning", 50, ("P", "R", "S"), "far")

@@ -131,11 +131,21 @@ class Lab:
         return traces
 
 
+def setting_key(strategy: str, sequences: int, skills, condition: str) -> str:
+    """One lab setting as text, "strategy|sequences|skills|condition" (skills sorted): what a
+    lab stream is drawn from and a study's job is stored under (`parse_setting_key` reads it)."""
+    return f"{strategy}|{sequences}|{','.join(sorted(skills))}|{condition}"
+
+
+def parse_setting_key(key: str) -> tuple[str, int, tuple[str, ...], str]:
+    strategy, sequences, skills, condition = key.split("|")
+    return strategy, int(sequences), tuple(s for s in skills.split(",") if s), condition
+
+
 def lab_rng(seed: int, strategy: str, sequences: int, skills, condition: str) -> np.random.Generator:
     """The random stream of one lab setting: the same infant, strategy, sequences, skills and
     condition always give the same result, whichever command or study asks for it."""
-    key = f"{strategy}|{sequences}|{','.join(sorted(skills))}|{condition}"
-    return np.random.default_rng([seed, name_code(key), 0x1AB5])
+    return np.random.default_rng([seed, name_code(setting_key(strategy, sequences, skills, condition)), 0x1AB5])
 
 
 def lab_condition(cfg, label: str) -> str:

@@ -34,7 +34,8 @@ class LabJob:
     condition: str                  # "close" or "far"
 
     def key(self) -> str:
-        return f"{self.strategy}|{self.sequences}|{','.join(self.skills)}|{self.condition}"
+        from tooluse_cli.phases.lab import setting_key
+        return setting_key(self.strategy, self.sequences, self.skills, self.condition)
 
 
 def parse_designs(items, hypotheses: dict, strategies: dict) -> list[Design]:
