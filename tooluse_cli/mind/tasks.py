@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tooluse_cli.config import Config
+from tooluse_cli.protocols import EventDetector
 
 EXTRINSIC = ("P", "R")
 
@@ -43,7 +44,7 @@ def seen_shift(change) -> float:
 @dataclass(frozen=True)
 class EventTask:
     name: str
-    detector: object
+    detector: EventDetector
     push_limit: float = np.inf      # learning.event_push_limit (m)
     push_penalty: float = 1.0       # learning.event_push_penalty (per m beyond the limit)
 

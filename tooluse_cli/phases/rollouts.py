@@ -19,13 +19,14 @@ from tooluse_cli.motor import DMP
 
 if TYPE_CHECKING:
     from tooluse_cli.perception.change import ChangeObservation
+    from tooluse_cli.sim.state import WorldState
 
 
 @dataclass(frozen=True)
 class Rollout:
-    """What one action did. `start`/`end` are sim.world.WorldState."""
-    start: object
-    end: object
+    """What one action did."""
+    start: WorldState
+    end: WorldState
     change: ChangeObservation
     image_before: np.ndarray     # abstraction (2, rows, cols)
     image_after: np.ndarray

@@ -15,7 +15,7 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import PdControllerGains
+from pydrake.multibody.tree import Frame, ModelInstanceIndex, PdControllerGains, RigidBody
 from pydrake.systems.framework import DiagramBuilder
 
 from tooluse_cli.config import Config
@@ -31,10 +31,10 @@ RENDERER = "vtk"
 class SceneHandles:
     plant: MultibodyPlant
     scene_graph: SceneGraph
-    toy: object                 # Body
-    arm: object | None          # ModelInstanceIndex
-    rake: object | None         # ModelInstanceIndex
-    tip_frame: object | None    # Frame at the blade centre
+    toy: RigidBody
+    arm: ModelInstanceIndex | None
+    rake: ModelInstanceIndex | None
+    tip_frame: Frame | None     # at the blade centre
     toy_height: float
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from tooluse_cli.config import Config
+from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.study.designs import Cell, LabJob
 from tooluse_cli.store import RunStore, lab_result_key, library_key
 
@@ -25,7 +26,7 @@ class Task:
     cfg_data: dict
     seed: int
     detectors: tuple[str, ...]
-    library: object | None = None
+    library: SkillLibrary | None = None
     job: LabJob | None = None
 
 
