@@ -17,7 +17,7 @@ import numpy as np
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor, worker_world
 from tooluse_cli.provenance import provenance
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 
 OUT = Path(__file__).parent / "results" / "trial_throughput.json"
 

@@ -213,7 +213,7 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
     import dataclasses
 
     from tooluse_cli.phases.reliability import success_rates
-    from tooluse_cli.sim.state import condition_state
+    from tooluse_cli.bodies.state import condition_state
 
     lib = serial_library
     still = np.r_[np.zeros(70), condition_state(tiny_cfg, "far_side").posture]

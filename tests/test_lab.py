@@ -11,7 +11,7 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.executors import SerialExecutor
 from tooluse_cli.phases.lab import Lab, run_condition
 from tooluse_cli.plugins import lab_strategies
-from tooluse_cli.sim.state import condition_state
+from tooluse_cli.bodies.state import condition_state
 from tests.settings import TINY
 from tests.test_cli import tooluse
 
@@ -135,7 +135,7 @@ def test_planning_finds_the_two_step_sequence_in_imagination(tiny_cfg):
 def test_goal_test_sees_the_toy_in_the_area_and_only_there(tiny_cfg, tiny_library, ex):
     from tooluse_cli.perception.filters import abstraction
     from tooluse_cli.executors import worker_world
-    from tooluse_cli.sim.state import WorldState, toy_rest_pose
+    from tooluse_cli.bodies.state import WorldState, toy_rest_pose
     L = lab(tiny_cfg, tiny_library, ex)
     world = worker_world()
     cx, cy = tiny_cfg.scene.area_centre

@@ -1,8 +1,8 @@
 """The SDF models: in sync with their generator, kinematically equal to iCub's DH chain."""
 import numpy as np
 
-from tooluse_cli.sim import kinematics as kin
-from tooluse_cli.sim import modelgen
+from tooluse_cli.bodies import kinematics as kin
+from tooluse_cli.bodies import modelgen
 from tooluse_cli.sim.assets import models_dir
 
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from tooluse_cli.motor import DMP, PIBB
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 
 
 def test_zero_weights_converge_to_goal_from_start():

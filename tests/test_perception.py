@@ -32,7 +32,7 @@ def test_abstraction_is_a_small_two_channel_image(world, cfg):
 def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
     """A toy in the retrieval area under the arm at its `close` posture: the eye sees less than
     half of it, the abstraction's toy channel all of it (perception.toy_view = "change")."""
-    from tooluse_cli.sim.state import WorldState, toy_rest_pose
+    from tooluse_cli.bodies.state import WorldState, toy_rest_pose
     posture = world.condition_state("close").posture
     under_arm = WorldState(posture, toy_rest_pose((0.46, -0.25)))   # where a drag leaves it
     eye, change = world.cameras.eye(under_arm), world.cameras.change(under_arm)
@@ -73,7 +73,7 @@ def test_a_remembered_picture_is_the_rendered_one(cfg):
     """The camera cache renders a state once: what it returns again equals a fresh render, an
     other posture is a new eye picture but the same change picture (no arm in it)."""
     from tooluse_cli.sim.camera import Cameras
-    from tooluse_cli.sim.state import WorldState, condition_state
+    from tooluse_cli.bodies.state import WorldState, condition_state
     cams, fresh = Cameras(cfg), Cameras(cfg)
     close = condition_state(cfg, "close")
     first = cams.eye(close)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.scripted import scripted_action
 
 DIRECTIONS = {"N": (1, 0), "S": (-1, 0), "E": (0, -1), "W": (0, 1)}   # world (x, y) unit vectors
@@ -82,7 +82,7 @@ def test_a_non_finite_state_is_one_clear_error_and_the_world_goes_on(world, cfg)
     from tooluse_cli.errors import SimulationError
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.rollouts import run_dmp
-    from tooluse_cli.sim.state import ToyPose, WorldState
+    from tooluse_cli.bodies.state import ToyPose, WorldState
 
     start = world.condition_state("close")
     broken = WorldState(start.posture, ToyPose(np.array([0.55, -0.28, np.nan])))
@@ -137,7 +137,7 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
     from tooluse_cli.executors import SerialExecutor, worker_world
     from tooluse_cli.phases.intrinsic import FreePlay
     from tooluse_cli.phases.rollouts import dmp_of
-    from tooluse_cli.sim.state import ToyPose, WorldState
+    from tooluse_cli.bodies.state import ToyPose, WorldState
 
     z = np.load(Path(__file__).parent / "data" / "diverged_trial.npz")
     theta, start = z["theta"], WorldState(z["posture"], ToyPose(z["toy_xyz"], z["toy_quat"]))
@@ -234,7 +234,7 @@ def test_default_postures_put_the_blade_where_the_scene_says(world, cfg):
 def test_hooked_starts_are_behind_the_toy_clear_and_at_rest(world, cfg, name):
     """R's hooked starts: the blade north of the toy and clear of it and the table; holding the
     posture moves nothing."""
-    from tooluse_cli.sim.state import condition_state
+    from tooluse_cli.bodies.state import condition_state
     start = condition_state(cfg, name)
     assert min(world.clearance(start).values()) > 0.001
     assert world.tip_position(start.posture)[0] > start.toy.xyz[0] + 0.03
@@ -250,7 +250,7 @@ def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
     from pathlib import Path
 
     from tooluse_cli.phases.rollouts import dmp_of
-    from tooluse_cli.sim.state import condition_state
+    from tooluse_cli.bodies.state import condition_state
 
     z = np.load(Path(__file__).parent / "data" / "pressed_into_table.npz")
     start = condition_state(cfg, "far_side")

@@ -30,7 +30,7 @@ def test_replay_writes_the_animation_the_film_and_the_outcome(replayed):
     rec = json.loads((out / "replay.json").read_text())
     frames = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
     assert rec["replayed"] == "R" and rec["condition"] == "close" and rec["frames"] == frames
-    assert isinstance(rec["success"], bool) and f"R from close: " in stdout
+    assert isinstance(rec["success"], bool) and "R from close: " in stdout
     html = (out / "replay.html").read_text()
     assert len(html) > 1_000_000 and "meshcat" in html.lower()       # self-contained: JS inline
     gif = Image.open(out / "camera.gif")

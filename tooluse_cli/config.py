@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal, Optional
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from tooluse_cli.errors import ConfigError, read_user_text
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 
 # Every number is finite (`allow_inf_nan=False` below) and bounded: a value far outside what
 # the model can use is refused at load time, before any work, not met as a crash or a hang later.

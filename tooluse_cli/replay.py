@@ -15,7 +15,7 @@ import numpy as np
 from tooluse_cli.config import Config
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.phases.rollouts import name_code, run_job, with_motor_noise
-from tooluse_cli.sim.state import WorldState, condition_state
+from tooluse_cli.bodies.state import WorldState, condition_state
 
 
 @dataclass(frozen=True)
@@ -119,7 +119,7 @@ class Scene3D:
                                    np.asarray(cfg.camera.overview_look_at, float))
 
     def pose(self, t: float, state: WorldState) -> None:
-        from tooluse_cli.sim import kinematics as kin
+        from tooluse_cli.bodies import kinematics as kin
         self.context.SetTime(float(t))
         self.scene.plant.SetPositions(self._plant, self.scene.arm, kin.clip_to_range(state.posture))
         self.scene.plant.SetFreeBodyPose(self._plant, self.scene.toy, state.toy.as_transform())

@@ -11,7 +11,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
 from tooluse_cli.config import Config  # noqa: E402
-from tooluse_cli.sim.modelgen import TOY_RADIUS  # noqa: E402
+from tooluse_cli.bodies.modelgen import TOY_RADIUS  # noqa: E402
 
 SKILL_ORDER = ("P", "R", "T", "N", "E", "W", "S")
 

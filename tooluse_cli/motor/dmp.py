@@ -6,7 +6,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 
 
 @dataclass(frozen=True)

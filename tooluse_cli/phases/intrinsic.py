@@ -26,7 +26,7 @@ from tooluse_cli.motor import PIBB
 from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, run_dmp, skill_job,
                                          success_by_condition, with_motor_noise)
 from tooluse_cli.provenance import provenance
-from tooluse_cli.sim.state import condition_state
+from tooluse_cli.bodies.state import condition_state
 
 Progress = Callable[..., None]
 TIPS_PER_CONDITION = 25

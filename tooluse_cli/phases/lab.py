@@ -19,8 +19,8 @@ from tooluse_cli.mind.qlearning import LinearQ
 from tooluse_cli.mind.tasks import in_area
 from tooluse_cli.perception.geometry import grid_to_table
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
-from tooluse_cli.sim.modelgen import TOY_HEIGHT
-from tooluse_cli.sim.state import condition_state
+from tooluse_cli.bodies.modelgen import TOY_HEIGHT
+from tooluse_cli.bodies.state import condition_state
 
 
 @dataclass

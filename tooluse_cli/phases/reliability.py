@@ -11,7 +11,7 @@ from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.tasks import make_tasks
 from tooluse_cli.phases.rollouts import name_code, repeated_jobs, run_dmp, success_by_condition
-from tooluse_cli.sim.state import condition_state
+from tooluse_cli.bodies.state import condition_state
 
 
 def success_rates(cfg: Config, library: SkillLibrary, detectors: dict, executor, runs: int

@@ -19,7 +19,7 @@ from tooluse_cli.motor import DMP
 
 if TYPE_CHECKING:
     from tooluse_cli.perception.change import ChangeObservation
-    from tooluse_cli.sim.state import WorldState
+    from tooluse_cli.bodies.state import WorldState
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.tasks import in_area
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
-from tooluse_cli.sim.state import condition_state
+from tooluse_cli.bodies.state import condition_state
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tooluse_cli.config import Config
 from tooluse_cli.perception.geometry import look_at_rotation
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.assets import models_dir
 
 AREA_RGBA = np.array([0.05, 0.15, 0.85, 1.0])

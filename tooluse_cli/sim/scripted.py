@@ -10,7 +10,7 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.solvers import Solve
 
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.scene import add_arm_with_rake, make_parser
 
 

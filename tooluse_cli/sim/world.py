@@ -16,10 +16,10 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from tooluse_cli.config import Config
 from tooluse_cli.errors import SimulationError
-from tooluse_cli.sim import kinematics as kin
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.camera import Cameras
 from tooluse_cli.sim.scene import add_scene
-from tooluse_cli.sim.state import ToyPose, WorldState, condition_state
+from tooluse_cli.bodies.state import ToyPose, WorldState, condition_state
 
 
 @dataclass(frozen=True)

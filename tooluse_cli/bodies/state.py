@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tooluse_cli.config import Config
-from tooluse_cli.sim.modelgen import TOY_HEIGHT
+from tooluse_cli.bodies.modelgen import TOY_HEIGHT
 
 
 @dataclass(frozen=True)
