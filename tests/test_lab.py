@@ -41,6 +41,8 @@ def lab(cfg, library, ex, skills=None, seed=0):
 
 
 def test_only_afforded_skills_are_candidates_and_all_when_none_is(tiny_cfg, tiny_library, ex):
+    """Mutation check: with `chosen or list(self.skills)` in Lab._candidates replaced by
+    `list(self.skills)` (every skill a candidate) this test fails; it passes as written."""
     L = lab(tiny_cfg, tiny_library, ex)
     gated = 0
     for c, img in tiny_library.condition_images.items():

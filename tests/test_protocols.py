@@ -50,11 +50,13 @@ def test_executors_meet_theirs():
 
 
 def test_the_lab_and_the_states_load_neither_drake_nor_opencv():
-    """Imagination (phases/lab.py) and start states (bodies/state.py) are numpy: importing them
-    must not pull in pydrake or cv2 (workers load those to run trials)."""
+    """Imagination (phases/lab.py, the planning plugin), the config and the start states
+    (bodies/) are numpy: importing them must not pull in pydrake or cv2 (workers load those to
+    run trials)."""
     import subprocess
     import sys
-    code = ("import sys, tooluse_cli.phases.lab, tooluse_cli.bodies.state, tooluse_cli.phases.routes; "
+    code = ("import sys, tooluse_cli.phases.lab, tooluse_cli.bodies.state, tooluse_cli.phases.routes, "
+            "tooluse_planning, tooluse_cli.config; "
             "print(sorted(m for m in ('pydrake', 'cv2') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
