@@ -173,133 +173,20 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 
 
-@app.command()
-def replay(
-        skill: Annotated[Optional[str], typer.Option("--skill", help="The skill to run, e.g. S or R.")] = None,
-        lab: Annotated[bool, typer.Option("--lab", help="Replay the lab's first test sequence instead (as test-lab runs it).")] = False,
-        strategy: Annotated[str, typer.Option("--strategy", help="With --lab: planning, trial-and-error or a plugin's.")] = "planning",
-        sequences: Annotated[int, typer.Option("--sequences", min=0, max=10_000, help="With --lab: planning or learning sequences.")] = 50,
-        condition: Annotated[Optional[str], typer.Option("--condition", help="A condition or hooked start (default: the lab's far one).")] = None,
-        library: Annotated[Optional[str], typer.Option("--library", help="A skill library: its directory or store key.")] = None,
-        seed: Annotated[Optional[int], typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store).")] = None,
-        noise_run: Annotated[Optional[int], typer.Option("--noise-run", min=0, max=MAX_SEED, help="Add the infant's motor noise, from this stream (default: none).")] = None,
-        out: Annotated[Path, typer.Option("--out", help="Directory for replay.html, camera.gif and replay.json.")] = Path("replay"),
-        store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
-        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
-    """Watch one execution of a skill, or the lab's first test sequence (--lab): the 3-D scene as
-    a self-contained HTML animation (Drake's Meshcat; open it from disk) and the robot's camera
-    view as an animated GIF with the outcome written on it."""
-    from tooluse_cli.phases.intrinsic import resolve_detectors
-    from tooluse_cli.plugins import lab_strategies, pick
-    from tooluse_cli.provenance import provenance
-    from tooluse_cli.replay import record_lab, record_skill, write_gif, write_html
+def _run_config(profile, config, set_):
+    """The config of a command that runs trials: also checked for conditions whose robot starts
+    inside the toy or the table (`scene` renders them anyway, to look at)."""
+    from tooluse_cli.sim.world import check_conditions
 
-    cfg = _run_config(profile, config, set_)
-    if (skill is None) == (not lab):
-        raise UserError("give exactly one of --skill K or --lab")
-    chosen_strategy = pick(lab_strategies(cfg), strategy, "lab strategy") if lab else None
-    condition = condition or cfg.lab_far_condition
-    known = [*cfg.conditions] if lab else [*cfg.conditions, *cfg.hooked_starts]
-    if condition not in known:
-        raise UserError(f"unknown condition {condition!r} (choose one of {', '.join(known)})")
-    out_dir = _output_dir(out)
-    lib = _load_library(cfg, library, seed, store, workers, Console(stderr=True))
-    detectors = resolve_detectors(cfg, lib.detectors)
-    steps = None
-    with Console(stderr=True).status(f"running {skill or 'the lab'} from {condition}"):
-        if lab:
-            rec, steps = record_lab(cfg, lib, sorted(lib.skills), chosen_strategy, condition, sequences, detectors)
-        else:
-            _skill_names(skill, lib.skills)
-            rec = record_skill(cfg, lib, skill, condition, detectors, noise_run)
-        write_html(cfg, rec, out_dir / "replay.html")
-        write_gif(rec, out_dir / "camera.gif", cfg.physics.record_period)
-    _write_json(out_dir / "replay.json", {
-        "seed": lib.seed, "replayed": rec.label, "condition": condition, "noise_run": noise_run,
-        "lab": {"strategy": strategy, "sequences": sequences, "steps": [s.as_dict() for s in steps]} if lab else None,
-        "events": rec.events, "success": rec.success,
-        "toy_start": rec.states[0].toy.xyz.tolist(), "toy_end": rec.states[-1].toy.xyz.tolist(),
-        "frames": len(rec.states), "provenance": provenance(cfg)})
-    console.print(f"{rec.outcome}; {out_dir / 'replay.html'} (open in a browser), {out_dir / 'camera.gif'}",
-                  soft_wrap=True)
+    cfg = load_config(profile, config, set_ or [])
+    check_conditions(cfg)
+    return cfg
 
 
-@app.command()
-def verify(run: Annotated[Path, typer.Argument(help="A summary.json, or the directory holding it.")],
-           against: Annotated[Path, typer.Option("--against", help="The reference result (same command).")],
-           tolerance: Annotated[float, typer.Option("--tolerance", min=0.0, max=1e6,
-                                                    help="Largest gap between two numbers that still counts as the same (0: bit for bit).")] = 0.0) -> None:
-    """Compare a result with a reference, number by number (wall times excluded), and show how
-    the two were made where that differs. Exit 0 same, 1 different, 2 cannot compare."""
-    from tooluse_cli.verify import differences, load_summary, provenance_differences
-
-    a, kind = load_summary(run)
-    b, ref_kind = load_summary(against)
-    if kind != ref_kind:
-        raise UserError(f"cannot compare a {kind} result with a {ref_kind} one")
-    found = differences(a, b, tolerance)
-    made = provenance_differences(a, b)
-    if made:
-        table = Table(title="How they were made (differences)")
-        for col in ("what", "run", "reference"):
-            table.add_column(col, overflow="fold")
-        for d in made:
-            table.add_row(d.path, _short(d.run), _short(d.reference))
-        console.print(table)
-    if found:
-        table = Table(title=f"{len(found)} differences beyond {tolerance:g} ({kind})")
-        for col in ("where", "run", "reference", "gap"):
-            table.add_column(col, overflow="fold")
-        for d in found[:200]:
-            table.add_row(d.path, _short(d.run), _short(d.reference), "-" if d.gap is None else f"{d.gap:.4g}")
-        console.print(table)
-        if len(found) > 200:
-            console.print(f"... and {len(found) - 200} more")
-        raise typer.Exit(1)
-    console.print(f"same: {run} and {against} agree within {tolerance:g} ({kind})", soft_wrap=True)
-
-
-def _short(x) -> str:
-    text = json.dumps(x) if not isinstance(x, str) else x
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-store_app = typer.Typer(no_args_is_help=True, help="Check the run store, or remove an entry from it.")
-app.add_typer(store_app, name="store")
-
-
-@store_app.command("check")
-def store_check(store: StoreOpt = Path("tooluse-runs")) -> None:
-    """Check every library and lab result as a run would read it (loads, validates, content
-    hashes, unindexed libraries); exit 1 when any is bad."""
-    from tooluse_cli.store import RunStore
-
-    if not store.is_dir():
-        raise UserError(f"no run store at {store}")
-    run_store = RunStore(store)
-    problems = run_store.check()
-    libraries = len(set(run_store.stored_dirs()))
-    results = run_store._db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
-    for _, problem in problems:
-        console.print(f"[red]bad[/]: {problem}", soft_wrap=True)
-    console.print(f"run store {store}: {libraries} libraries, {results} lab results, "
-                  f"{len(problems)} bad", soft_wrap=True)
-    if problems:
-        raise typer.Exit(1)
-
-
-@store_app.command("forget")
-def store_forget(key: Annotated[str, typer.Argument(help="A library key or a lab result key.")],
-                 store: StoreOpt = Path("tooluse-runs")) -> None:
-    """Remove a library (with its lab results) or one lab result, so the next run recomputes it."""
-    from tooluse_cli.store import RunStore
-
-    if not store.is_dir():
-        raise UserError(f"no run store at {store}")
-    removed = RunStore(store).forget(key)
-    if not removed:
-        raise UserError(f"run store {store} has no entry {key!r}")
-    console.print(f"removed from {store}: {', '.join(removed)}", soft_wrap=True)
+def _write_json(path: Path, data) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.replace(path)
 
 
 def _detector_names(option: Optional[str]) -> Optional[list[str]]:
@@ -421,145 +308,11 @@ def test_lab(
         console.print(trace)
 
 
-ExecutorOpt = Annotated[str, typer.Option("--executor", help="local (worker processes) or dask.",
-                                           rich_help_panel="Execution")]
-SchedulerOpt = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (with --executor dask).",
-                                                     rich_help_panel="Execution")]
-FirstSeedOpt = Annotated[int, typer.Option("--first-seed", min=0, max=MAX_SEED - 1000,
-                                           help="Shift every infant's seed (infants nobody tuned on).")]
-InfantsOpt = Annotated[Optional[int], typer.Option("--infants", min=1, max=1000, help="Infants per age (default: study.infants).")]
+# The study commands (longitudinal, compare), then those that look at results (replay,
+# verify, store): in this order in --help.
+from tooluse_cli import cli_study  # noqa: E402,F401  (registers them on `app`)
+from tooluse_cli import cli_inspect  # noqa: E402,F401
 
-
-def _study_executor(cfg, executor: str, scheduler: Optional[str], workers):
-    if executor == "local":
-        return _executor_factory(cfg, workers)
-    if executor == "dask":
-        if not scheduler:
-            raise UserError("--executor dask needs --scheduler ADDR (e.g. tcp://127.0.0.1:8786)")
-        from tooluse_cli.executors import DaskExecutor
-        return lambda: DaskExecutor(cfg, scheduler)
-    raise UserError(f"unknown executor {executor!r} (choose local or dask)")
-
-
-def _study_config(profile, config, set_, infants):
-    extra = [f"study.infants={infants}"] if infants is not None else []
-    return _run_config(profile, config, [*(set_ or []), *extra])
-
-
-def _run_config(profile, config, set_):
-    """The config of a command that runs trials: also checked for conditions whose robot starts
-    inside the toy or the table (`scene` renders them anyway, to look at)."""
-    from tooluse_cli.sim.world import check_conditions
-
-    cfg = load_config(profile, config, set_ or [])
-    check_conditions(cfg)
-    return cfg
-
-
-def _write_json(path: Path, data) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    tmp.replace(path)
-
-
-@app.command()
-def longitudinal(
-        hypothesis: Annotated[str, typer.Option("--hypothesis", help="h1, h2 or a plugin's.")] = "h2",
-        strategy: Annotated[str, typer.Option("--strategy", help="planning, trial-and-error or a plugin's.")] = "planning",
-        infants: InfantsOpt = None, first_seed: FirstSeedOpt = 0,
-        out: Annotated[Path, typer.Option("--out", help="Directory for summary.json and the figure.")] = Path("longitudinal"),
-        json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
-        executor: ExecutorOpt = "local", scheduler: SchedulerOpt = None,
-        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
-    """The same infants at every age under one hypothesis and strategy: individual far curves
-    (paper Fig. 11) and how sudden each is. Resumes from the store."""
-
-    from tooluse_cli.progress import study_progress
-    from tooluse_cli.store import RunStore
-    from tooluse_cli.study.figures import longitudinal_figure
-    from tooluse_cli.study.pipeline import longitudinal as run_longitudinal
-
-    cfg = _study_config(profile, config, set_, infants)
-    out_dir = _output_dir(out)
-    make = _study_executor(cfg, executor, scheduler, workers)
-    with study_progress(Console(stderr=True), f"{hypothesis}-{strategy}") as progress:
-        summary = run_longitudinal(cfg, hypothesis, strategy, first_seed, RunStore(store), make, progress)
-    _write_json(out_dir / "summary.json", summary)
-    longitudinal_figure(summary, out_dir)
-    if json_out:
-        print(json.dumps(summary, indent=2))
-        return
-    ages = summary["ages"]
-    table = Table(title=f"Longitudinal {summary['design']}: far success per infant ({out_dir})")
-    for col in ("infant", *map(str, ages), "suddenness"):
-        table.add_column(col)
-    for seed, curve in summary["curves"].items():
-        table.add_row(seed, *(f"{curve[str(a)]['far']:.1f}" for a in ages),
-                      _num(summary["suddenness"][seed]))
-    console.print(table)
-    s = summary["suddenness_summary"]
-    console.print(f"suddenness: mean {_num(s['mean'])}, 95% CI [{_num(s['ci_low'])}, {_num(s['ci_high'])}], "
-                  f"{s['infants_rising']} of {s['infants']} infants rising")
-
-
-def _num(x) -> str:
-    return "-" if x is None else f"{x:.2f}"
-
-
-@app.command()
-def compare(
-        infant_data: Annotated[Optional[Path], typer.Option("--infant-data", help="Digitised infant data (CSV, docs/model.md).")] = None,
-        infants: InfantsOpt = None, first_seed: FirstSeedOpt = 0,
-        out: Annotated[Path, typer.Option("--out", help="Directory for summary.json, report.md and figures.")] = Path("compare"),
-        json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
-        executor: ExecutorOpt = "local", scheduler: SchedulerOpt = None,
-        check: Annotated[bool, typer.Option("--check", help="Exit 1 unless every claim holds (for CI); the thresholds are the claims.* settings.")] = False,
-        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
-    """Both hypotheses against the infant data: cross-section and longitudinal designs, figures
-    (paper Figs. 7/10, 8a, 8b, 9, 11a-c, 12), report.md, and the verdict on each claim. Resumes
-    from the store."""
-
-    from tooluse_cli.progress import study_progress
-    from tooluse_cli.store import RunStore
-    from tooluse_cli.study.figures import compare_figures, report_markdown
-    from tooluse_cli.study.infant_data import load_csv
-    from tooluse_cli.study.pipeline import compare as run_compare
-
-    cfg = _study_config(profile, config, set_, infants)
-    points = load_csv(infant_data) if infant_data is not None else None
-    out_dir = _output_dir(out)
-    make = _study_executor(cfg, executor, scheduler, workers)
-    with study_progress(Console(stderr=True), "compare") as progress:
-        summary = run_compare(cfg, first_seed, points, RunStore(store), make, progress)
-    _write_json(out_dir / "summary.json", summary)
-    compare_figures(summary, out_dir)
-    (out_dir / "report.md").write_text(report_markdown(summary))
-    failed = [name for name, holds in summary["claims"].items() if not holds]
-    if json_out:
-        print(json.dumps(summary, indent=2))
-    else:
-        _compare_tables(summary, out_dir)
-    if check and failed:
-        print(f"check: {len(failed)} of {len(summary['claims'])} claims do not hold: {', '.join(failed)}",
-              file=sys.stderr)
-        raise typer.Exit(1)
-
-
-def _compare_tables(summary: dict, out_dir: Path) -> None:
-    table = Table(title=f"Cross-section, far success (mean) by age ({out_dir})")
-    ages = summary["ages"]
-    for col in ("design", *map(str, ages), "suddenness [CI]", "r"):
-        table.add_column(col)
-    for d, g in summary["cross_section"].items():
-        s = summary["suddenness"][d]
-        table.add_row(d, *(_num(g[str(a)]["far"]["mean"]) for a in ages),
-                      f"{_num(s['mean'])} [{_num(s['ci_low'])}, {_num(s['ci_high'])}]",
-                      _num(summary["pearson_r"][d]))
-    console.print(table)
-    for name, c in summary["claims_detail"].items():
-        mark = "[green]holds" if c["holds"] else "[red]does not hold"
-        console.print(f"{mark}[/]: {name}: {c['because']}")
-    console.print(f"report: {out_dir / 'report.md'}")
 
 
 def _usage_line(exc: typer.TyperException) -> str:
