@@ -26,6 +26,7 @@ Joints = tuple[float, float, float, float, float, float, float]
 Positive = Annotated[float, Field(gt=0, le=1e6)]
 NonNegative = Annotated[float, Field(ge=0, le=1e6)]
 Sigma = Annotated[float, Field(gt=0, le=10)]         # a noise or kernel width (rad or image units)
+Fraction = Annotated[float, Field(ge=0, le=1)]       # a success rate or a share
 Count = Annotated[int, Field(ge=1, le=1000)]
 
 
@@ -278,17 +279,17 @@ class ClaimsConfig(_Section):
     """The thresholds of the paper's claims and of the lab's targets (docs/model.md, the two-step structure), held once:
     `compare` (its verdicts and `--check`) and benchmarks/lab.py read them from here."""
     # Close success at every age, both hypotheses (and planning 50 in the lab).
-    close_min: Annotated[float, Field(ge=0, le=1)] = 0.9
+    close_min: Fraction = 0.9
     # Far success at the youngest age (planning 0) at most, at the oldest (planning 50) at least.
-    far_young_max: Annotated[float, Field(ge=0, le=1)] = 0.2
-    far_old_min: Annotated[float, Field(ge=0, le=1)] = 0.7
+    far_young_max: Fraction = 0.2
+    far_old_min: Fraction = 0.7
     # Trial and error's far success below planning's by at most this (mean over the ages).
-    te_gap_max: Annotated[float, Field(ge=0, le=1)] = 0.2
+    te_gap_max: Fraction = 0.2
     # The lab: close with affordances alone (planning 0) at least; far at planning 50 at least
     # this above planning 0; far with P, R and T alone (no hooking skill) at most.
-    close_no_planning_min: Annotated[float, Field(ge=0, le=1)] = 0.85
-    far_rise_min: Annotated[float, Field(ge=0, le=1)] = 0.3
-    far_without_hook_max: Annotated[float, Field(ge=0, le=1)] = 0.1
+    close_no_planning_min: Fraction = 0.85
+    far_rise_min: Fraction = 0.3
+    far_without_hook_max: Fraction = 0.1
 
 
 class TrialConfig(_Section):
