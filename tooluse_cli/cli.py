@@ -118,7 +118,6 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
-
     from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
     from tooluse_cli.progress import free_play_progress
     from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure
@@ -189,29 +188,32 @@ def _write_json(path: Path, data) -> None:
     tmp.replace(path)
 
 
+def _comma_names(option: str, flag: str, hint: str) -> list[str]:
+    """A comma-separated list of names given to `flag`, each named once and none empty."""
+    names = [n.strip() for n in option.split(",")]
+    if not all(names) or len(set(names)) != len(names):
+        raise UserError(f"{flag} {option!r}: give comma-separated names, each once ({hint})")
+    return names
+
+
 def _detector_names(option: Optional[str]) -> Optional[list[str]]:
     """--detectors: None (all installed), "none" (an infant with R and P only) or a list."""
     if option is None:
         return None
     if option.strip().lower() == "none":
         return []
-    names = [n.strip() for n in option.split(",")]
-    if not all(names):
-        raise UserError(f"--detectors {option!r}: give comma-separated detector names, or none")
-    if len(set(names)) != len(names):
-        raise UserError(f"--detectors {option!r}: a detector is named twice")
-    return names
+    return _comma_names(option, "--detectors", "IM-event detectors, or none")
 
 
 def _skill_names(option: Optional[str], known, whose: str = "this infant has") -> list[str]:
     """--skills: the skills to use in the lab, among `known` (default: all of them)."""
     if option is None:
         return sorted(known)
-    names = [n.strip() for n in option.split(",")]
+    allowed = f"{whose} {', '.join(sorted(known))}"
+    names = _comma_names(option, "--skills", allowed)
     unknown = [n for n in names if n not in known]
-    if not all(names) or unknown or len(set(names)) != len(names):
-        what = f"unknown skill {unknown[0]!r}" if unknown and unknown[0] else "give comma-separated skill names"
-        raise UserError(f"--skills {option!r}: {what} ({whose} {', '.join(sorted(known))})")
+    if unknown:
+        raise UserError(f"--skills {option!r}: unknown skill {unknown[0]!r} ({allowed})")
     return names
 
 
@@ -252,17 +254,15 @@ def test_lab(
         profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """The lab: bring the toy into the area with at most five skills, chosen by a softmax over
     the afforded ones; the strategy learns Q first (planning in imagination, or trial and error)."""
-
-    from tooluse_cli.phases.lab import run_infant_lab
+    from tooluse_cli.phases.lab import lab_condition, run_infant_lab
     from tooluse_cli.plugins import lab_strategies, pick
     from tooluse_cli.provenance import provenance
 
     cfg = _run_config(profile, config, set_)
     strategies = lab_strategies(cfg)
     pick(strategies, strategy, "lab strategy")
-    names = {"close": ["close"], "far": [cfg.lab_far_condition],
-             "both": ["close", cfg.lab_far_condition]}.get(condition)
-    if names is None:
+    labels = {"close": ["close"], "far": ["far"], "both": ["close", "far"]}.get(condition)
+    if labels is None:
         raise UserError(f"unknown condition {condition!r} (choose close, far or both)")
     out_dir = _output_dir(out) if out is not None else None
     if skills is not None:     # checked before a library is learned for them
@@ -273,19 +273,19 @@ def test_lab(
     lib = _load_library(cfg, library, seed, store, workers, err)
     chosen = _skill_names(skills, lib.skills)
     n_tests = tests or cfg.lab.tests
+    conditions = {label: lab_condition(cfg, label) for label in labels}
     results = {}
     with _executor_factory(cfg, workers, meshcat)() as ex:
-        for c in names:
+        for label, c in conditions.items():
             with err.status(f"{strategy}: {c} ({sequences} sequences, {n_tests} tests)"):
-                results[c] = run_infant_lab(cfg, lib, chosen, strategies[strategy], c, sequences,
-                                            n_tests, ex)
-    label = {"close": "close", cfg.lab_far_condition: "far"}
+                results[label] = run_infant_lab(cfg, lib, chosen, strategies[strategy], c, sequences,
+                                                n_tests, ex)
     summary = {"seed": lib.seed, "strategy": strategy, "sequences": sequences, "tests": n_tests,
                "skills": chosen,
-               "success": {label[c]: r["success"] for c, r in results.items()},
-               "mean_actions_to_success": {label[c]: r["mean_actions_to_success"] for c, r in results.items()},
-               "traces": {label[c]: r["traces"] for c, r in results.items()},
-               "conditions": {label[c]: c for c in results}, "provenance": provenance(cfg)}
+               "success": {label: r["success"] for label, r in results.items()},
+               "mean_actions_to_success": {label: r["mean_actions_to_success"] for label, r in results.items()},
+               "traces": {label: r["traces"] for label, r in results.items()},
+               "conditions": conditions, "provenance": provenance(cfg)}
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if json_out:
@@ -294,12 +294,12 @@ def test_lab(
     table = Table(title=f"Lab: infant {lib.seed}, {strategy}, {sequences} sequences, skills {','.join(chosen)}")
     for col in ("condition", "success", "mean actions to success"):
         table.add_column(col)
-    for c, r in results.items():
+    for label, r in results.items():
         m = r["mean_actions_to_success"]
-        table.add_row(f"{label[c]} ({c})", f"{r['success']:.2f}", "-" if m is None else f"{m:.1f}")
+        table.add_row(f"{label} ({conditions[label]})", f"{r['success']:.2f}", "-" if m is None else f"{m:.1f}")
     console.print(table)
-    for c, r in results.items():
-        trace = Table(title=f"Example test sequence, {label[c]}")
+    for label, r in results.items():
+        trace = Table(title=f"Example test sequence, {label}")
         for col in ("step", "afforded", "selection probabilities", "chosen", "reward"):
             trace.add_column(col)
         for k, step in enumerate(r["traces"][0], 1):

@@ -47,19 +47,18 @@ def replay(
         raise UserError(f"unknown condition {condition!r} (choose one of {', '.join(known)})")
     out_dir = _output_dir(out)
     lib = _load_library(cfg, library, seed, store, workers, Console(stderr=True))
-    detectors = resolve_detectors(cfg, lib.detectors)
     steps = None
     with Console(stderr=True).status(f"running {skill or 'the lab'} from {condition}"):
         if lab:
-            rec, steps = record_lab(cfg, lib, sorted(lib.skills), chosen_strategy, condition, sequences, detectors)
+            rec, steps = record_lab(cfg, lib, sorted(lib.skills), chosen_strategy, condition, sequences)
         else:
             _skill_names(skill, lib.skills)
-            rec = record_skill(cfg, lib, skill, condition, detectors, noise_run)
+            rec = record_skill(cfg, lib, skill, condition, resolve_detectors(cfg, lib.detectors), noise_run)
         write_html(cfg, rec, out_dir / "replay.html")
         write_gif(rec, out_dir / "camera.gif", cfg.physics.record_period)
     _write_json(out_dir / "replay.json", {
         "seed": lib.seed, "replayed": rec.label, "condition": condition, "noise_run": noise_run,
-        "lab": {"strategy": strategy, "sequences": sequences, "steps": [s.as_dict() for s in steps]} if lab else None,
+        "lab": {"strategy": strategy, "sequences": sequences, "steps": steps} if lab else None,
         "events": rec.events, "success": rec.success,
         "toy_start": rec.states[0].toy.xyz.tolist(), "toy_end": rec.states[-1].toy.xyz.tolist(),
         "frames": len(rec.states), "provenance": provenance(cfg)})

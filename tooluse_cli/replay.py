@@ -73,25 +73,25 @@ def record_skill(cfg: Config, library, skill: str, condition: str, detectors: di
                    bool(tasks[skill].success(rollout)) if skill in tasks else False)
 
 
-def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str, sequences: int,
-               detectors: dict) -> tuple[Replay, list]:
+def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str,
+               sequences: int) -> tuple[Replay, list[dict]]:
     """The lab's first test sequence in one setting, as `tooluse test-lab` runs it (the same
-    random stream, so the same sequence as its example trace): the strategy learns, then the
-    first batch of test sequences runs here. -> (its replay, its steps)"""
-    from tooluse_cli.phases.lab import Lab, lab_rng
+    function and random stream, so the same sequence as its example trace), with one batch of
+    test sequences, all run here. -> (its replay, its steps)"""
+    from tooluse_cli.phases.lab import run_infant_lab
     from tooluse_cli.sim.world import World
 
     world = World(cfg)
     filming = Filming(world)
-    lab = Lab(cfg, library, skills, filming, lab_rng(library.seed, strategy.name, sequences, skills, condition))
-    q = lab.new_q()
-    strategy.learn(lab=lab, condition=condition, sequences=sequences, q=q)
-    filming.calls.clear()
-    steps = lab.run_sequences(condition, q, cfg.lab.batch_sequences, learn=False)[0]
-    # While it runs, the first sequence is the first trial of each batch (phases.lab).
-    states = [s for call in filming.calls[:len(steps)] for s in call[0]]
-    label = " then ".join(step.chosen for step in steps)
-    return _replay(cfg, world, label, condition, states, [], steps[-1].reward > 0), steps
+    traces = run_infant_lab(cfg, library, skills, strategy, condition, sequences,
+                            cfg.lab.batch_sequences, filming)["traces"]
+    # The test batch is the last map calls, one per step until its longest sequence ends; while
+    # it runs, the first sequence is the first trial of each (phases.lab.Lab.run_sequences).
+    steps = traces[0]
+    batch = filming.calls[-max(len(t) for t in traces):]
+    states = [s for call in batch[:len(steps)] for s in call[0]]
+    label = " then ".join(step["chosen"] for step in steps)
+    return _replay(cfg, world, label, condition, states, [], steps[-1]["reward"] > 0), steps
 
 
 class Scene3D:
@@ -146,7 +146,6 @@ class Watching(Filming):
         from tooluse_cli.sim.world import World
         super().__init__(World(cfg))
         self.view, self.period, self.speed = Scene3D(cfg), cfg.physics.record_period, speed
-        self.workers = 1
 
     @property
     def url(self) -> str:
