@@ -17,9 +17,10 @@ STICK_LENGTH, STICK_RADIUS = 0.30, 0.008
 NECK_DROP = 0.04             # stick axis -> blade centre
 BLADE_SIZE = (0.012, 0.10, 0.03)   # along stick, across, height
 RAKE_MASS = 0.10
-# Toy: small red cylinder; its table contact is carried by rim spheres (docs/model.md, Rake, toy, table).
+# Toy: small red cylinder; its table contact is carried by a tripod of rim spheres on each rim (fewer
+# spheres, fewer contact pairs every step: docs/model.md, Rake, toy, table).
 TOY_RADIUS, TOY_HEIGHT, TOY_MASS = 0.025, 0.05, 0.05
-TOY_RIM_SPHERES, TOY_RIM_RADIUS = 8, 0.002
+TOY_RIM_SPHERES, TOY_RIM_RADIUS = 3, 0.002
 # Table top: its upper face is the world's z = 0.
 TABLE_SIZE = (0.75, 1.10, 0.04)
 TABLE_CENTRE_XY = (0.40, -0.30)
