@@ -371,6 +371,8 @@ def main() -> None:
         print(f"error: {empty} was given an empty value", file=sys.stderr)
         sys.exit(2)
     try:
+        from tooluse_cli import kernels
+        kernels.check()
         rv = app(standalone_mode=False)
     except UserError as exc:
         from tooluse_cli.plugins import debug

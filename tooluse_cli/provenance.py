@@ -1,8 +1,9 @@
-"""What every result records about how it was made: versions, the machine and the resolved config.
+"""What every result records about how it was made: versions, the machine, the kernels and the
+resolved config.
 
-The machine matters: the same seed and config give bit-identical results on one machine, but
-numpy picks its vectorised math by the CPU's features at run time, and the contact physics
-amplifies a last-bit difference into a different trial (docs/model.md, Reproducibility)."""
+The kernels matter: numpy, OpenBLAS and llvmpipe pick their arithmetic by the CPU unless they are
+pinned (tooluse_cli/kernels.py, on by default), and the contact physics amplifies a last-bit
+difference into a different trial (docs/model.md, Reproducibility)."""
 from __future__ import annotations
 
 import hashlib
@@ -30,8 +31,8 @@ def versions() -> dict[str, str]:
 
 
 def machine() -> dict[str, Any]:
-    """CPU model and the SIMD extensions numpy dispatches to (a result's per-seed numbers are
-    those of machines with the same)."""
+    """CPU model and the SIMD extensions numpy dispatches to in this process (none under the
+    portable kernels: `kernels`)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -78,7 +79,14 @@ def worker_allocator() -> str:
         return "invalid"
 
 
+def kernels() -> dict[str, Any]:
+    """The kernels' mode and settings (tooluse_cli/kernels.py): results made under the portable
+    kernels are the same on any x86-64 CPU; under `host` only on CPUs with the same features."""
+    from tooluse_cli import kernels as k
+    return k.record()
+
+
 def provenance(cfg: Config) -> dict[str, Any]:
     return {"versions": versions(), "machine": machine(), "code": code(),
-            "worker_allocator": worker_allocator(),
+            "worker_allocator": worker_allocator(), "kernels": kernels(),
             "config_hash": config_hash(cfg), "config": config_to_dict(cfg)}

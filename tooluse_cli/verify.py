@@ -85,7 +85,7 @@ def provenance_differences(run: dict, reference: dict) -> list[Difference]:
     """What differs in how the two were made: versions, code, config hash and values, machine."""
     a, b = run.get("provenance") or {}, reference.get("provenance") or {}
     out = []
-    for part in ("versions", "code", "machine", "config_hash"):
+    for part in ("versions", "code", "kernels", "machine", "config_hash"):
         out += differences({part: a.get(part)}, {part: b.get(part)}, 0.0)
     if a.get("config_hash") != b.get("config_hash"):
         out += [Difference(f"config.{d.path}", d.run, d.reference)
