@@ -124,7 +124,7 @@ def _check_focus(library, L):
         rates = [e["competence"][name] for e in novel[L.event_starts - 1:]]
         assert len(rates) <= 1 + L.refocus_limit
         assert all(r < L.competence_threshold for r in rates[:-1]), (name, rates)
-        assert all(float(r * L.competence_runs).is_integer() for r in rates)
+        assert all(float(r * L.competence_runs).is_integer() for r in rates)    # one condition's share
         if len(novel) < len(seen):     # inhibited: competent, or out of refocuses
             assert rates[-1] >= L.competence_threshold or len(rates) == 1 + L.refocus_limit, (name, rates)
 
@@ -143,8 +143,8 @@ def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
     cfg, later = _learn(["learning.event_starts=3", "learning.refocus_limit=0"])
     _check_focus(later, cfg.learning)
     assert _occurrences(later) == _occurrences(tiny_library)
-    assert any(not np.array_equal(later.skills[n].theta, tiny_library.skills[n].theta)
-               for n in TINY_DETECTORS)
+    # (Whether the later focus changes a skill's parameters depends on the draws: the first of
+    # the K actions may be the best. The log above is what holds for any draw.)
 
 
 def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):

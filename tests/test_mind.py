@@ -8,6 +8,7 @@ from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
+from tooluse_cli.motor import GatedPrimitives, parameters_at
 from tooluse_cli.store import RunStore, library_key
 
 
@@ -22,12 +23,20 @@ def test_kernel_regressor_interpolates_and_never_nans():
         KernelRegressor.fit(X, Y[:2], 0.1)
 
 
+def _gate(rng):
+    """R's two primitives: one practised from a start at 0 rad, one from two starts near 1 rad."""
+    close, hooked = rng.random(77), rng.random(77)
+    return GatedPrimitives(np.array([np.zeros(7), np.ones(7), np.full(7, 1.1)]), np.array([close, hooked, hooked]))
+
+
 def _library():
     rng = np.random.default_rng(0)
     aff = KernelRegressor.fit(rng.random((3, 8)), [[1.0], [0.0], [1.0]], 0.5)
     fm = KernelRegressor.fit(rng.random((3, 8)), rng.random((3, 8)), 0.5)
+    gate = _gate(rng)
     skills = {"S": Skill("S", rng.random(77), "event", 12, {"close": 1.0}, {"close": True}, aff, fm),
-              "R": Skill("R", rng.random(77), "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm)}
+              "R": Skill("R", gate.thetas[0], "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm,
+                         gate=gate)}
     return SkillLibrary(3, ["S"], skills, [], [{"trial": 12, "condition": "close", "events": ["S"],
                                                 "novel": ["S"]}], 40, 1.5,
                         {"close": rng.random((2, 2, 2))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
@@ -42,6 +51,19 @@ def test_library_round_trip(tmp_path):
     np.testing.assert_array_equal(back.skills["R"].forward_model.targets, lib.skills["R"].forward_model.targets)
     np.testing.assert_array_equal(back.exploration_tips["close"], lib.exploration_tips["close"])
     assert back.skills["R"].discovered_at_trial is None
+    assert back.skills["S"].gate is None and back.skills["S"].parameters is back.skills["S"].theta
+    for part in ("postures", "thetas"):
+        np.testing.assert_array_equal(getattr(back.skills["R"].gate, part), getattr(lib.skills["R"].gate, part))
+
+
+def test_gated_primitives_run_the_one_practised_nearest_the_start():
+    gate = _gate(np.random.default_rng(1))
+    assert gate.primitives == 2
+    np.testing.assert_array_equal(gate.at(np.full(7, 0.2)), gate.thetas[0])
+    np.testing.assert_array_equal(gate.at(np.full(7, 0.8)), gate.thetas[1])
+    np.testing.assert_array_equal(gate.at(np.full(7, 5.0)), gate.thetas[1])
+    theta = np.arange(77.0)
+    assert parameters_at(theta, np.zeros(7)) is theta       # an ungated skill: its theta
 
 
 @pytest.mark.parametrize("damage, message", [

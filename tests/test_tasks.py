@@ -36,23 +36,36 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     assert PullTask(cfg).cost(r) > PullTask(loose).cost(r)
 
 
-def test_no_outcome_costs_an_event_skill_more_than_nothing_happening_but_a_long_push(world, ik, cfg):
-    """N's cost: a push north earns, a push the wrong way (south) costs no more than a miss,
-    so a skill whose event comes from some conditions only is not pushed to do nothing; except
-    that moving the toy further than `event_push_limit` (the scripted S drags it ~10 cm) costs
-    what it goes beyond, whatever the event (an event skill is a push, not a retrieval)."""
-    from tooluse_cli.mind.tasks import seen_shift
+def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, ik, cfg):
+    """N's cost (MODEL.md §3): a push north that ends with the tool at the toy earns the bonus;
+    a push the wrong way (south) costs no more than a miss, so a skill whose event comes from
+    some conditions only is not pushed to do nothing; a run that moves the toy further than
+    `event_push_limit` fails its event and costs at least the bonus plus what it goes beyond
+    (an event skill is a push, not a retrieval), and one that ends with the tool away from the
+    toy produces no event."""
+    import dataclasses
+
+    from tooluse_cli.mind.tasks import BONUS, seen_shift
     start = world.condition_state("close")
     xy = cfg.conditions["close"].toy_xy
     rs = {kind: rollout_of(world, world.run_trial(scripted_action(ik, start.posture, xy, kind), start))
           for kind in ("N", "S", "miss")}
-    task = make_tasks(cfg, resolve_detectors(cfg, ["N"]))["N"]
-    cost = {kind: task.cost(r) for kind, r in rs.items()}
-    shift = seen_shift(rs["S"].change)
-    assert shift > 0.08
-    assert cost["N"] < -0.2 and cost["miss"] == 0.0
-    assert cost["S"] == pytest.approx(shift - cfg.learning.event_push_limit)
-    no_limit = load_config(overrides=["learning.event_push_limit=0.2"])
-    assert make_tasks(no_limit, resolve_detectors(no_limit, ["N"]))["N"].cost(rs["S"]) == 0.0
-    stiff = load_config(overrides=["learning.event_push_penalty=10"])
-    assert make_tasks(stiff, resolve_detectors(stiff, ["N"]))["N"].cost(rs["S"]) == pytest.approx(10 * cost["S"])
+    north, south = seen_shift(rs["N"].change), seen_shift(rs["S"].change)
+    assert 0.05 < north < 0.08 and south > 0.08          # the scripted N pushes ~6 cm, S drags ~10
+    assert rs["N"].change.tool_gap <= cfg.learning.event_tool_margin < rs["miss"].change.tool_gap
+
+    def task(c):
+        return make_tasks(c, resolve_detectors(c, ["N"]))["N"]
+
+    default, roomy = task(cfg), task(load_config(overrides=["learning.event_push_limit=0.08"]))
+    assert roomy.success(rs["N"]) and roomy.cost(rs["N"]) < -BONUS
+    assert roomy.cost(rs["miss"]) == 0.0 and not roomy.success(rs["miss"])
+    assert roomy.cost(rs["S"]) == pytest.approx(BONUS + south - 0.08)
+    # the default limit (5 cm) makes the same push a drag: no event, the bonus as a cost
+    assert not default.success(rs["N"])
+    assert default.cost(rs["N"]) == pytest.approx(BONUS + north - cfg.learning.event_push_limit)
+    stiff = task(load_config(overrides=["learning.event_push_penalty=10"]))
+    assert stiff.cost(rs["N"]) == pytest.approx(BONUS + 10 * (north - cfg.learning.event_push_limit))
+    # the same push ending with the tool 5 cm from the toy: no event, and no bonus
+    away = dataclasses.replace(rs["N"], change=dataclasses.replace(rs["N"].change, tool_gap=0.05))
+    assert not roomy.success(away) and roomy.cost(away) > roomy.cost(rs["N"]) + BONUS

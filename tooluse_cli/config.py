@@ -198,9 +198,24 @@ class LearningConfig(_Section):
     event_push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
     # ... at this cost per metre beyond it (the success bonus is 0.2).
     event_push_penalty: Annotated[float, Field(ge=0, le=100)] = 1.0
+    # A directional event skill (N, E, W, S) moves the toy with the tool (MODEL.md §3): a run
+    # produces its event only when at its end the tool is still within this of the toy, as the
+    # eye sees it (blade and toy outlines back-projected onto the table at the toy's mid
+    # height), and the toy moved less than event_push_limit; beyond the limit the run fails
+    # its event and costs at least the success bonus.
+    event_tool_margin: Annotated[float, Field(gt=0, le=0.2)] = 0.015
+    # An event skill's competence (when its event is inhibited): the best condition's rate
+    # ("best"), or the best far condition's ("far": a skill the far postures afford must work
+    # from them, MODEL.md §3; not their mean, which a 0.9 threshold would make every event
+    # refocus to its limit: ~420 trials a focus).
+    competence_over: Literal["best", "far"] = "far"
     # R practises from `close` (counted this many times) and from every `hooked_starts` state,
     # so that it retrieves from wherever a hooking skill leaves the tool (false: `close` alone).
     retrieve_from_hooked: bool = True
+    # ... as gated primitives (MODEL.md §3): one DMP learned from `close`, one from the hooked
+    # starts, an execution running the one whose practice start is nearest its start posture
+    # (motor/gated.py); false: one DMP for every start (close counted retrieve_close_weight times).
+    retrieve_gated: bool = True
     retrieve_close_weight: Annotated[int, Field(ge=1, le=10)] = 4
     # R and P (extrinsic) get their own budget of updates: every infant practises them. 20: R
     # practising from close (x4) and five hooked starts retrieved from close in 0.95, 0.95,

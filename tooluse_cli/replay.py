@@ -14,6 +14,7 @@ import numpy as np
 
 from tooluse_cli.config import Config
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
+from tooluse_cli.motor import parameters_at
 from tooluse_cli.phases.rollouts import name_code, run_job, with_motor_noise
 from tooluse_cli.bodies.state import WorldState, condition_state
 
@@ -60,12 +61,12 @@ def record_skill(cfg: Config, library, skill: str, condition: str, detectors: di
     motor noise from stream `noise_run`) and keep what a replay shows."""
     from tooluse_cli.sim.world import World
 
-    theta = library.skills[skill].theta
+    start = condition_state(cfg, condition)
+    theta = parameters_at(library.skills[skill].parameters, start.posture)
     if noise_run is not None:
         rng = np.random.default_rng([library.seed, 0x5E7A, name_code(skill), name_code(condition), noise_run])
         theta = with_motor_noise(theta, rng, cfg.learning)
     world = World(cfg)
-    start = condition_state(cfg, condition)
     rollout, states = run_job(world, (theta, start, start.posture if skill in EXTRINSIC else None), frames=True)
     tasks = make_tasks(cfg, {n: d for n, d in detectors.items() if n in library.skills})
     events = [n for n, d in detectors.items() if d.detect(rollout.change)]

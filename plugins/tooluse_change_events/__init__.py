@@ -47,6 +47,12 @@ class ChangeEventDetector:
                 "E": "toy moved to the robot's right", "W": "toy moved to the robot's left",
                 "T": "toy jerked on the spot (hit from the top)"}[self.name]
 
+    @property
+    def moves_toy(self) -> bool:
+        """N, E, W, S move the toy with the tool: their skill must end with the tool at the toy
+        (mind/tasks.EventTask). T is a touch that leaves the toy on the spot."""
+        return self.name != "T"
+
     def detect(self, change: ChangeObservation) -> bool:
         return classify(change, self.jerk_shift) == self.name
 

@@ -15,8 +15,11 @@ import numpy as np
 
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.kernel import KernelRegressor
+from tooluse_cli.motor.gated import GatedPrimitives
 
-SCHEMA = "tooluse.skill_library/2"
+# 3: gated primitives (R), the toy's tripod contact and the portable kernels (every number a
+# seed gives changed with them, so libraries of /2 are not reused).
+SCHEMA = "tooluse.skill_library/3"
 
 
 @dataclass
@@ -35,6 +38,14 @@ class Skill:
     # Event skills: the best condition's rate on the check that kept it (competence-based
     # inhibition, phases/intrinsic.py); None when no check was run.
     competence: float | None = None
+    # R: one DMP per kind of practice start, run by the start (motor/gated.py); theta is then
+    # the first primitive's (from `close`). None: theta alone.
+    gate: GatedPrimitives | None = None
+
+    @property
+    def parameters(self):
+        """What an execution runs: theta, or the gated primitives (phases/rollouts.skill_job)."""
+        return self.gate if self.gate is not None else self.theta
 
     def __post_init__(self):
         if not self.sources and self.affordance is not None:   # all from initial conditions
@@ -110,6 +121,9 @@ class SkillLibrary:
         skills = {}
         for name, s in self.skills.items():
             arrays[f"theta/{name}"] = s.theta
+            if s.gate is not None:
+                arrays[f"gate/{name}/postures"] = s.gate.postures
+                arrays[f"gate/{name}/thetas"] = s.gate.thetas
             for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
@@ -181,6 +195,11 @@ class SkillLibrary:
             sizes.add(s.theta.size)
             check(s.theta.size > 7 and (s.theta.size - 7) % 7 == 0, f"theta of {name} (7 goals + 7 x basis weights)")
             check(s.origin in ("event", "extrinsic"), f"origin of {name}")
+            if s.gate is not None:
+                finite(s.gate.postures, f"gate postures of {name}", 2)
+                finite(s.gate.thetas, f"gate thetas of {name}", 2)
+                check(s.gate.postures.shape[1] == 7 and len(s.gate.postures) == len(s.gate.thetas)
+                      and s.gate.thetas.shape[1] == s.theta.size, f"gate of {name} (shapes)")
             check(set(s.success) == conds and all(isinstance(v, (int, float)) and 0.0 <= v <= 1.0
                                                   for v in s.success.values()), f"success rates of {name}")
             check(set(s.afforded) == conds and all(isinstance(v, bool) for v in s.afforded.values()),
@@ -212,7 +231,9 @@ class SkillLibrary:
                                  discovered_at_trial=s["discovered_at_trial"], success=dict(s["success"]),
                                  afforded=dict(s["afforded"]), affordance=model("affordance", name, bw),
                                  forward_model=model("forward_model", name, bw),
-                                 sources=list(s["sources"]), competence=s.get("competence"))
+                                 sources=list(s["sources"]), competence=s.get("competence"),
+                                 gate=GatedPrimitives(arrays[f"gate/{name}/postures"], arrays[f"gate/{name}/thetas"])
+                                 if f"gate/{name}/postures" in arrays else None)
             rows = len(skills[name].affordance.inputs) if skills[name].affordance else 0
             if len(skills[name].sources) != rows:
                 raise ValueError(f"sources of {name} ({len(skills[name].sources)} for {rows} rows)")

@@ -41,19 +41,37 @@ def seen_shift(change) -> float:
     return change.shift_distance if change.changed else 0.0
 
 
+BONUS = 0.2        # an event skill's success bonus (against shaping of ~cm)
+
+
 @dataclass(frozen=True)
 class EventTask:
+    """An IM event's skill. With `holds` (a detector whose `moves_toy` is true: N, E, W, S) the
+    skill moves the toy with the tool (MODEL.md §3): a run produces its event only when it ends
+    with the tool within `tool_margin` of the toy and the toy moved at most `push_limit`."""
     name: str
     detector: EventDetector
     push_limit: float = np.inf      # learning.event_push_limit (m)
     push_penalty: float = 1.0       # learning.event_push_penalty (per m beyond the limit)
+    holds: bool = False
+    tool_margin: float = 0.015      # learning.event_tool_margin (m)
+    shaping_cap: float = 0.025      # learning.event_shaping_cap (m)
 
     def success(self, r) -> bool:
-        return bool(self.detector.detect(r.change))
+        if not self.detector.detect(r.change):
+            return False
+        return not self.holds or (r.change.tool_gap <= self.tool_margin
+                                  and seen_shift(r.change) <= self.push_limit)
 
     def cost(self, r) -> float:
         score = getattr(self.detector, "score", None)
         shaping = float(score(r.change)) if score is not None else 0.01 * r.change.distance
+        if self.holds:
+            shift = seen_shift(r.change)
+            if shift > self.push_limit:     # a drag, not a push: the event fails, costing at
+                return BONUS + self.push_penalty * min(shift - self.push_limit, 0.1)   # least the bonus
+            # Ending away from the toy undoes the shaping, up to all of it.
+            shaping -= min(max(0.0, r.change.tool_gap - self.tool_margin), self.shaping_cap)
         # The success bonus outweighs extra shaping, so PI^BB prefers working from one more
         # condition over pushing further from one. No outcome costs more than nothing happening:
         # the cost is a mean over conditions, and punishing a wrong move from a condition the
@@ -62,7 +80,7 @@ class EventTask:
         # an event skill is a push, not a retrieval), costs in proportion to what it goes
         # beyond the limit.
         overshoot = max(0.0, min(seen_shift(r.change) - self.push_limit, 0.1))
-        return min(0.0, -(shaping + 0.2 * self.success(r))) + self.push_penalty * overshoot
+        return min(0.0, -(shaping + BONUS * self.success(r))) + self.push_penalty * overshoot
 
 
 @dataclass(frozen=True)
@@ -112,7 +130,9 @@ class PullTask:
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:
     L = cfg.learning
-    tasks = {name: EventTask(name, det, L.event_push_limit, L.event_push_penalty)
+    tasks = {name: EventTask(name, det, L.event_push_limit, L.event_push_penalty,
+                             holds=bool(getattr(det, "moves_toy", False)), tool_margin=L.event_tool_margin,
+                             shaping_cap=L.event_shaping_cap)
              for name, det in detectors.items()}
     tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
     return tasks

@@ -10,6 +10,7 @@ Notation (Ijspeert et al. 2013), per joint, in phase time s = t / tau (tau = the
 Parameters theta = [w (7 x n_basis, joint-major), g (7)] as one flat vector.
 """
 from tooluse_cli.motor.dmp import DMP
+from tooluse_cli.motor.gated import GatedPrimitives, parameters_at
 from tooluse_cli.motor.pibb import PIBB
 
-__all__ = ["DMP", "PIBB"]
+__all__ = ["DMP", "GatedPrimitives", "PIBB", "parameters_at"]

@@ -8,7 +8,7 @@ import numpy as np
 
 from tooluse_cli.config import CameraConfig, PerceptionConfig
 from tooluse_cli.perception.filters import colour_masks
-from tooluse_cli.perception.geometry import pixel_to_table
+from tooluse_cli.perception.geometry import mask_gap, pixel_to_table
 
 
 @dataclass(frozen=True)
@@ -21,6 +21,9 @@ class ChangeObservation:
         robot's own directions (North = away from it, East = to its right).
     residual: distance that remains after undoing the pixel shift (the change a translation
         does not explain: the toy tipped or wobbled).
+    tool_gap: after the action, how far the tool tip is from the toy as the eye sees it (m;
+        `geometry.mask_gap`; inf when either is out of view or not measured): a directional
+        event skill must end with the tool at the toy (mind/tasks.py).
     """
     before: np.ndarray
     after: np.ndarray
@@ -29,6 +32,7 @@ class ChangeObservation:
     shift_m: np.ndarray
     residual: float
     changed: bool
+    tool_gap: float = float("inf")
 
     @property
     def shift_distance(self) -> float:
@@ -52,10 +56,14 @@ def _shifted(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:
 
 
 def observe_change(change_before: np.ndarray, change_after: np.ndarray, cfg: PerceptionConfig,
-                   camera: CameraConfig, toy_height: float) -> ChangeObservation:
-    """Compare two change images (RGB) through the toy filter."""
+                   camera: CameraConfig, toy_height: float, eye_after: np.ndarray | None = None
+                   ) -> ChangeObservation:
+    """Compare two change images (RGB) through the toy filter; with the eye's image after the
+    action, also measure how far the tool tip ended from the toy (`tool_gap`)."""
     before = colour_masks(change_before, cfg).toy
     after = colour_masks(change_after, cfg).toy
+    gap = float("inf") if eye_after is None else mask_gap(
+        camera, colour_masks(eye_after, cfg).tip, after, toy_height / 2)
     distance = float(np.sqrt(np.count_nonzero(before ^ after)))
     c0, c1 = _centroid(before), _centroid(after)
     d = c1 - c0
@@ -68,4 +76,4 @@ def observe_change(change_before: np.ndarray, change_after: np.ndarray, cfg: Per
     else:
         residual, shift_m = distance, np.array([np.nan, np.nan])
     return ChangeObservation(before, after, distance, d, shift_m, residual,
-                             changed=distance > cfg.change_threshold)
+                             changed=distance > cfg.change_threshold, tool_gap=gap)

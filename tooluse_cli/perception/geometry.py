@@ -30,6 +30,16 @@ def pixel_to_table(cam: CameraConfig, uv: np.ndarray, height: float) -> np.ndarr
     return (np.asarray(cam.eye) + t * ray)[:2]
 
 
+def grid_cells_to_table(cam: CameraConfig, shape: tuple[int, int], height: float) -> np.ndarray:
+    """Where each cell centre of an abstraction grid (rows, cols) lies on the table (z =
+    height): (rows, cols, 2) world (x, y)."""
+    rows, cols = shape
+    ys, xs = np.mgrid[0:rows, 0:cols]
+    u = (xs + 0.5) * cam.width / cols - 0.5
+    v = (ys + 0.5) * cam.height / rows - 0.5
+    return pixels_to_table(cam, np.column_stack([u.ravel(), v.ravel()]), height).reshape(rows, cols, 2)
+
+
 def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.ndarray | None:
     """Where on the table (z = height) the toy channel of an abstraction (2, rows, cols) puts
     the toy: its centroid back-projected; None when the image holds no toy."""
@@ -43,3 +53,32 @@ def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.nda
     u = (cx + 0.5) * cam.width / cols - 0.5
     v = (cy + 0.5) * cam.height / rows - 0.5
     return pixel_to_table(cam, np.array([u, v]), height)
+
+
+def pixels_to_table(cam: CameraConfig, uv: np.ndarray, height: float) -> np.ndarray:
+    """`pixel_to_table` for many pixels at once: uv (n, 2) -> (n, 2) world (x, y)."""
+    uv = np.asarray(uv, float).reshape(-1, 2)
+    f = (cam.height / 2.0) / np.tan(eye_fov_y(cam) / 2.0)
+    cx, cy = cam.width / 2.0 - 0.5, cam.height / 2.0 - 0.5
+    rays = np.column_stack([(uv[:, 0] - cx) / f, (uv[:, 1] - cy) / f, np.ones(len(uv))])
+    rays = rays @ look_at_rotation(cam.eye, cam.look_at).T
+    t = (height - cam.eye[2]) / rays[:, 2]
+    return (np.asarray(cam.eye) + t[:, None] * rays)[:, :2]
+
+
+def mask_gap(cam: CameraConfig, a: np.ndarray, b: np.ndarray, height: float) -> float:
+    """The smallest table-plane distance (m) between the pixels of two boolean masks, both
+    back-projected at `height`; inf when either is empty. Only each mask's outline counts (the
+    nearest points of two regions lie on their outlines)."""
+    def outline(mask):
+        inner = np.zeros_like(mask)
+        inner[1:-1, 1:-1] = (mask[1:-1, 1:-1] & mask[:-2, 1:-1] & mask[2:, 1:-1]
+                             & mask[1:-1, :-2] & mask[1:-1, 2:])
+        ys, xs = np.nonzero(mask & ~inner)
+        return np.column_stack([xs, ys])
+    pa, pb = outline(np.asarray(a, bool)), outline(np.asarray(b, bool))
+    if not len(pa) or not len(pb):
+        return float("inf")
+    xa, xb = pixels_to_table(cam, pa, height), pixels_to_table(cam, pb, height)
+    d2 = ((xa[:, None, :] - xb[None, :, :]) ** 2).sum(-1)
+    return float(np.sqrt(d2.min()))

@@ -22,7 +22,7 @@ from tooluse_cli.config import Config
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.motor import PIBB
+from tooluse_cli.motor import PIBB, GatedPrimitives
 from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, run_dmp, skill_job,
                                          success_by_condition, with_motor_noise)
 from tooluse_cli.provenance import provenance
@@ -130,16 +130,37 @@ class FreePlay:
                              (self.seed, 0xC0E, name_code(task.name), attempt), self.L)
         return success_by_condition(task, self._map(jobs), list(self.states), n)
 
+    def competence_score(self, rates: dict[str, float]) -> float:
+        """One number for a skill's check rates (`learning.competence_over`): the best
+        condition's, or the best far condition's (the far postures afford every event skill,
+        so it must work from them, not only from `close`)."""
+        return max(v for c, v in rates.items() if self.L.competence_over == "best" or c != "close")
+
     # ------------------------------------------------------------------ phases --
     def explore(self) -> "Exploration":
         """Random actions for the whole budget, focusing on novel events (`Exploration`)."""
         return Exploration(self).run()
 
     def retrieve_conditions(self) -> list[str]:
-        """The starts R practises from, one entry per run of each sample."""
+        """The starts R practises from, one entry per run of each sample (one DMP for all)."""
         if not self.L.retrieve_from_hooked:
             return ["close"]
         return ["close"] * self.L.retrieve_close_weight + list(self.cfg.hooked_starts)
+
+    def learn_retrieve(self, starts: list[np.ndarray]):
+        """R's parameters: with `retrieve_gated`, one DMP practised from `close` and one from
+        the hooked starts, gated by the start (motor/gated.py; the second on its own stream);
+        else one DMP for all its starts."""
+        task, L = self.tasks["R"], self.L
+        if not (L.retrieve_gated and L.retrieve_from_hooked):
+            return self.learn(task, starts, self.retrieve_conditions(), L.extrinsic_updates,
+                              samples=L.extrinsic_samples)
+        hooked = list(self.cfg.hooked_starts)
+        close = self.learn(task, starts, ["close"], L.extrinsic_updates, samples=L.extrinsic_samples)
+        from_hooked = self.learn(task, starts, hooked, L.extrinsic_updates, attempt=1,
+                                 samples=L.extrinsic_samples)
+        return GatedPrimitives(np.array([self.practice_states[c].posture for c in ["close", *hooked]]),
+                               np.array([close] + [from_hooked] * len(hooked)))
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
@@ -191,16 +212,18 @@ class FreePlay:
             if not starts:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
             self.progress("event", skill=name, trial=explored.explored, trials=self.trials)
-            thetas[name] = self.learn(self.tasks[name], starts, conditions, self.L.extrinsic_updates,
-                                      samples=self.L.extrinsic_samples)
+            thetas[name] = self.learn_retrieve(starts) if name == "R" else self.learn(
+                self.tasks[name], starts, conditions, self.L.extrinsic_updates, samples=self.L.extrinsic_samples)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
         for name, theta in thetas.items():
             rs = [r for _, r in data[name]]
             found = learned.get(name)
+            gate = theta if isinstance(theta, GatedPrimitives) else None
             skills[name] = Skill(
-                name=name, theta=theta, origin="extrinsic" if name in EXTRINSIC else "event",
+                name=name, theta=gate.thetas[0] if gate else theta, gate=gate,
+                origin="extrinsic" if name in EXTRINSIC else "event",
                 discovered_at_trial=found[1] if found else None,
                 success={c: float(np.mean(v)) for c, v in successes[name].items()}, afforded={},
                 affordance=KernelRegressor.fit([r.image_before for r in rs],
@@ -302,7 +325,7 @@ class Exploration:
 
     def kept_rates(self, name: str) -> dict[str, float]:
         """The check rates of the skill kept: its first most competent focus."""
-        return max(self.focuses[name], key=lambda f: max(f.values()))
+        return max(self.focuses[name], key=self.play.competence_score)
 
     def first_focus(self, name: str) -> float | None:
         return self.focus(name, [th for _, th, _ in self.producers[name]],
@@ -319,8 +342,8 @@ class Exploration:
             self.inhibited.add(name)
             return None
         rates = play.competence(play.tasks[name], theta, attempt)
-        best = max(rates.values())
-        if not self.focuses[name] or best > max(self.kept_rates(name).values()):
+        best = play.competence_score(rates)
+        if not self.focuses[name] or best > play.competence_score(self.kept_rates(name)):
             self.learned[name] = (theta, self.producers[name][0][0], best)
         self.focuses[name].append(rates)
         if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:

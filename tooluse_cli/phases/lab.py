@@ -17,7 +17,7 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ
 from tooluse_cli.mind.tasks import in_area
-from tooluse_cli.perception.geometry import grid_to_table
+from tooluse_cli.perception.geometry import grid_cells_to_table
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.bodies.modelgen import TOY_HEIGHT
 from tooluse_cli.bodies.state import condition_state
@@ -49,6 +49,10 @@ class Lab:
         self.ex, self.rng = executor, rng
         self.max_actions = self.L.max_actions
         self._goal_test = goal_test or self._toy_in_area
+        # The abstraction's cells whose centre the eye's geometry puts in the retrieval area.
+        shape = np.shape(next(iter(library.condition_images.values())))[1:]
+        cells = grid_cells_to_table(cfg.camera, shape, TOY_HEIGHT / 2)
+        self._area_cells = np.array([[in_area(cfg, xy) for xy in row] for row in cells], float)
     # ---------------------------------------------------------------- knowledge --
     def affordances(self, image) -> dict[str, float]:
         x = np.asarray(image).ravel()
@@ -71,10 +75,14 @@ class Lab:
         return bool(self._goal_test(image))
 
     def _toy_in_area(self, image) -> bool:
-        """The goal is the lab's, hardwired as in the paper: the toy the image shows, placed on
-        the table through the eye's known geometry, lies in the retrieval area."""
-        xy = grid_to_table(self.cfg.camera, image, TOY_HEIGHT / 2)
-        return xy is not None and in_area(self.cfg, xy)
+        """The goal is the lab's, hardwired as in the paper: at least half of the toy the image
+        shows lies, through the eye's known geometry, in the retrieval area. An imagined image
+        is a forward model's blend of the outcomes it was trained on, a skill that retrieves in
+        two runs of three a blend of the toy in the area and elsewhere: its centroid can fall
+        outside the area although most of the toy is in it (docs/model.md, The lab)."""
+        toy = np.asarray(image)[0]
+        total = float(toy.sum())
+        return total >= 0.5 and float((toy * self._area_cells).sum()) >= 0.5 * total
 
     def new_q(self) -> LinearQ:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))
@@ -94,7 +102,7 @@ class Lab:
     def execute(self, starts: list, skills: list[str], condition: str) -> list:
         """Run skills for real from their start states (one batch on the executor)."""
         home = condition_state(self.cfg, condition).posture
-        jobs = [skill_job(a, self.library.skills[a].theta, st, home, self.rng, self.cfg.learning,
+        jobs = [skill_job(a, self.library.skills[a].parameters, st, home, self.rng, self.cfg.learning,
                           noise=self.L.motor_noise) for st, a in zip(starts, skills)]
         return self.ex.map(run_dmp, jobs)
 

@@ -20,7 +20,7 @@ def success_rates(cfg: Config, library: SkillLibrary, detectors: dict, executor,
     `detectors`: the infant's (they define the event skills' outcomes)."""
     tasks = make_tasks(cfg, detectors)
     states = {c: condition_state(cfg, c) for c in cfg.conditions}
-    jobs = {name: repeated_jobs(name, skill.theta, states, runs,
+    jobs = {name: repeated_jobs(name, skill.parameters, states, runs,
                                 (library.seed, 0x5E1, name_code(name)), cfg.learning)
             for name, skill in library.skills.items()}
     rollouts = iter(executor.map(run_dmp, [job for js in jobs.values() for job in js]))

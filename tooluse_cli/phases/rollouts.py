@@ -15,7 +15,7 @@ import numpy as np
 from tooluse_cli.errors import SimulationError
 from tooluse_cli.executors import worker_world
 from tooluse_cli.mind.tasks import EXTRINSIC
-from tooluse_cli.motor import DMP
+from tooluse_cli.motor import DMP, parameters_at
 
 if TYPE_CHECKING:
     from tooluse_cli.perception.change import ChangeObservation
@@ -59,16 +59,17 @@ def name_code(name: str) -> int:
     return zlib.crc32(name.encode())
 
 
-def skill_job(name: str, theta: np.ndarray, start, home: np.ndarray, rng: np.random.Generator,
+def skill_job(name: str, parameters, start, home: np.ndarray, rng: np.random.Generator,
               learning, noise: bool = True) -> tuple:
     """The run_dmp job of one execution of skill `name` from `start` with the infant's motor
     noise (none with noise=False); after P and R the arm returns to `home` (the condition's
-    posture), as in the lab."""
+    posture), as in the lab. `parameters`: a theta, or gated primitives (the one for `start`)."""
+    theta = parameters_at(parameters, start.posture)
     theta = with_motor_noise(theta, rng, learning) if noise else theta
     return theta, start, home if name in EXTRINSIC else None
 
 
-def repeated_jobs(name: str, theta: np.ndarray, states: dict, runs: int, key: tuple,
+def repeated_jobs(name: str, theta, states: dict, runs: int, key: tuple,
                   learning) -> list:
     """`runs` noisy executions of skill `name` from each of `states` {condition: WorldState},
     condition by condition. Run k from the i-th condition draws its noise from its own stream
@@ -118,7 +119,7 @@ def rollout_of(world, out, return_to=None) -> Rollout:
                         type(out.images)(out.images.before, world.cameras.eye(end),
                                          out.images.change_before, out.images.change_after))
     change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
-                            cfg.camera, world.scene.toy_height)
+                            cfg.camera, world.scene.toy_height, out.images.after)
     return Rollout(out.start, out.end, change,
                    abstraction(out.images.before, out.images.change_before, cfg.perception),
                    abstraction(out.images.after, out.images.change_after, cfg.perception),

@@ -50,8 +50,8 @@ def route_rates(cfg: Config, library: SkillLibrary, executor, condition: str, ru
     L = cfg.learning
 
     def jobs(name: str, starts: list, step: int) -> list:
-        theta = library.skills[name].theta
-        return [skill_job(name, theta, st, home,
+        parameters = library.skills[name].parameters
+        return [skill_job(name, parameters, st, home,
                           np.random.default_rng([library.seed, 0x2007E, name_code(condition),
                                                  name_code(name), step, k]), L)
                 for k, st in enumerate(starts)]

@@ -1,0 +1,35 @@
+"""A skill's motor primitives gated by where it starts (a mixture of DMPs, MODEL.md §3).
+
+R practises from two kinds of start, `close` and the hooked starts a hooking skill leaves, and one
+DMP for both only traded one for the other (docs/model.md, R). So R keeps one DMP per kind of
+start, and an execution runs the one whose practice start posture is nearest the arm's current
+posture. The lab, the store and the plugins still see one skill R."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GatedPrimitives:
+    """postures (m, 7): the practice starts; thetas (m, P): the DMP each start practised (a row
+    per start: starts that practised one DMP repeat it)."""
+    postures: np.ndarray
+    thetas: np.ndarray
+
+    def at(self, posture) -> np.ndarray:
+        """The parameters of the primitive whose practice start is nearest `posture` (joint
+        space, rad; the first on a tie)."""
+        d = np.linalg.norm(self.postures - np.asarray(posture, float), axis=1)
+        return self.thetas[int(np.argmin(d))]
+
+    @property
+    def primitives(self) -> int:
+        return len(np.unique(self.thetas, axis=0))
+
+
+def parameters_at(parameters, posture) -> np.ndarray:
+    """A skill's DMP parameters for a start posture: `parameters` itself, or for gated
+    primitives the one the gate picks."""
+    return parameters.at(posture) if isinstance(parameters, GatedPrimitives) else parameters
