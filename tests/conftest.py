@@ -1,8 +1,9 @@
 """Shared fixtures: one real World (Drake diagram + renderers) and one IK solver per session.
 
 Every test is marked `sim` (it runs Drake: physics, rendering, or the CLI that does) except those
-of the numpy-only modules below: `pytest -m "not sim"` runs those in seconds, and fails if any of
-them imported pydrake after all. A new module is `sim` until it is listed here."""
+of the numpy-only modules below: `pytest -m "not sim"` collects only those (a `sim` module may
+import pydrake as it is collected), runs them in seconds, and fails if they imported pydrake after
+all. A new module is `sim` until it is listed here."""
 from __future__ import annotations
 
 import sys
@@ -13,6 +14,17 @@ NUMPY_ONLY = {"test_config", "test_hypotheses", "test_infant_data", "test_mind",
               "test_plugins", "test_statistics"}
 
 
+def _fast_tier(config) -> bool:
+    return (config.getoption("-m") or "").replace(" ", "") == "notsim"
+
+
+def pytest_ignore_collect(collection_path, config):
+    """The fast tier does not even import the `sim` modules (their tests would be deselected)."""
+    if _fast_tier(config) and collection_path.suffix == ".py" and collection_path.name.startswith("test_"):
+        return collection_path.stem not in NUMPY_ONLY
+    return None
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.module.__name__.rsplit(".", 1)[-1] not in NUMPY_ONLY:
@@ -20,8 +32,7 @@ def pytest_collection_modifyitems(config, items):
 
 
 def pytest_sessionfinish(session, exitstatus):
-    markexpr = session.config.getoption("-m") or ""
-    if markexpr.replace(" ", "") == "notsim" and "pydrake" in sys.modules and exitstatus == 0:
+    if _fast_tier(session.config) and "pydrake" in sys.modules and exitstatus == 0:
         print("\nerror: a test outside the `sim` mark imported pydrake", file=sys.stderr)
         session.exitstatus = 1
 

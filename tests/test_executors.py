@@ -82,9 +82,9 @@ def test_a_command_starts_its_workers_once_and_only_when_needed(cfg):
     """Free play and the lab (or the reliability runs) of one command share one pool."""
     import tooluse_cli.cli as cli
 
-    with cli._OnePool(cfg, 1) as pool:
+    with cli.OnePool(cfg, 1) as pool:
         assert pool._pool is None                      # nothing started for a stored library
-    with cli._OnePool(cfg, 1) as pool:
+    with cli.OnePool(cfg, 1) as pool:
         with pool() as first:
             pids = set(first.map(_pid, range(2)))
         with pool() as second:

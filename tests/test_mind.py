@@ -122,3 +122,26 @@ def test_a_lab_setting_key_reads_back():
     key = setting_key("planning", 50, ["R", "P", "S"], "far")
     assert key == "planning|50|P,R,S|far" == LabJob(3, ("P", "R", "S"), "planning", 50, "far").key()
     assert parse_setting_key(key) == ("planning", 50, ("P", "R", "S"), "far")
+
+
+def _store_one(args):
+    """One writer (its own process): store the library under `key`, read back what is kept."""
+    root, key, lib_dir = args
+    store = RunStore(root)
+    store.put_library(key, SkillLibrary.load(lib_dir))
+    return store.get_library(key).seed
+
+
+def test_two_writers_of_one_key_do_not_collide(tmp_path):
+    """Two commands learning one infant into one store at once (two terminals, a sweep's points
+    side by side): both finish, and the store keeps one intact copy (the first writer's)."""
+    import multiprocessing as mp
+
+    _library().save(tmp_path / "lib")
+    with mp.get_context("spawn").Pool(4) as pool:
+        for round_ in range(8):
+            root, key = tmp_path / f"store{round_}", f"k{round_}"
+            assert pool.map(_store_one, [(root, key, tmp_path / "lib")] * 4) == [3] * 4
+            store = RunStore(root)
+            assert store.check() == [] and store.get_library(key).seed == 3
+            assert not list((root / "libraries" / key).glob("*.tmp.*"))

@@ -10,7 +10,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, Optional
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from tooluse_cli.errors import ConfigError, read_user_text
 from tooluse_cli.bodies import kinematics as kin
@@ -67,6 +67,10 @@ class SceneConfig(_Section):
     # and inside the blade's reach at table height (x >= 0.47), so P can bring the tip in.
     area_centre: Vec2 = (0.445, -0.27)
     area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.10
+    # The toy's start moved by (dx, dy) m in every condition and hooked start, the arm's
+    # postures as they are (a sensitivity question: `tooluse sweep --vary scene.toy_shift=...`).
+    # Unset: where each condition puts it.
+    toy_shift: Optional[Vec2] = None
 
 
 class HsvRange(_Section):
@@ -281,12 +285,34 @@ class StudyConfig(_Section):
     min_rise: Annotated[float, Field(gt=0, le=1)] = 0.2
     bootstrap: Annotated[int, Field(ge=100, le=1_000_000)] = 2000
 
+    @field_validator("ages")
+    @classmethod
+    def _ages_rise(cls, v):
+        if any(b <= a for a, b in zip(v, v[1:])):
+            raise ValueError("ages must rise, each given once")
+        return v
+
     @field_validator("h1_sequences", "h2_skills")
     @classmethod
     def _one_per_age(cls, v, info):
         ages = info.data.get("ages", ())
         if len(v) != len(ages):
             raise ValueError(f"needs one value per age ({len(ages)}), got {len(v)}")
+        return v
+
+    @field_validator("h2_skills")
+    @classmethod
+    def _skills_never_lost(cls, v):
+        # An infant keeps what it had and gains more (longitudinally, MODEL.md §6).
+        if any(b < a for a, b in zip(v, v[1:])):
+            raise ValueError("H2's skill counts may not fall with age")
+        return v
+
+    @field_validator("designs")
+    @classmethod
+    def _designs_once(cls, v):
+        if len(set(v)) != len(v):
+            raise ValueError("each design once")
         return v
 
 
@@ -301,10 +327,22 @@ class ClaimsConfig(_Section):
     # Trial and error's far success below planning's by at most this (mean over the ages).
     te_gap_max: Fraction = 0.2
     # The lab: close with affordances alone (planning 0) at least; far at planning 50 at least
-    # this above planning 0; far with P, R and T alone (no hooking skill) at most.
+    # this above planning 0. (Far with P, R and T alone is reported, no target: a T that
+    # leaves the tool behind the toy is a hook, MODEL.md §3.)
     close_no_planning_min: Fraction = 0.85
     far_rise_min: Fraction = 0.3
-    far_without_hook_max: Fraction = 0.1
+    # The two-step structure per infant (MODEL.md §3a, study/measures.route_targets): from far
+    # every single skill retrieves in at most route_single_max of runs, in at least
+    # route_single_infants of the infants; some skill then R in at least route_pair_min, in
+    # route_pair_infants; R from close in route_close_R_min, in route_close_R_infants; every far
+    # condition affords W or S and none R, in route_afford_infants.
+    route_single_max: Fraction = 0.1
+    route_single_infants: Fraction = 0.9
+    route_pair_min: Fraction = 0.7
+    route_pair_infants: Fraction = 0.7
+    route_close_R_min: Fraction = 0.9
+    route_close_R_infants: Fraction = 0.9
+    route_afford_infants: Fraction = 0.8
 
 
 class TrialConfig(_Section):
@@ -342,6 +380,18 @@ class Config(_Section):
             raise ValueError(f"must name a far condition ({', '.join(names)})")
         return v
 
+    @model_validator(mode="after")
+    def _a_trial_fits_its_steps(self):
+        """Settings valid one by one that contradict each other."""
+        duration = self.trial.duration
+        if duration < self.physics.time_step:
+            raise ConfigError(f"config: `trial.duration` ({duration:g} s) is shorter than one physics "
+                              f"step (`physics.time_step` {self.physics.time_step:g} s)")
+        if self.physics.record_period > duration:
+            raise ConfigError(f"config: `physics.record_period` ({self.physics.record_period:g} s) is "
+                              f"longer than the trial (`trial.duration` {duration:g} s)")
+        return self
+
 
 # ------------------------------------------------------------------ loading --
 
@@ -360,6 +410,8 @@ def parse_override(item: str) -> tuple[list[str], Any]:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
+    except RecursionError:
+        raise ConfigError(f"--set {key.strip()}: the value is nested too deeply to read") from None
     return [k.strip() for k in key.split(".")], value
 
 
@@ -399,6 +451,8 @@ def _read_config_file(path: Path) -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"config file {path}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise ConfigError(f"config file {path}: nested too deeply to read") from None
 
 
 def load_config(profile: str | None = None, config_file: Path | None = None,

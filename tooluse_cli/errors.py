@@ -17,9 +17,9 @@ def read_user_text(path, what: str, error: type[UserError] = UserError) -> str:
     from pathlib import Path
 
     path = Path(path)
-    if path.exists() and not path.is_file():
-        raise error(f"{what} {path}: is not a regular file")
     try:
+        if path.exists() and not path.is_file():
+            raise error(f"{what} {path}: is not a regular file")
         return path.read_bytes().decode("utf-8")
     except OSError as exc:
         raise error(f"{what} {path}: {exc.strerror or exc}") from None

@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
+from tooluse_cli.bodies.state import toy_start
 from tooluse_cli.config import Config  # noqa: E402
 from tooluse_cli.bodies.modelgen import TOY_RADIUS  # noqa: E402
 
@@ -37,7 +38,7 @@ def exploration_figure(cfg: Config, tips: dict[str, np.ndarray], path: Path) -> 
         for path_xyz in tips.get(name, []):
             ax.plot(-path_xyz[:, 1], path_xyz[:, 0], lw=0.7, alpha=0.6)
             ax.plot(-path_xyz[0, 1], path_xyz[0, 0], "k.", ms=4)
-        tx, ty = cfg.conditions[name].toy_xy
+        tx, ty = toy_start(cfg, name)
         ax.add_patch(Circle((-ty, tx), TOY_RADIUS, color="red"))
         ax.add_patch(Rectangle((-cy - half, cx - half), 2 * half, 2 * half, color="blue", alpha=0.5))
         ax.set_title(f"{name} ({len(tips.get(name, []))} actions)", fontsize=9)

@@ -13,6 +13,8 @@ never silently recomputed over. A library written but not indexed (a run killed 
 two, or a lost index) is adopted when its content reproduces its key."""
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import math
@@ -83,23 +85,15 @@ class RunStore:
         try:
             (self.root / "libraries").mkdir(parents=True, exist_ok=True)
             self._db = sqlite3.connect(self.root / "index.sqlite", timeout=60)
-            self._db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
-            self._db.execute("CREATE TABLE IF NOT EXISTS libraries (key TEXT PRIMARY KEY, "
-                             "seed INTEGER, detectors TEXT, created TEXT, version TEXT)")
-            self._db.execute("CREATE TABLE IF NOT EXISTS lab_results (key TEXT PRIMARY KEY, "
-                             "library TEXT, seed INTEGER, job TEXT, result TEXT, created TEXT, "
-                             "version TEXT)")
-            row = self._db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
-            if row is None:
-                self._db.execute("INSERT INTO meta VALUES ('schema', ?)", (str(STORE_SCHEMA),))
+            # One transaction holding the write lock: two commands opening a new store at once
+            # create it once.
+            self._db.execute("BEGIN IMMEDIATE")
+            try:
+                self._create()
                 self._db.commit()
-            elif row[0] != str(STORE_SCHEMA):
-                raise UserError(f"run store {self.root} has schema {row[0]}, this tooluse "
-                                f"reads schema {STORE_SCHEMA}; use another --store")
-            columns = [r[1] for r in self._db.execute("PRAGMA table_info(libraries)")]
-            if "digest" not in columns:     # stores written before digests: rows stay unhashed
-                with self._db:
-                    self._db.execute("ALTER TABLE libraries ADD COLUMN digest TEXT")
+            except BaseException:
+                self._db.rollback()
+                raise
             indexed = {r[0] for r in self._db.execute("SELECT key FROM libraries")}
         except sqlite3.DatabaseError as exc:
             raise UserError(f"run store {self.root} is unreadable: {exc}") from None
@@ -110,6 +104,22 @@ class RunStore:
             print(f"note: run store {self.root}: {len(unindexed)} stored libraries are not in its "
                   f"index (an interrupted run, or a lost index); each is checked and adopted when "
                   f"needed", file=sys.stderr)
+
+    def _create(self) -> None:
+        self._db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
+        self._db.execute("CREATE TABLE IF NOT EXISTS libraries (key TEXT PRIMARY KEY, "
+                         "seed INTEGER, detectors TEXT, created TEXT, version TEXT, digest TEXT)")
+        self._db.execute("CREATE TABLE IF NOT EXISTS lab_results (key TEXT PRIMARY KEY, "
+                         "library TEXT, seed INTEGER, job TEXT, result TEXT, created TEXT, "
+                         "version TEXT)")
+        self._db.execute("INSERT OR IGNORE INTO meta VALUES ('schema', ?)", (str(STORE_SCHEMA),))
+        row = self._db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+        if row[0] != str(STORE_SCHEMA):
+            raise UserError(f"run store {self.root} has schema {row[0]}, this tooluse "
+                            f"reads schema {STORE_SCHEMA}; use another --store")
+        columns = [r[1] for r in self._db.execute("PRAGMA table_info(libraries)")]
+        if "digest" not in columns:     # stores written before digests: rows stay unhashed
+            self._db.execute("ALTER TABLE libraries ADD COLUMN digest TEXT")
 
     def library_dir(self, key: str) -> Path:
         return self.root / "libraries" / key
@@ -221,8 +231,27 @@ class RunStore:
         """A new library (when given) and lab results {result key: (job, result)}, committed
         together: an infant is either finished in the store or absent."""
         now = datetime.now(timezone.utc).isoformat(timespec="seconds")
-        if library is not None:
-            library.save(self.library_dir(lib_key))
+        with self._key_lock(lib_key) if library is not None else contextlib.nullcontext():
+            # Two commands that learned one infant (same key, same numbers): the first to
+            # finish stores it, the other keeps that one.
+            if library is not None and self._db.execute(
+                    "SELECT 1 FROM libraries WHERE key=?", (lib_key,)).fetchone() is not None:
+                library = None
+            if library is not None:
+                library.save(self.library_dir(lib_key))
+            self._commit(lib_key, library, results, now)
+
+    @contextlib.contextmanager
+    def _key_lock(self, key: str):
+        """An exclusive lock on one library key across processes (released if one dies)."""
+        with open(self.root / "libraries" / f"{key}.lock", "a") as handle:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(handle, fcntl.LOCK_UN)
+
+    def _commit(self, lib_key: str, library, results, now: str) -> None:
         with self._db:
             if library is not None:
                 self._index_library(lib_key, library)

@@ -46,9 +46,15 @@ def toy_rest_pose(xy) -> ToyPose:
     return ToyPose(np.array([xy[0], xy[1], TOY_HEIGHT / 2 - REST_OVERLAP]))
 
 
+def toy_start(cfg: Config, name: str) -> np.ndarray:
+    """Where the toy starts in a condition or hooked start: its toy_xy, moved by scene.toy_shift."""
+    c = cfg.conditions[name] if name in cfg.conditions else cfg.hooked_starts[name]
+    return np.asarray(c.toy_xy, float) + (np.asarray(cfg.scene.toy_shift) if cfg.scene.toy_shift else 0.0)
+
+
 def condition_state(cfg: Config, name: str) -> WorldState:
     """The start state of an initial condition, or of one of R's hooked starts (no World needed)."""
     c = cfg.conditions[name] if name in cfg.conditions else cfg.hooked_starts[name]
-    return WorldState(np.deg2rad(np.array(c.posture_deg)), toy_rest_pose(c.toy_xy))
+    return WorldState(np.deg2rad(np.array(c.posture_deg)), toy_rest_pose(toy_start(cfg, name)))
 
 

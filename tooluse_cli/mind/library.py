@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
+import uuid
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -141,7 +143,10 @@ class SkillLibrary:
                 "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance,
                 "affordance_threshold": self.affordance_threshold,
                 "diverged_trials": self.diverged_trials}
-        tmp_npz, tmp_json = directory / "arrays.tmp.npz", directory / "library.tmp.json"
+        # Temporary names of this writer's own: two commands storing one infant at once must
+        # not rename each other's half-written files (the store also locks the key).
+        tag = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
+        tmp_npz, tmp_json = directory / f"arrays.{tag}.tmp.npz", directory / f"library.{tag}.tmp.json"
         np.savez_compressed(tmp_npz, **arrays)
         tmp_json.write_text(json.dumps(meta, indent=1) + "\n")
         tmp_npz.replace(directory / "arrays.npz")      # the json last: it marks completeness

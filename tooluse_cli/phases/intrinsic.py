@@ -373,4 +373,5 @@ def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_ex
     with make_executor() as ex:
         library = FreePlay(cfg, seed, detectors, ex, progress).run()
     store.put_library(key, library)
-    return library, False
+    # Another command may have stored the same infant first: its copy is the one kept.
+    return store.get_library(key) or library, False

@@ -82,7 +82,7 @@ def check_conditions(cfg: Config) -> None:
     changed = [(group, n) for group, given, defaults in (
         ("conditions", cfg.conditions, default_conditions()),
         ("hooked_starts", cfg.hooked_starts, default_hooked_starts()))
-        for n, c in given.items() if defaults.get(n) != c]
+        for n, c in given.items() if defaults.get(n) != c or cfg.scene.toy_shift]
     if not changed:
         return
     builder = DiagramBuilder()

@@ -83,10 +83,7 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
         return {key: stored[rk] for key, rk in result_keys.items()}
     left = {seed: len(jobs) for seed, jobs in pending.items()}
     with make_executor() as ex:
-        for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in to_learn]):
-            store.put_infant(lib_keys[out["seed"]], out["library"], {})
-            libraries[out["seed"]] = out["library"]
-            progress("library", seed=out["seed"], wall_s=out["wall_s"])
+        libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
         tasks = [Task(data, seed, names, libraries[seed], job)
                  for seed, jobs in pending.items() for job in jobs]
         tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
@@ -97,3 +94,31 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
             left[seed] -= 1
             progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0)
     return {key: stored[rk] for key, rk in result_keys.items()}
+
+
+def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str, ...],
+           progress: Progress) -> dict[int, SkillLibrary]:
+    """Free play of these infants, whole infants side by side on the workers, each stored as it
+    finishes (what another command stored first is kept: `RunStore.put_infant`)."""
+    data, out_libs = cfg.model_dump(mode="json"), {}
+    for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in seeds]):
+        key = library_key(cfg, out["seed"], names)
+        store.put_infant(key, out["library"], {})
+        out_libs[out["seed"]] = store.get_library(key) or out["library"]
+        progress("library", seed=out["seed"], wall_s=out["wall_s"])
+    return out_libs
+
+
+def ensure_libraries(cfg: Config, seeds: list[int], store: RunStore, make_executor, detectors: dict,
+                     progress: Progress | None = None) -> dict[int, SkillLibrary]:
+    """The infants' libraries (all detectors): from the store, the missing ones learned side by
+    side. -> {seed: library}"""
+    progress = progress or (lambda *a, **k: None)
+    names = tuple(sorted(detectors))
+    libraries = {seed: store.get_library(library_key(cfg, seed, names)) for seed in seeds}
+    to_learn = [seed for seed, lib in libraries.items() if lib is None]
+    progress("start", total=len(to_learn), done=0, infants=len(seeds), infants_done=len(seeds) - len(to_learn))
+    if to_learn:
+        with make_executor() as ex:
+            libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
+    return libraries

@@ -1,6 +1,6 @@
 """The study commands: `longitudinal` (one hypothesis and strategy, the same infants at every
-age) and `compare` (every design against the infant data, the claims). They register on
-`cli.app`; the work itself is `tooluse_cli.study.pipeline`."""
+age) and `compare` (every design against the infant data, the claims); the work itself is
+`tooluse_cli.study.pipeline`."""
 from __future__ import annotations
 
 import json
@@ -12,37 +12,13 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from tooluse_cli.cli import (MAX_SEED, ConfigOpt, JsonOpt, ProfileOpt, SetOpt, StoreOpt, WorkersOpt,
-                             _executor_factory, _output_dir, _run_config, _write_json, app, console)
+from tooluse_cli.cli.common import (check_study_config, console, output_dir, study_config, study_executor,
+                                    write_json)
 from tooluse_cli.errors import UserError
+from tooluse_cli.cli.options import (ConfigOpt, ExecutorOpt, FirstSeedOpt, InfantsOpt, JsonOpt, ProfileOpt,
+                                     SchedulerOpt, SetOpt, StoreOpt, WorkersOpt)
 
 
-ExecutorOpt = Annotated[str, typer.Option("--executor", help="local (worker processes) or dask.",
-                                           rich_help_panel="Execution")]
-SchedulerOpt = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (with --executor dask).",
-                                                     rich_help_panel="Execution")]
-FirstSeedOpt = Annotated[int, typer.Option("--first-seed", min=0, max=MAX_SEED - 1000,
-                                           help="Shift every infant's seed (infants nobody tuned on).")]
-InfantsOpt = Annotated[Optional[int], typer.Option("--infants", min=1, max=1000, help="Infants per age (default: study.infants).")]
-
-
-def _study_executor(cfg, executor: str, scheduler: Optional[str], workers):
-    if executor == "local":
-        return _executor_factory(cfg, workers)
-    if executor == "dask":
-        if not scheduler:
-            raise UserError("--executor dask needs --scheduler ADDR (e.g. tcp://127.0.0.1:8786)")
-        from tooluse_cli.executors import DaskExecutor
-        return lambda: DaskExecutor(cfg, scheduler)
-    raise UserError(f"unknown executor {executor!r} (choose local or dask)")
-
-
-def _study_config(profile, config, set_, infants):
-    extra = [f"study.infants={infants}"] if infants is not None else []
-    return _run_config(profile, config, [*(set_ or []), *extra])
-
-
-@app.command()
 def longitudinal(
         hypothesis: Annotated[str, typer.Option("--hypothesis", help="h1, h2 or a plugin's.")] = "h2",
         strategy: Annotated[str, typer.Option("--strategy", help="planning, trial-and-error or a plugin's.")] = "planning",
@@ -59,12 +35,12 @@ def longitudinal(
     from tooluse_cli.study.figures import longitudinal_figure
     from tooluse_cli.study.pipeline import longitudinal as run_longitudinal
 
-    cfg = _study_config(profile, config, set_, infants)
-    out_dir = _output_dir(out)
-    make = _study_executor(cfg, executor, scheduler, workers)
+    cfg = study_config(profile, config, set_, infants)
+    out_dir = output_dir(out)
+    make = study_executor(cfg, executor, scheduler, workers)
     with study_progress(Console(stderr=True), f"{hypothesis}-{strategy}") as progress:
         summary = run_longitudinal(cfg, hypothesis, strategy, first_seed, RunStore(store), make, progress)
-    _write_json(out_dir / "summary.json", summary)
+    write_json(out_dir / "summary.json", summary)
     longitudinal_figure(summary, out_dir)
     if json_out:
         print(json.dumps(summary, indent=2))
@@ -86,7 +62,6 @@ def _num(x) -> str:
     return "-" if x is None else f"{x:.2f}"
 
 
-@app.command()
 def compare(
         infant_data: Annotated[Optional[Path], typer.Option("--infant-data", help="Digitised infant data (CSV, docs/model.md).")] = None,
         infants: InfantsOpt = None, first_seed: FirstSeedOpt = 0,
@@ -105,13 +80,13 @@ def compare(
     from tooluse_cli.study.infant_data import load_csv
     from tooluse_cli.study.pipeline import compare as run_compare
 
-    cfg = _study_config(profile, config, set_, infants)
+    cfg = study_config(profile, config, set_, infants)
     points = load_csv(infant_data) if infant_data is not None else None
-    out_dir = _output_dir(out)
-    make = _study_executor(cfg, executor, scheduler, workers)
+    out_dir = output_dir(out)
+    make = study_executor(cfg, executor, scheduler, workers)
     with study_progress(Console(stderr=True), "compare") as progress:
         summary = run_compare(cfg, first_seed, points, RunStore(store), make, progress)
-    _write_json(out_dir / "summary.json", summary)
+    write_json(out_dir / "summary.json", summary)
     compare_figures(summary, out_dir)
     (out_dir / "report.md").write_text(report_markdown(summary))
     failed = [name for name, holds in summary["claims"].items() if not holds]
@@ -140,3 +115,64 @@ def _compare_tables(summary: dict, out_dir: Path) -> None:
         mark = "[green]holds" if c["holds"] else "[red]does not hold"
         console.print(f"{mark}[/]: {name}: {c['because']}")
     console.print(f"report: {out_dir / 'report.md'}")
+
+
+def sweep(
+        measure: Annotated[str, typer.Argument(help="routes (the two-step structure per infant), lab (the lab's targets) or study (the claims of compare).")],
+        vary: Annotated[Optional[list[str]], typer.Option("--vary", help="KEY=V1,V2,... : the values of one setting (repeatable; every combination is a point).")] = None,
+        first_seed: Annotated[Optional[str], typer.Option("--first-seed", help="Comma-separated first seeds: each a group of infants (default: 0).")] = None,
+        infants: InfantsOpt = None,
+        runs: Annotated[int, typer.Option("--runs", min=1, max=1000, help="routes: noisy runs per skill and pair.")] = 20,
+        out: Annotated[Path, typer.Option("--out", help="Directory for sweep.json, sweep.md, the figures and the finished points.")] = Path("sweep"),
+        json_out: JsonOpt = False, store: StoreOpt = Path("tooluse-runs"), workers: WorkersOpt = None,
+        executor: ExecutorOpt = "local", scheduler: SchedulerOpt = None,
+        profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
+    """How far the conclusions hold: one measure at every combination of the varied settings
+    (and seed groups), each judged by the claims' thresholds; which claims flip across the grid.
+    Points share what the run store holds; an interrupted sweep resumes."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from tooluse_cli.store import RunStore
+    from tooluse_cli.study import sweep as sw
+
+    if measure not in sw.MEASURES:
+        raise UserError(f"unknown measure {measure!r} (choose {', '.join(sw.MEASURES)})")
+    varies = [sw.parse_vary(item) for item in vary or []]
+    points = sw.grid(varies, sw.parse_seeds(first_seed, 0))
+    base = study_config(profile, config, set_, infants)     # the command's own settings, checked
+    configs = sw.point_configs(points, profile, config, [*(set_ or []), *(
+        [f"study.infants={infants}"] if infants is not None else [])])
+    for cfg in configs.values():
+        check_study_config(cfg)
+    out_dir = output_dir(out)
+    make = study_executor(base, executor, scheduler, workers)
+    n = base.study.infants
+    err = Console(stderr=True)
+    columns = (TextColumn("[bold]sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+               TextColumn("{task.fields[status]}"))
+    with Progress(*columns, console=err, disable=not err.is_terminal) as bar:
+        task = bar.add_task("sweep", total=len(points), status=points[0].label if points else "")
+
+        def advance(done, total, label, resumed):
+            bar.update(task, completed=done, status=f"{label}{' (kept from before)' if resumed else ''}")
+
+        def inner(kind, **info):
+            if kind in ("library", "job"):
+                bar.update(task, status=f"infant {info['seed']}: {info.get('job', 'free play')}")
+
+        summary = sw.run_sweep(measure, configs, n, runs, RunStore(store), make, out_dir, advance, inner)
+    write_json(out_dir / "sweep.json", summary)
+    (out_dir / "sweep.md").write_text(sw.markdown(summary))
+    sw.figures(summary, out_dir)
+    if json_out:
+        print(json.dumps(summary, indent=2))
+        return
+    table = Table(title=f"Sweep: {measure}, infants per point: {n} ({out_dir / 'sweep.md'})")
+    claims = sorted({c for r in summary["points"] for c in r["claims"]})
+    for col in ("point", *claims):
+        table.add_column(col, overflow="fold")
+    for r in summary["points"]:
+        table.add_row(sw._label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims))
+    console.print(table)
+    for c, where in summary["flips"].items():
+        console.print(f"flips: {c} (does not hold at {'; '.join(where)})", soft_wrap=True)

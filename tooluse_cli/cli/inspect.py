@@ -1,6 +1,6 @@
-"""The `tooluse` commands that look at and check results rather than make them: `replay`
-(watch a skill or a lab sequence), `verify` (a result against a reference) and `store`
-(check or forget entries of the run store). They register on `cli.app`."""
+"""The commands that look at and check results rather than make them: `replay` (watch a skill
+or a lab sequence), `verify` (a result against a reference) and `store` (check or forget
+entries of the run store)."""
 from __future__ import annotations
 
 import json
@@ -11,13 +11,12 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from tooluse_cli.cli import (MAX_SEED, ConfigOpt, ProfileOpt, SetOpt, StoreOpt, WorkersOpt,
-                             _executor_factory, _load_library, _output_dir, _run_config, _skill_names,
-                             _write_json, app, console)
+from tooluse_cli.cli.common import (console, executor_factory, load_library, output_dir, run_config,
+                                    skill_names, write_json)
+from tooluse_cli.cli.options import MAX_SEED, ConfigOpt, ProfileOpt, SetOpt, StoreOpt, WorkersOpt
 from tooluse_cli.errors import UserError
 
 
-@app.command()
 def replay(
         skill: Annotated[Optional[str], typer.Option("--skill", help="The skill to run, e.g. S or R.")] = None,
         lab: Annotated[bool, typer.Option("--lab", help="Replay the lab's first test sequence instead (as test-lab runs it).")] = False,
@@ -38,7 +37,7 @@ def replay(
     from tooluse_cli.provenance import provenance
     from tooluse_cli.replay import record_lab, record_skill, write_gif, write_html
 
-    cfg = _run_config(profile, config, set_)
+    cfg = run_config(profile, config, set_)
     if (skill is None) == (not lab):
         raise UserError("give exactly one of --skill K or --lab")
     chosen_strategy = pick(lab_strategies(cfg), strategy, "lab strategy") if lab else None
@@ -46,18 +45,18 @@ def replay(
     known = [*cfg.conditions] if lab else [*cfg.conditions, *cfg.hooked_starts]
     if condition not in known:
         raise UserError(f"unknown condition {condition!r} (choose one of {', '.join(known)})")
-    out_dir = _output_dir(out)
-    lib = _load_library(cfg, library, seed, store, _executor_factory(cfg, workers), Console(stderr=True))
+    out_dir = output_dir(out)
+    lib = load_library(cfg, library, seed, store, executor_factory(cfg, workers), Console(stderr=True))
     steps = None
     with Console(stderr=True).status(f"running {skill or 'the lab'} from {condition}"):
         if lab:
             rec, steps = record_lab(cfg, lib, sorted(lib.skills), chosen_strategy, condition, sequences)
         else:
-            _skill_names(skill, lib.skills)
+            skill_names(skill, lib.skills)
             rec = record_skill(cfg, lib, skill, condition, resolve_detectors(cfg, lib.detectors), noise_run)
         write_html(cfg, rec, out_dir / "replay.html")
         write_gif(rec, out_dir / "camera.gif", cfg.physics.record_period)
-    _write_json(out_dir / "replay.json", {
+    write_json(out_dir / "replay.json", {
         "seed": lib.seed, "replayed": rec.label, "condition": condition, "noise_run": noise_run,
         "lab": {"strategy": strategy, "sequences": sequences, "steps": steps} if lab else None,
         "events": rec.events, "success": rec.success,
@@ -67,7 +66,6 @@ def replay(
                   soft_wrap=True)
 
 
-@app.command()
 def verify(run: Annotated[Path, typer.Argument(help="A summary.json, or the directory holding it.")],
            against: Annotated[Path, typer.Option("--against", help="The reference result (same command).")],
            tolerance: Annotated[float, typer.Option("--tolerance", min=0.0, max=1e6,
@@ -107,11 +105,10 @@ def _short(x) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+
 store_app = typer.Typer(no_args_is_help=True, help="Check the run store, or remove an entry from it.")
-app.add_typer(store_app, name="store")
 
 
-@store_app.command("check")
 def store_check(store: StoreOpt = Path("tooluse-runs")) -> None:
     """Check every library and lab result as a run would read it (loads, validates, content
     hashes, unindexed libraries); exit 1 when any is bad."""
@@ -131,7 +128,6 @@ def store_check(store: StoreOpt = Path("tooluse-runs")) -> None:
         raise typer.Exit(1)
 
 
-@store_app.command("forget")
 def store_forget(key: Annotated[str, typer.Argument(help="A library key or a lab result key.")],
                  store: StoreOpt = Path("tooluse-runs")) -> None:
     """Remove a library (with its lab results) or one lab result, so the next run recomputes it."""
