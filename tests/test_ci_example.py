@@ -1,7 +1,7 @@
-"""The CI example (examples/ci): the test runs the same script the workflow runs. On a machine
-of the reference's kind the committed reference must match bit for bit; on another CPU the
-numbers may differ by design (docs/model.md, Reproducibility), so the test makes its own
-reference first, as a lab does once on its CI machine."""
+"""The CI example (examples/ci): the test runs the same script the workflow runs. The committed
+reference was made under the portable kernels, so on any x86-64 CPU with FMA3 running them it
+must match bit for bit, whichever CPU made it (docs/model.md, Reproducibility); only under the
+host's own kernels, or without FMA3, does the test make its own reference first."""
 import json
 import os
 import shutil
@@ -9,7 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from tooluse_cli.provenance import machine
+from tooluse_cli import kernels
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "ci"
 
@@ -26,7 +26,10 @@ def test_the_workflow_runs_the_script_and_the_script_checks_the_numbers(tmp_path
     shutil.copytree(EXAMPLE, ci)                       # --update must not touch the repository
     env = {**os.environ, "TOOLUSE": f"{sys.executable} -m tooluse_cli", "STORE": str(tmp_path / "store")}
     reference = json.loads((ci / "reference" / "summary.json").read_text())
-    if reference["provenance"]["machine"] != machine():
+    made_under = reference["provenance"].get("kernels") or {}
+    travels = (made_under.get("mode") == "portable" == kernels.mode()
+               and made_under.get("libm_fma") == kernels.cpu_has_fma() is not None)
+    if not travels:
         made = run(ci / "reproduce.sh", "--update", str(tmp_path / "first"), env=env)
         assert made.returncode == 0, made.stderr
     same = run(ci / "reproduce.sh", str(tmp_path / "out"), env=env)

@@ -250,3 +250,21 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
         by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
         # the start itself is evaluated once from every condition, before PI^BB
         assert by_condition == {c: 1 + runs * (1 + repeats * (c == "far_side")) for c in fp.states}
+
+
+def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cfg):
+    """MODEL.md §3: R's parameters are gated primitives, one DMP learned from `close` and one
+    from the hooked starts; an execution runs the one practised nearest its start posture. The
+    library still holds one skill R (one affordance, one forward model)."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.motor import parameters_at
+
+    r = tiny_library.skills["R"]
+    assert r.gate is not None and r.gate.primitives == 2
+    close = condition_state(tiny_cfg, "close").posture
+    np.testing.assert_array_equal(parameters_at(r.parameters, close), r.theta)
+    hooked = {name: parameters_at(r.parameters, condition_state(tiny_cfg, name).posture).tobytes()
+              for name in tiny_cfg.hooked_starts}
+    assert len(set(hooked.values())) == 1 and r.theta.tobytes() not in hooked.values()
+    assert all(s.gate is None for n, s in tiny_library.skills.items() if n != "R")
+    assert list(tiny_library.skills).count("R") == 1 and r.affordance is not None

@@ -77,7 +77,19 @@ def record() -> dict:
     pinned_here = mode() == "portable" and not _state.get("numpy_loaded_first", False)
     return {"mode": mode(), "this_process_pinned": pinned_here,
             "settings": {k: os.environ.get(k) for k in RECORDED},
-            "numpy_simd": numpy_simd(), "openblas_core": openblas_core()}
+            "numpy_simd": numpy_simd(), "openblas_core": openblas_core(),
+            # glibc's libm picks its FMA variants by CPU (not pinned: docs/model.md)
+            "libm_fma": cpu_has_fma()}
+
+
+def cpu_has_fma() -> bool | None:
+    """Whether this CPU has FMA3 (None where /proc/cpuinfo is not there)."""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as f:
+            flags = next((line for line in f if line.startswith("flags")), "")
+    except OSError:
+        return None
+    return " fma " in f" {flags.split(':', 1)[-1].strip()} "
 
 
 def numpy_simd() -> list[str] | None:

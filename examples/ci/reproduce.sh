@@ -4,8 +4,8 @@
 #   examples/ci/reproduce.sh --update [OUT]   the study, then make it the reference
 #   examples/ci/reproduce.sh --check [OUT]    the study, failing unless every claim holds
 # Environment: TOOLUSE (the command, default tooluse), STORE (default tooluse-runs: cache it
-# between runs), TOLERANCE (default 0: bit for bit; the same seed gives the same numbers on one
-# kind of CPU, not across CPUs, so make the reference on the machine that checks against it).
+# between runs), TOLERANCE (default 0: bit for bit; under the portable kernels, the default, the
+# same seed gives the same numbers on any x86-64 CPU with FMA3: docs/model.md, Reproducibility).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 mode=verify

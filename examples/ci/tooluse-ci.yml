@@ -1,8 +1,11 @@
 # A GitHub Actions workflow for a lab that builds on tooluse: copy it to .github/workflows/.
 # It installs the tool, reruns a small study (examples/ci/ci.toml) with the run store cached
 # between runs, and fails when its numbers differ from the reference committed beside it.
-# The reference must come from the same kind of machine (see reproduce.sh): make it there once
-# with `examples/ci/reproduce.sh --update` and commit it.
+# The reference travels: made under tooluse's portable kernels (the default), it verifies bit for
+# bit on any x86-64 CPU with FMA3, whichever CPU made it (docs/model.md, Reproducibility). Make
+# a new one with `examples/ci/reproduce.sh --update` when the model changes, and commit it. What
+# does not travel: results made with TOOLUSE_KERNELS=host, or on a CPU without FMA3 (verify
+# then says so; compare --check, the claims, is the check that remains).
 name: tooluse reproducibility
 on: [push, pull_request]
 jobs:

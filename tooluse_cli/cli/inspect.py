@@ -96,8 +96,18 @@ def verify(run: Annotated[Path, typer.Argument(help="A summary.json, or the dire
         console.print(table)
         if len(found) > 200:
             console.print(f"... and {len(found) - 200} more")
+        if any(d.path.startswith("kernels") for d in made) or "host" in _kernel_modes(a, b):
+            console.print("note: per-seed numbers agree across machines only when both were made under "
+                          "the portable kernels on CPUs with FMA3 (docs/model.md, Reproducibility); "
+                          "what carries over otherwise are the claims: `tooluse compare --check`",
+                          soft_wrap=True)
         raise typer.Exit(1)
     console.print(f"same: {run} and {against} agree within {tolerance:g} ({kind})", soft_wrap=True)
+
+
+def _kernel_modes(*results) -> set:
+    return {((r.get("provenance") or {}).get("kernels") or {}).get("mode", "host (not recorded)")
+            for r in results}
 
 
 def _short(x) -> str:
