@@ -38,10 +38,11 @@ def free_play_progress(console: Console, budget: int, label: str = "free play"):
 def study_progress(console: Console, label: str):
     """Yields a callback for the study runner: one bar over the whole study's work (libraries,
     then lab jobs; what the store already holds is not counted), the infants finished, and the
-    time left estimated from the work done."""
+    time left estimated from the work done, each unit weighed by the trials it is expected to
+    take (`runner.free_play_trials`: an infant's free play is hundreds of lab jobs' worth)."""
     from rich.progress import TimeRemainingColumn
 
-    columns = (TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+    columns = (TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
                TextColumn("{task.fields[status]}"))
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
@@ -51,14 +52,16 @@ def study_progress(console: Console, label: str):
         def update(kind: str, **info):
             if kind == "start":
                 count.update(done=info["infants_done"], all=info["infants"])
-                bar.update(task, total=info["total"], completed=0,
+                bar.update(task, total=info.get("weight", info["total"]), completed=0,
                            status=f"infants done {count['done']}/{count['all']}")
             elif kind == "library":
-                bar.update(task, advance=1, status=f"infants done {count['done']}/{count['all']} | "
-                                                   f"infant {info['seed']} learned in {info['wall_s']:.0f} s")
+                bar.update(task, advance=info.get("weight", 1),
+                           status=f"infants done {count['done']}/{count['all']} | "
+                                  f"infant {info['seed']} learned in {info['wall_s']:.0f} s")
             elif kind == "job":
                 count["done"] += bool(info["infant_done"])
-                bar.update(task, advance=1, status=f"infants done {count['done']}/{count['all']} | "
-                                                   f"infant {info['seed']}: {info['job']}")
+                bar.update(task, advance=info.get("weight", 1),
+                           status=f"infants done {count['done']}/{count['all']} | "
+                                  f"infant {info['seed']}: {info['job']}")
 
         yield update

@@ -56,6 +56,26 @@ def run_task(task: Task) -> dict:
     return {"seed": task.seed, "job": job.key(), "result": result, "wall_s": wall}
 
 
+def free_play_trials(cfg: Config, events: int) -> int:
+    """About how many trials one infant's free play takes (its refocuses taken at half their
+    limit): what the progress bar weighs a library by, against a lab job's trials, so that its
+    time left holds from the first minutes, before any infant has finished."""
+    L, conds = cfg.learning, len(cfg.conditions)
+    runs = conds + L.focus_repeats
+    focus = (L.pibb_updates * L.pibb_samples * runs + (L.final_candidates + 1) * L.final_repeats * runs
+             + L.competence_runs * conds * (L.refocus_limit > 0))
+    samples = L.extrinsic_samples or L.pibb_samples
+    extrinsic = L.extrinsic_updates * samples * (L.single_condition_repeats + len(cfg.hooked_starts) + conds - 1)
+    return int(L.explore_trials + events * focus * (1 + L.refocus_limit / 2) + extrinsic
+               + (events + 2) * conds * L.affordance_repeats * (1 + events))
+
+
+def lab_job_trials(cfg: Config, job: LabJob) -> int:
+    """About how many real actions a lab job runs (its tests, and trial and error's sequences)."""
+    real = cfg.lab.tests + (job.sequences if job.strategy != "planning" else 0)
+    return max(1, real * cfg.lab.max_actions // 2)
+
+
 def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, detectors: dict,
               progress: Progress | None = None) -> dict[tuple[int, str], dict]:
     """Runs what the store does not hold yet: first the missing libraries, then the missing
@@ -77,8 +97,10 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
     libraries = {seed: store.get_library(lib_keys[seed]) for seed in pending}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
     n_jobs = sum(map(len, pending.values()))
+    per_library = free_play_trials(cfg, len(names))
+    weight = len(to_learn) * per_library + sum(lab_job_trials(cfg, j) for js in pending.values() for j in js)
     progress("start", total=len(to_learn) + n_jobs, done=0, infants=len(jobs_by_seed),
-             infants_done=len(jobs_by_seed) - len(pending))
+             infants_done=len(jobs_by_seed) - len(pending), weight=weight)
     if not pending:
         return {key: stored[rk] for key, rk in result_keys.items()}
     left = {seed: len(jobs) for seed, jobs in pending.items()}
@@ -86,13 +108,15 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
         libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
         tasks = [Task(data, seed, names, libraries[seed], job)
                  for seed, jobs in pending.items() for job in jobs]
+        libraries_jobs = {(t.seed, t.job.key()): t.job for t in tasks}
         tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
         for out in ex.imap_unordered(run_task, tasks):
             seed, jk = out["seed"], out["job"]
             store.put_infant(lib_keys[seed], None, {result_keys[(seed, jk)]: (jk, out["result"])})
             stored[result_keys[(seed, jk)]] = out["result"]
             left[seed] -= 1
-            progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0)
+            progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0,
+                     weight=lab_job_trials(cfg, libraries_jobs[(seed, jk)]))
     return {key: stored[rk] for key, rk in result_keys.items()}
 
 
@@ -105,7 +129,7 @@ def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str,
         key = library_key(cfg, out["seed"], names)
         store.put_infant(key, out["library"], {})
         out_libs[out["seed"]] = store.get_library(key) or out["library"]
-        progress("library", seed=out["seed"], wall_s=out["wall_s"])
+        progress("library", seed=out["seed"], wall_s=out["wall_s"], weight=free_play_trials(cfg, len(names)))
     return out_libs
 
 
@@ -117,7 +141,8 @@ def ensure_libraries(cfg: Config, seeds: list[int], store: RunStore, make_execut
     names = tuple(sorted(detectors))
     libraries = {seed: store.get_library(library_key(cfg, seed, names)) for seed in seeds}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
-    progress("start", total=len(to_learn), done=0, infants=len(seeds), infants_done=len(seeds) - len(to_learn))
+    progress("start", total=len(to_learn), done=0, infants=len(seeds), infants_done=len(seeds) - len(to_learn),
+             weight=len(to_learn) * free_play_trials(cfg, len(names)))
     if to_learn:
         with make_executor() as ex:
             libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
