@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from tooluse_cli.bodies import kinematics as kin
-from tooluse_cli.sim.scripted import scripted_action
+from tooluse_cli.sim.scripted import path_around, scripted_action
 
 DIRECTIONS = {"N": (1, 0), "S": (-1, 0), "E": (0, -1), "W": (0, 1)}   # world (x, y) unit vectors
 
@@ -146,8 +146,9 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
             worker_world().run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
         except SimulationError:
             pass
-        else:   # contact amplifies the CPU's last bit (docs/model.md, Reproducibility)
-            pytest.skip("the recorded trial diverges on host 3's CPU, not on this one")
+        else:   # the same everywhere under the portable kernels (docs/model.md, Reproducibility)
+            pytest.skip("the trial recorded on host 3 (8 + 8 rim spheres, host kernels) does not "
+                        "diverge on today's physics; no diverging trial is known for it")
         fp = FreePlay(cfg, 0, {}, ex)
         (r,) = fp._map([(theta, start, None)])
     assert r.diverged and not r.change.changed and fp.diverged == 1 and fp.trials == 1
@@ -257,3 +258,17 @@ def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
     np.testing.assert_allclose(z["posture"], start.posture)
     out = world.run_trial(dmp_of(cfg).rollout(z["theta"], start.posture), start, images=False)
     assert out.tip_path[:, 2].min() > 0.01
+
+
+@pytest.mark.parametrize("condition", FAR)
+def test_a_hook_leaves_the_tool_at_the_toy_as_the_eye_sees_it(world, ik, cfg, condition):
+    """MODEL.md §3: a directional event skill must end with the tool at the toy (within
+    `learning.event_tool_margin`, as the eye sees it): the scripted hook from every far posture
+    does, and a swing that leaves the tool over the table does not."""
+    from tooluse_cli.phases.rollouts import rollout_of
+    start = world.condition_state(condition)
+    xy = cfg.conditions[condition].toy_xy
+    hook = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (0.037, 0, 0.02)]), start))
+    assert hook.change.tool_gap <= cfg.learning.event_tool_margin, hook.change.tool_gap
+    away = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (-0.02, -0.15, _UP)]), start))
+    assert away.change.tool_gap > 3 * cfg.learning.event_tool_margin, away.change.tool_gap
