@@ -244,7 +244,9 @@ class RunStore:
     @contextlib.contextmanager
     def _key_lock(self, key: str):
         """An exclusive lock on one library key across processes (released if one dies)."""
-        with open(self.root / "libraries" / f"{key}.lock", "a") as handle:
+        locks = self.root / "locks"         # beside libraries/, which holds library directories only
+        locks.mkdir(exist_ok=True)
+        with open(locks / f"{key}.lock", "a") as handle:
             fcntl.flock(handle, fcntl.LOCK_EX)
             try:
                 yield
