@@ -16,25 +16,25 @@ import time
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+from tooluse_cli.phases.intrinsic import resolve_detectors
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
-from tooluse_cli.study.measures import infant_routes, route_targets
+from tooluse_cli.study.measures import route_targets, routes_measure
+from tooluse_cli.study.runner import ensure_libraries
 
 
 def main() -> None:
     args, seeds = study_args(__doc__, lambda ap: ap.add_argument("--runs", type=int, default=20))
     cfg = config(args)
     store, detectors = RunStore(args.store), resolve_detectors(cfg, None)
-    per_seed = {}
     t0 = time.perf_counter()
-    with LocalExecutor(cfg, args.workers) as ex:
-        for seed in seeds:
-            lib, _ = get_or_learn_library(cfg, seed, detectors, store,
-                                          lambda: LocalExecutor(cfg, args.workers))
-            per_seed[seed] = infant_routes(cfg, lib, ex, args.runs)
-            print(seed, json.dumps({k: per_seed[seed][k] for k in ("single", "then_R", "close_R", "far_afforded")}),
-                  flush=True)
+    # As `tooluse sweep routes` measures: missing infants learned side by side, then every
+    # infant's routes as one task on a worker.
+    make = lambda: LocalExecutor(cfg, args.workers)    # noqa: E731
+    libraries = ensure_libraries(cfg, seeds, store, make, detectors)
+    per_seed = routes_measure(cfg, libraries, make, args.runs)
+    for seed, routes in per_seed.items():
+        print(seed, json.dumps({k: routes[k] for k in ("single", "then_R", "close_R", "far_afforded")}), flush=True)
     targets = route_targets(cfg, per_seed)
     result = {"benchmark": "route_probe", "profile": args.profile, "seeds": seeds, "runs": args.runs,
               "far_condition": cfg.lab_far_condition, "targets": targets,

@@ -206,8 +206,9 @@ class RunStore:
                 problems.append((key, f"lab result {key} is corrupt; {self._forget_hint(key)}"))
         return problems
 
-    def put_library(self, key: str, library: SkillLibrary) -> None:
-        self.put_infant(key, library, {})
+    def put_library(self, key: str, library: SkillLibrary) -> bool:
+        """-> False when another command had stored it first (`put_infant`)."""
+        return self.put_infant(key, library, {})
 
     def lab_results(self, keys) -> dict[str, dict]:
         """The stored results among `keys` (result key -> result)."""
@@ -227,19 +228,20 @@ class RunStore:
         return found
 
     def put_infant(self, lib_key: str, library: SkillLibrary | None,
-                   results: dict[str, tuple[str, dict]]) -> None:
+                   results: dict[str, tuple[str, dict]]) -> bool:
         """A new library (when given) and lab results {result key: (job, result)}, committed
-        together: an infant is either finished in the store or absent."""
+        together: an infant is either finished in the store or absent. -> False when another
+        command had stored the library first (the store keeps that copy), else True."""
         now = datetime.now(timezone.utc).isoformat(timespec="seconds")
         with self._key_lock(lib_key) if library is not None else contextlib.nullcontext():
             # Two commands that learned one infant (same key, same numbers): the first to
             # finish stores it, the other keeps that one.
-            if library is not None and self._db.execute(
-                    "SELECT 1 FROM libraries WHERE key=?", (lib_key,)).fetchone() is not None:
-                library = None
-            if library is not None:
+            first = library is None or self._db.execute(
+                "SELECT 1 FROM libraries WHERE key=?", (lib_key,)).fetchone() is None
+            if library is not None and first:
                 library.save(self.library_dir(lib_key))
-            self._commit(lib_key, library, results, now)
+            self._commit(lib_key, library if first else None, results, now)
+        return first
 
     @contextlib.contextmanager
     def _key_lock(self, key: str):

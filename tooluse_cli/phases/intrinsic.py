@@ -372,6 +372,5 @@ def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_ex
         return found, True
     with make_executor() as ex:
         library = FreePlay(cfg, seed, detectors, ex, progress).run()
-    store.put_library(key, library)
     # Another command may have stored the same infant first: its copy is the one kept.
-    return store.get_library(key) or library, False
+    return (library if store.put_library(key, library) else store.get_library(key)), False

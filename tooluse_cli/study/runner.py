@@ -108,7 +108,6 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
         libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
         tasks = [Task(data, seed, names, libraries[seed], job)
                  for seed, jobs in pending.items() for job in jobs]
-        libraries_jobs = {(t.seed, t.job.key()): t.job for t in tasks}
         tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
         for out in ex.imap_unordered(run_task, tasks):
             seed, jk = out["seed"], out["job"]
@@ -116,7 +115,7 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
             stored[result_keys[(seed, jk)]] = out["result"]
             left[seed] -= 1
             progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0,
-                     weight=lab_job_trials(cfg, libraries_jobs[(seed, jk)]))
+                     weight=lab_job_trials(cfg, jobs_by_seed[seed][jk]))
     return {key: stored[rk] for key, rk in result_keys.items()}
 
 
@@ -124,12 +123,12 @@ def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str,
            progress: Progress) -> dict[int, SkillLibrary]:
     """Free play of these infants, whole infants side by side on the workers, each stored as it
     finishes (what another command stored first is kept: `RunStore.put_infant`)."""
-    data, out_libs = cfg.model_dump(mode="json"), {}
+    data, out_libs, weight = cfg.model_dump(mode="json"), {}, free_play_trials(cfg, len(names))
     for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in seeds]):
         key = library_key(cfg, out["seed"], names)
-        store.put_infant(key, out["library"], {})
-        out_libs[out["seed"]] = store.get_library(key) or out["library"]
-        progress("library", seed=out["seed"], wall_s=out["wall_s"], weight=free_play_trials(cfg, len(names)))
+        kept = store.put_infant(key, out["library"], {})
+        out_libs[out["seed"]] = out["library"] if kept else store.get_library(key)
+        progress("library", seed=out["seed"], wall_s=out["wall_s"], weight=weight)
     return out_libs
 
 
