@@ -268,3 +268,71 @@ def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cf
     assert len(set(hooked.values())) == 1 and r.theta.tobytes() not in hooked.values()
     assert all(s.gate is None for n, s in tiny_library.skills.items() if n != "R")
     assert list(tiny_library.skills).count("R") == 1 and r.affordance is not None
+
+
+def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg):
+    """trials_by_part sums to the trials; exploration is its budget, the affordance runs are
+    every skill from every condition plus every skill after each event skill's first run."""
+    from tooluse_cli.report import trials_by_kind
+    lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)
+    parts = lib.trials_by_part
+    assert sum(parts.values()) == lib.trials and parts["explore"] == L.explore_trials
+    events = [n for n, s in lib.skills.items() if s.origin == "event"]
+    assert parts["affordances"] == len(lib.skills) * conds * L.affordance_repeats + len(events) * conds * len(lib.skills)
+    for name in lib.skills:
+        assert parts[f"{name}/pibb"] > 0 and parts[f"{name}/final"] > 0
+        assert (f"{name}/competence" in parts) == (name in events)
+    assert sum(trials_by_kind(lib).values()) == lib.trials
+
+
+def _play(overrides):
+    cfg = load_config(overrides=TINY + overrides)
+    return cfg, FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), SerialExecutor(cfg))
+
+
+def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_library):
+    """competence_rounds > 1: each condition's runs are the first ones of the full check (the
+    same streams), it stops only once the threshold is settled for it, and the inhibition
+    decision is the full check's, on fewer runs."""
+    checks = {}
+    for rounds in (1, 4):
+        cfg, play = _play(["learning.competence_runs=8", f"learning.competence_rounds={rounds}"])
+        with play.ex:
+            task = play.tasks["T"]
+            checks[rounds] = play.check_hits(task, tiny_library.skills["T"].theta, attempt=0), play.trials
+    (full, full_trials), (short, short_trials) = checks[1], checks[4]
+    thr, n = cfg.learning.competence_threshold, 8
+    may_fail = n - int(np.ceil(thr * n - 1e-9))
+    for c, hits in short.items():
+        assert hits == full[c][:len(hits)] and len(full[c]) == n, c
+        failures = len(hits) - sum(hits)
+        assert len(hits) == n or failures > may_fail or sum(hits) >= n - may_fail, (c, hits)
+        assert (np.mean(hits) >= thr) == (np.mean(full[c]) >= thr), c
+    assert short_trials == sum(map(len, short.values())) and full_trials == 4 * n
+    assert short_trials < full_trials or all(len(h) == n for h in short.values())
+
+
+def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
+    """pibb_patience: the updates end at the first one whose samples' mean cost has not fallen
+    below the lowest so far for `patience` updates (recomputed here from the costs PI^BB saw)."""
+    from tooluse_cli.motor import Plateau
+    cfg, play = _play(["learning.pibb_updates=6", "learning.pibb_patience=1"])
+    task, seen = play.tasks["T"], []
+
+    class Watched:              # the real task, its costs recorded as PI^BB gets them
+        name = task.name
+        def cost(self, r):
+            seen.append(task.cost(r))
+            return seen[-1]
+
+    conds = list(play.states)
+    with play.ex:
+        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.pibb_updates)
+    per_update = cfg.learning.pibb_samples * len(conds)
+    final = (cfg.learning.final_candidates + 1) * cfg.learning.final_repeats * len(conds)
+    updates = (len(seen) - len(conds) - final) // per_update
+    assert len(conds) + updates * per_update + final == len(seen)
+    means = [np.mean(seen[len(conds) + u * per_update:len(conds) + (u + 1) * per_update]) for u in range(updates)]
+    plateau = Plateau(1)
+    expected = next((u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb_updates)
+    assert updates == expected and 2 <= updates <= 6

@@ -56,3 +56,15 @@ def test_pibb_minimises_a_known_cost():
 def test_tell_without_ask_is_an_error():
     with pytest.raises(RuntimeError, match="without ask"):
         PIBB(np.zeros(2), 1.0, np.random.default_rng(0)).tell([1.0, 2.0])
+
+
+def test_plateau_stops_once_the_cost_has_not_fallen_for_patience_updates():
+    from tooluse_cli.motor import Plateau
+
+    def stops(patience, costs=(5.0, 4.0, 4.5, 3.9, 4.0, 4.1, 3.0)):
+        plateau = Plateau(patience)
+        return next((i + 1 for i, c in enumerate(costs) if plateau.stalled(c)), None)
+
+    assert stops(1) == 3          # 4.5 is not below 4.0
+    assert stops(2) == 6          # 4.0 and 4.1 are not below 3.9
+    assert stops(3) is None and stops(None) is None

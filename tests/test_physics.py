@@ -150,7 +150,7 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
             pytest.skip("the trial recorded on host 3 (8 + 8 rim spheres, host kernels) does not "
                         "diverge on today's physics; no diverging trial is known for it")
         fp = FreePlay(cfg, 0, {}, ex)
-        (r,) = fp._map([(theta, start, None)])
+        (r,) = fp._map([(theta, start, None)], "explore")
     assert r.diverged and not r.change.changed and fp.diverged == 1 and fp.trials == 1
     np.testing.assert_allclose(r.end.toy.xyz, start.toy.xyz, atol=1e-3)
     np.testing.assert_allclose(r.end.posture, start.posture, atol=0.02)

@@ -179,11 +179,17 @@ class LearningConfig(_Section):
     # still short after five pass a later check (docs/model.md).
     refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
     competence_runs: Count = 20
+    # ... run in this many rounds, a condition stopping once the threshold is settled for it
+    # (None: all runs at once; more: the same inhibitions, fewer runs on a rate that is clear).
+    competence_rounds: Optional[Count] = None
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_samples: Annotated[int, Field(ge=2, le=256)] = 8
     pibb_updates: Annotated[int, Field(ge=0, le=500)] = 6
     pibb_h: Annotated[float, Field(gt=0, le=1000)] = 10.0
     pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
+    # PI^BB stops early once its samples' mean cost has not fallen for this many updates
+    # (None: every update is run).
+    pibb_patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     pibb_weight_sigma: Sigma = 0.25
     pibb_goal_sigma: Sigma = 0.15
     # The skill kept: the final_candidates cheapest evaluated parameter vectors and PI^BB's
@@ -390,6 +396,10 @@ class Config(_Section):
         if self.physics.record_period > duration:
             raise ConfigError(f"config: `physics.record_period` ({self.physics.record_period:g} s) is "
                               f"longer than the trial (`trial.duration` {duration:g} s)")
+        L = self.learning
+        if (L.competence_rounds or 1) > L.competence_runs:
+            raise ConfigError(f"config: `learning.competence_rounds` ({L.competence_rounds}) exceeds "
+                              f"`learning.competence_runs` ({L.competence_runs})")
         return self
 
 

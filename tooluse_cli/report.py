@@ -126,6 +126,21 @@ def focuses(library, name: str) -> int:
     return sum(name in e.get("competence", {}) for e in library.event_log)
 
 
+TRIAL_KINDS = {"explore": "exploration", "pibb": "event skills' PI^BB", "final": "their final candidates",
+               "competence": "their competence checks", "R": "R", "P": "P", "affordances": "affordance runs"}
+
+
+def trials_by_kind(library) -> dict[str, int]:
+    """Where an infant's trials went, summed over skills by kind (TRIAL_KINDS: exploration, the
+    event skills' PI^BB starts and updates, their final candidates' repeats and competence
+    checks, all of R's and P's, the affordance runs); {} for a library that did not record it."""
+    out = dict.fromkeys(TRIAL_KINDS.values(), 0)
+    for part, n in library.trials_by_part.items():
+        skill, _, kind = part.partition("/")
+        out[TRIAL_KINDS[skill if skill in ("R", "P") or not kind else kind]] += n
+    return {k: v for k, v in out.items() if v} if library.trials_by_part else {}
+
+
 def explore_summary(library) -> dict:
     """The explore command's summary.json content."""
     return {
@@ -138,6 +153,7 @@ def explore_summary(library) -> dict:
         "missing": library.missing,
         "trials": library.trials,
         "diverged_trials": library.diverged_trials,
+        "trials_by_part": library.trials_by_part,
         "wall_s": library.wall_s,
         "events": len(library.event_log),
         "provenance": library.provenance,     # how the library was made (free play's config)

@@ -68,7 +68,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
     from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
     from tooluse_cli.progress import free_play_progress
-    from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure
+    from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure, trials_by_kind
     from tooluse_cli.store import RunStore
 
     cfg = run_config(profile, config, set_)
@@ -118,6 +118,9 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
                   "success under motor noise per condition"
                   f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
                   "; * = afforded there")
+    spent = trials_by_kind(library)
+    if spent:
+        console.print("trials: " + ", ".join(f"{k} {v}" for k, v in spent.items()))
     if library.missing:
         console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
 

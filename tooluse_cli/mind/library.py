@@ -68,6 +68,8 @@ class SkillLibrary:
     provenance: dict[str, Any] = field(default_factory=dict)
     affordance_threshold: float = 0.5
     diverged_trials: int = 0     # trials whose physics diverged, void (phases/rollouts.run_dmp)
+    # Where the trials went: {part of free play: trials} (FreePlay.spent); they sum to trials.
+    trials_by_part: dict[str, int] = field(default_factory=dict)
 
     def update_afforded(self) -> None:
         """Which conditions afford each skill: its affordance on the condition's image."""
@@ -142,7 +144,7 @@ class SkillLibrary:
                 "skills": skills, "missing": self.missing, "event_log": self.event_log,
                 "trials": self.trials, "wall_s": self.wall_s, "provenance": self.provenance,
                 "affordance_threshold": self.affordance_threshold,
-                "diverged_trials": self.diverged_trials}
+                "diverged_trials": self.diverged_trials, "trials_by_part": self.trials_by_part}
         # Temporary names of this writer's own: two commands storing one infant at once must
         # not rename each other's half-written files (the store also locks the key).
         tag = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
@@ -186,6 +188,10 @@ class SkillLibrary:
         check(isinstance(self.seed, int) and self.seed >= 0, "seed")
         check(all(isinstance(d, str) for d in self.detectors), "detectors")
         check(isinstance(self.trials, int) and self.trials >= 0, "trials")
+        check(isinstance(self.trials_by_part, dict) and all(
+            isinstance(k, str) and isinstance(v, int) and v >= 0 for k, v in self.trials_by_part.items())
+            and (not self.trials_by_part or sum(self.trials_by_part.values()) == self.trials),
+            "trials_by_part (counts that sum to trials)")
         check(0.0 < self.affordance_threshold < 1.0, "affordance_threshold")
         conds = set(self.condition_images)
         check("close" in conds, "condition images (close is missing)")
@@ -250,4 +256,5 @@ class SkillLibrary:
             condition_images={k[len(prefix[0]):]: v for k, v in arrays.items() if k.startswith(prefix[0])},
             exploration_tips={k[len(prefix[1]):]: v for k, v in arrays.items() if k.startswith(prefix[1])},
             provenance=dict(meta.get("provenance", {})), affordance_threshold=float(meta["affordance_threshold"]),
-            diverged_trials=int(meta.get("diverged_trials", 0)))
+            diverged_trials=int(meta.get("diverged_trials", 0)),
+            trials_by_part=dict(meta.get("trials_by_part", {})))

@@ -39,3 +39,15 @@ class PIBB:
         self.theta = p @ self._samples
         self.sigma *= self.decay
         self._samples = None
+
+
+class Plateau:
+    """Early stopping: `stalled(cost)` turns true once `patience` costs in a row have not
+    fallen below the lowest seen (patience None: never)."""
+
+    def __init__(self, patience: int | None):
+        self.patience, self.lowest, self.stale = patience, np.inf, 0
+
+    def stalled(self, cost: float) -> bool:
+        self.lowest, self.stale = (cost, 0) if cost < self.lowest else (self.lowest, self.stale + 1)
+        return self.patience is not None and self.stale >= self.patience

@@ -22,9 +22,9 @@ from tooluse_cli.config import Config
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.motor import PIBB, GatedPrimitives
+from tooluse_cli.motor import PIBB, GatedPrimitives, Plateau
 from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, run_dmp, skill_job,
-                                         success_by_condition, with_motor_noise)
+                                         with_motor_noise)
 from tooluse_cli.provenance import provenance
 from tooluse_cli.bodies.state import condition_state
 
@@ -45,23 +45,29 @@ class FreePlay:
         # Where skills may practise: the conditions, and R's hooked starts.
         self.practice_states = {**self.states, **{h: condition_state(cfg, h) for h in cfg.hooked_starts}}
         self.trials = self.diverged = 0
+        # Where the trials go, by part of free play ("explore", "affordances", and for each
+        # skill "<skill>/<part>": "pibb" (its starts and updates), "final" (the candidates'
+        # repeats), "competence" (its checks)): what a budget cut is weighed against.
+        self.spent: dict[str, int] = {}
 
     # ---------------------------------------------------------------- helpers --
     def _stream(self, *key: int) -> np.random.Generator:
         """An independent random stream for one purpose of this infant."""
         return np.random.default_rng([self.seed, *key])
 
-    def _map(self, jobs: list) -> list:
-        """Run run_dmp jobs on the executor, counting the trials (and the void ones)."""
+    def _map(self, jobs: list, part: str) -> list:
+        """Run run_dmp jobs on the executor, counting the trials (by `part` of free play, and
+        the void ones)."""
         self.trials += len(jobs)
+        self.spent[part] = self.spent.get(part, 0) + len(jobs)
         rollouts = self.ex.map(run_dmp, jobs)
         self.diverged += sum(r.diverged for r in rollouts)
         return rollouts
 
-    def _run(self, thetas_and_states, return_arm=False) -> list:
+    def _run(self, thetas_and_states, part: str, return_arm=False) -> list:
         """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
         the chain, which here is always a condition's posture."""
-        return self._map([(th, st, st.posture if return_arm else None) for th, st in thetas_and_states])
+        return self._map([(th, st, st.posture if return_arm else None) for th, st in thetas_and_states], part)
 
     def _random_action(self, rng: np.random.Generator | None = None) -> tuple[np.ndarray, str]:
         rng = rng or self.explore_rng
@@ -72,14 +78,14 @@ class FreePlay:
         return np.r_[w, goal], c
 
     def _evaluate(self, task, thetas: np.ndarray, conditions: list[str],
-                  rng: np.random.Generator) -> np.ndarray:
+                  rng: np.random.Generator, part: str = "pibb") -> np.ndarray:
         """Mean cost of each theta over the conditions, a list that may name one several times
         (practised with motor noise)."""
         if len(conditions) == 1:
             conditions = conditions * self.L.single_condition_repeats
         noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice_with_noise else (lambda th: th)
         rs = self._run([(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
-                       return_arm=task.name in EXTRINSIC)
+                       f"{task.name}/{part}", return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
     def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int,
@@ -99,6 +105,7 @@ class FreePlay:
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
         opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
                    n_samples=samples or self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
+        plateau = Plateau(self.L.pibb_patience)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
                           trials=self.trials)
@@ -106,6 +113,8 @@ class FreePlay:
             costs = self._evaluate(task, thetas, conditions, rng)
             opt.tell(costs)
             evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
+            if plateau.stalled(float(costs.mean())):     # the samples' mean cost stopped falling
+                break
         return self._choose(task, evaluated, opt.theta, conditions, rng)
 
     def _choose(self, task, evaluated: list[tuple[float, np.ndarray]], mean: np.ndarray,
@@ -119,16 +128,35 @@ class FreePlay:
             return ranked[0]
         candidates = ranked[:self.L.final_candidates] + [mean]
         # Every repeat of every candidate in one batch on the executor.
-        costs = self._evaluate(task, np.array(candidates * self.L.final_repeats), conditions, rng)
+        costs = self._evaluate(task, np.array(candidates * self.L.final_repeats), conditions, rng, "final")
         return candidates[int(np.argmin(costs.reshape(self.L.final_repeats, -1).mean(0)))].copy()
 
     def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
         """How reliably a just-learned skill produces its event: its success rate from each
-        condition over `competence_runs` runs with motor noise (own streams per attempt)."""
-        n = self.L.competence_runs
-        jobs = repeated_jobs(task.name, theta, self.states, n,
-                             (self.seed, 0xC0E, name_code(task.name), attempt), self.L)
-        return success_by_condition(task, self._map(jobs), list(self.states), n)
+        condition over `competence_runs` runs with motor noise (own streams per attempt).
+        In `competence_rounds` rounds, a condition stops once the threshold is settled for
+        it (too many failures to reach it, or enough successes): the decision to inhibit is
+        the full check's, a rate below the threshold is then measured on fewer runs."""
+        return {c: float(np.mean(h)) for c, h in self.check_hits(task, theta, attempt).items()}
+
+    def check_hits(self, task, theta: np.ndarray, attempt: int) -> dict[str, list[bool]]:
+        """The competence check's outcomes, run by run, per condition (see `competence`)."""
+        n, L = self.L.competence_runs, self.L
+        key = (self.seed, 0xC0E, name_code(task.name), attempt)
+        hits: dict[str, list[bool]] = {c: [] for c in self.states}
+        may_fail = n - int(np.ceil(L.competence_threshold * n - 1e-9))   # failures that still reach it
+        rounds = L.competence_rounds or 1
+        for r in range(rounds):
+            upto = n * (r + 1) // rounds
+            which = {c: range(len(h), upto) for c, h in hits.items()
+                     if len(h) - sum(h) <= may_fail and sum(h) < n - may_fail}
+            if not which:
+                break
+            rollouts = iter(self._map(repeated_jobs(task.name, theta, self.states, n, key, L, which),
+                                      f"{task.name}/competence"))
+            for c, runs in which.items():
+                hits[c] += [bool(task.success(next(rollouts))) for _ in runs]
+        return hits
 
     def competence_score(self, rates: dict[str, float]) -> float:
         """One number for a skill's check rates (`learning.competence_over`): the best
@@ -193,7 +221,7 @@ class FreePlay:
         for name, source, start, c, k in items:
             rng = self._stream(0xAFF, name_code(name), name_code(source), conds.index(c), k)
             jobs.append(skill_job(name, thetas[name], start, self.states[c].posture, rng, self.L))
-        return self._map(jobs)
+        return self._map(jobs, "affordances")
 
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
@@ -240,7 +268,7 @@ class FreePlay:
             trials=self.trials, wall_s=round(time.perf_counter() - t0, 2), condition_images=images,
             exploration_tips={c: np.array(v) if v else np.zeros(shape) for c, v in explored.tips.items()},
             provenance=provenance(self.cfg), affordance_threshold=self.L.affordance_threshold,
-            diverged_trials=self.diverged)
+            diverged_trials=self.diverged, trials_by_part=dict(sorted(self.spent.items())))
         library.update_afforded()
         return library
 
@@ -277,7 +305,7 @@ class Exploration:
         while self.explored < self.L.explore_trials:
             batch = [play._random_action() for _ in range(min(self.L.explore_batch,
                                                               self.L.explore_trials - self.explored))]
-            rollouts = play._run([(th, play.states[c]) for th, c in batch])
+            rollouts = play._run([(th, play.states[c]) for th, c in batch], "explore")
             for (theta, c), r in zip(batch, rollouts):
                 self.explored += 1
                 self.observe(theta, c, r)

@@ -70,12 +70,15 @@ def skill_job(name: str, parameters, start, home: np.ndarray, rng: np.random.Gen
 
 
 def repeated_jobs(name: str, theta, states: dict, runs: int, key: tuple,
-                  learning) -> list:
+                  learning, which: dict[str, range] | None = None) -> list:
     """`runs` noisy executions of skill `name` from each of `states` {condition: WorldState},
     condition by condition. Run k from the i-th condition draws its noise from its own stream
-    (*key, i, k), so a rate does not depend on the workers or on the other runs."""
+    (*key, i, k), so a rate does not depend on the workers or on the other runs, nor on how
+    many of them are made: `which` {condition: run indices} makes only those (a curtailed
+    check, FreePlay.competence)."""
+    which = which if which is not None else {c: range(runs) for c in states}
     return [skill_job(name, theta, st, st.posture, np.random.default_rng([*key, i, k]), learning)
-            for i, st in enumerate(states.values()) for k in range(runs)]
+            for i, (c, st) in enumerate(states.items()) for k in which.get(c, ())]
 
 
 def success_by_condition(task, rollouts: list, conditions: list[str], runs: int) -> dict[str, float]:
