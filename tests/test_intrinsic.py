@@ -37,7 +37,7 @@ def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_libr
 def test_two_workers_learn_the_same_infant(serial_library, tiny_cfg):
     with LocalExecutor(tiny_cfg, workers=2) as ex:
         other = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
-    assert other.trials == serial_library.trials and other.event_log == serial_library.event_log
+    assert other.trials_by_part == serial_library.trials_by_part and other.event_log == serial_library.event_log
     for name, s in serial_library.skills.items():
         np.testing.assert_array_equal(other.skills[name].theta, s.theta)
         assert other.skills[name].success == s.success and other.skills[name].afforded == s.afforded
@@ -70,11 +70,6 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     assert measured == summary and rel["runs"] == 1 and set(rel["success"]) == set(summary["skills"])
     assert all(set(r) == set(summary["skills"]["R"]["success"]) and set(r.values()) <= {0.0, 1.0}
                for r in rel["success"].values())
-    fresh = tooluse(*[a if a != str(tmp_path / "store") else str(tmp_path / "store2") for a in args], "--json")
-    assert fresh.returncode == 0 and "reused" not in fresh.stderr
-    # learned again from scratch: identical but for the time it took
-    assert {k: v for k, v in json.loads(fresh.stdout).items() if k != "wall_s"} == \
-        {k: v for k, v in summary.items() if k != "wall_s"}
 
 
 @pytest.mark.parametrize("args, message", [

@@ -128,7 +128,7 @@ def test_a_damaged_library_is_an_error_naming_it_and_the_way_out(stored, name):
 
 def test_a_library_changed_after_it_was_stored_fails_its_content_hash(stored):
     root, key = stored
-    _edit_meta(root, key, lambda d: d.update(trials=d["trials"] + 1))    # still a valid library
+    _edit_meta(root, key, lambda d: d.update(wall_s=d["wall_s"] + 1))    # still a valid library
     with pytest.raises(UserError, match=r"differs from what was stored \(content hash\)"):
         reopen(root).get_library(key)
 
@@ -158,7 +158,7 @@ def test_store_check_and_forget_from_the_command_line(stored):
                               timeout=120)
     ok = tooluse("store", "check", "--store", str(root))
     assert ok.returncode == 0 and "1 libraries, 1 lab results, 0 bad" in ok.stdout
-    _edit_meta(root, key, lambda d: d.update(trials=d["trials"] + 1))
+    _edit_meta(root, key, lambda d: d.update(wall_s=d["wall_s"] + 1))
     bad = tooluse("store", "check", "--store", str(root))
     assert bad.returncode == 1 and "content hash" in bad.stdout and "1 bad" in bad.stdout
     lab = tooluse("test-lab", "--library", key, "--store", str(root))

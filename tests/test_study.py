@@ -131,6 +131,20 @@ def test_longitudinal_reuses_the_store_and_agrees_with_compare(study):
     assert (root / "long" / "fig11_h2_trial_and_error.png").exists()
 
 
+def _libraries_of(study_root: Path, dest: Path, forget: int = 0) -> Path:
+    """A store holding the study's libraries and none of its lab results (so a test runs the
+    lab jobs again, not the free play its point is not about), less `forget` of the libraries."""
+    import shutil
+    from tooluse_cli.store import RunStore
+    shutil.copytree(study_root / "store", dest, ignore=shutil.ignore_patterns("locks"))
+    with sqlite3.connect(dest / "index.sqlite") as db:
+        db.execute("DELETE FROM lab_results")
+    store = RunStore(dest)
+    for key, _ in _rows(dest, "libraries")[:forget]:
+        store.forget(key)
+    return dest
+
+
 def _rows(store, table):
     with sqlite3.connect(store / "index.sqlite") as db:
         return db.execute(f"SELECT key, created FROM {table}").fetchall()
@@ -158,9 +172,11 @@ def _alive(pid: int) -> bool:
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
 def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_path, sig):
     """kill -9 of the parent alone, or Ctrl-C (SIGINT to the whole process group, as a terminal
-    sends it): no orphan workers, nothing finished lost, the rerun gives the same numbers."""
+    sends it), while the lab jobs run: no orphan workers, nothing finished lost, the rerun gives
+    the same numbers. (The libraries come from the study's store: a library is stored whole or
+    not at all, test_mind; here what is at stake is the lab results committed one by one.)"""
     root, s = study
-    store, out = tmp_path / "store", tmp_path / "out"
+    store, out = _libraries_of(root, tmp_path / "store"), tmp_path / "out"
     cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--store", str(store), "--out", str(out),
            "--workers", "2", *SET]
     err_file = tmp_path / "stderr.txt"
@@ -206,12 +222,16 @@ def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_pa
 
 
 def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
+    """On Dask: one infant's free play (the other's library is stored) and every lab job."""
     distributed = pytest.importorskip("distributed")
     root, s = study
+    store = _libraries_of(root, tmp_path / "store", forget=1)
+    assert len(_rows(store, "libraries")) == 1
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                                   dashboard_address=None) as cluster:
         out = tooluse("compare", "--executor", "dask", "--scheduler", cluster.scheduler_address,
-                      "--store", str(tmp_path / "store"), "--out", str(tmp_path / "out"), *SET)
+                      "--store", str(store), "--out", str(tmp_path / "out"), *SET)
+    assert len(_rows(store, "libraries")) == 2
     assert out.returncode == 0, out.stderr
     got = json.loads((tmp_path / "out" / "summary.json").read_text())
     for key in ("cross_section", "longitudinal", "suddenness", "claims"):
