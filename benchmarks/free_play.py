@@ -26,6 +26,7 @@ from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
 from tooluse_cli.phases.reliability import success_rates
 from tooluse_cli.provenance import provenance
+from tooluse_cli.report import trials_by_kind
 from tooluse_cli.store import RunStore
 
 SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
@@ -54,7 +55,14 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
         "far_afford_hook_not_R": all(({"W", "S"} & a) and "R" not in a for a in far_afforded.values()),
         "afforded": {"close": sorted(close), **{c: sorted(a) for c, a in far_afforded.items()}},
         "missing": lib.missing, "trials": lib.trials, "wall_s": lib.wall_s,
+        "trials_by_kind": trials_by_kind(lib),
     }
+
+
+def mean_by_kind(spent: list[dict[str, int]]) -> dict[str, int]:
+    """The mean of each kind's trials over the infants that recorded them ({} if none did)."""
+    spent = [s for s in spent if s]
+    return {k: round(sum(s.get(k, 0) for s in spent) / len(spent)) for k in spent[0]} if spent else {}
 
 
 def main() -> None:
@@ -84,6 +92,7 @@ def main() -> None:
               "infants_meeting": totals,
               "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
               "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
+              "trials_by_kind_per_infant": mean_by_kind([v["trials_by_kind"] for v in per_seed.values()]),
               "per_seed": per_seed, **provenance(cfg)}
     suffix = "" if args.workers == 2 else f"_w{args.workers}"
     out = result_path(args, f"free_play_{args.profile}{suffix}")
