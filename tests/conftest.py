@@ -63,10 +63,27 @@ def tiny_cfg():
 
 
 @pytest.fixture(scope="session")
-def tiny_library(tiny_cfg):
-    """A real free-play infant (tests/settings.py: TINY_SEED, TINY_DETECTORS) on tiny budgets."""
+def tiny_library(tiny_cfg, tmp_path_factory):
+    """A real free-play infant (tests/settings.py: TINY_SEED, TINY_DETECTORS) on tiny budgets.
+    Under pytest-xdist the first worker to need it learns it and saves it where this session's
+    workers share files; the others load it (a library's save and load round-trip exactly)."""
+    import fcntl
+    import os
+
     from tooluse_cli.executors import SerialExecutor
+    from tooluse_cli.mind.library import SkillLibrary
     from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
     from tests.settings import TINY_DETECTORS, TINY_SEED
-    with SerialExecutor(tiny_cfg) as ex:
-        return FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
+
+    def learn():
+        with SerialExecutor(tiny_cfg) as ex:
+            return FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
+
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        return learn()
+    shared = tmp_path_factory.getbasetemp().parent / "tiny_library"     # this session's, every worker's
+    with open(f"{shared}.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (shared / "library.json").exists():
+            learn().save(shared)
+        return SkillLibrary.load(shared)

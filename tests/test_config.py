@@ -52,7 +52,6 @@ def test_partial_condition_refines_defaults():
     ("conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]", r"J1 = 10.0 deg is outside Table I"),
     ("nonsense", r"expected key=value"),
     ("physics.kd=[-5, 6, 3, 2, 0.6, 0.6, 0.6]", r"`physics.kd.0`: Input should be greater than or equal to 0"),
-    ("learning.competence_rounds=21", r"`learning.competence_rounds` \(21\) exceeds `learning.competence_runs` \(20\)"),
     ("learning.pibb_patience=0", r"`learning.pibb_patience`: Input should be greater than or equal to 1"),
 ])
 def test_bad_values_name_the_key(override, message):

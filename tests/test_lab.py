@@ -151,6 +151,16 @@ def test_goal_test_sees_the_toy_in_the_area_and_only_there(tiny_cfg, tiny_librar
     assert not L.imagined_goal(tiny_library.condition_images["close"])
     assert not L.imagined_goal(seen(cx + 0.08, cy))          # just north of the area
     assert not L.imagined_goal(seen(cx, cy + 0.09))          # just west of it
+    # At the middle of each edge: a toy whose centre is 5 mm inside is in the area, as the real
+    # reward has it (with the cells of the bare square, 0.44 of the toy north of the edge was
+    # seen in it); 15 mm outside it is not (goal_area_margin, benchmarks/goal_test.py).
+    half = tiny_cfg.scene.area_size / 2
+    for axis in (0, 1):
+        for side in (1, -1):
+            for depth, expected in ((0.005, True), (-0.015, False)):
+                xy = [cx, cy]
+                xy[axis] += side * (half - depth)
+                assert L.imagined_goal(seen(*xy)) is expected, (axis, side, depth)
 
 
 def test_skills_restrict_the_infant(tiny_cfg, tiny_library, ex):

@@ -179,8 +179,9 @@ class LearningConfig(_Section):
     # still short after five pass a later check (docs/model.md).
     refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
     competence_runs: Count = 20
-    # ... run in this many rounds, a condition stopping once the threshold is settled for it
-    # (None: all runs at once; more: the same inhibitions, fewer runs on a rate that is clear).
+    # ... run in this many rounds (at most one per run), a condition stopping once the threshold
+    # is settled for it (None: all at once; more: the same inhibitions, fewer runs on a rate
+    # that is already clear).
     competence_rounds: Optional[Count] = None
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_samples: Annotated[int, Field(ge=2, le=256)] = 8
@@ -267,6 +268,12 @@ class LabConfig(_Section):
     alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
     motor_noise: bool = True
+    # The imagined goal test counts the toy's cells in the area square grown by this (m): with
+    # the bare square it missed 67 of 246 rendered toys whose centre (the real reward's test)
+    # was in the area and accepted 9 of 354 outside, and missed 11 of 44 real R retrievals; at
+    # 5 mm, 20 and 27, all but one within 1 cm of the edge, and 3 of 44
+    # (benchmarks/goal_test.py; docs/model.md, The lab).
+    goal_area_margin: Annotated[float, Field(ge=0, le=0.05)] = 0.005
     # Real sequences run side by side (trial and error learns from each batch in order).
     batch_sequences: Annotated[int, Field(ge=1, le=256)] = 2
 
@@ -396,10 +403,6 @@ class Config(_Section):
         if self.physics.record_period > duration:
             raise ConfigError(f"config: `physics.record_period` ({self.physics.record_period:g} s) is "
                               f"longer than the trial (`trial.duration` {duration:g} s)")
-        L = self.learning
-        if (L.competence_rounds or 1) > L.competence_runs:
-            raise ConfigError(f"config: `learning.competence_rounds` ({L.competence_rounds}) exceeds "
-                              f"`learning.competence_runs` ({L.competence_runs})")
         return self
 
 

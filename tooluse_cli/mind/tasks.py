@@ -16,9 +16,9 @@ from tooluse_cli.protocols import EventDetector
 EXTRINSIC = ("P", "R")
 
 
-def in_area(cfg: Config, xy) -> bool:
-    """Is the (x, y) of a point inside the retrieval area square?"""
-    centre, half = np.asarray(cfg.scene.area_centre), cfg.scene.area_size / 2
+def in_area(cfg: Config, xy, margin: float = 0.0) -> bool:
+    """Is the (x, y) of a point inside the retrieval area square (grown by `margin` m)?"""
+    centre, half = np.asarray(cfg.scene.area_centre), cfg.scene.area_size / 2 + margin
     return bool(np.all(np.abs(np.asarray(xy)[:2] - centre) <= half))
 
 

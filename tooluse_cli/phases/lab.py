@@ -23,6 +23,13 @@ from tooluse_cli.bodies.modelgen import TOY_HEIGHT
 from tooluse_cli.bodies.state import condition_state
 
 
+def area_cells(cfg: Config, shape: tuple[int, int], margin: float) -> np.ndarray:
+    """The abstraction's cells (rows, cols) whose centre the eye's geometry puts in the
+    retrieval area grown by `margin` (at half the toy's height): 1.0 there, else 0.0."""
+    cells = grid_cells_to_table(cfg.camera, shape, TOY_HEIGHT / 2)
+    return np.array([[in_area(cfg, xy, margin) for xy in row] for row in cells], float)
+
+
 @dataclass
 class Step:
     afforded: list[str]
@@ -49,10 +56,8 @@ class Lab:
         self.ex, self.rng = executor, rng
         self.max_actions = self.L.max_actions
         self._goal_test = goal_test or self._toy_in_area
-        # The abstraction's cells whose centre the eye's geometry puts in the retrieval area.
-        shape = np.shape(next(iter(library.condition_images.values())))[1:]
-        cells = grid_cells_to_table(cfg.camera, shape, TOY_HEIGHT / 2)
-        self._area_cells = np.array([[in_area(cfg, xy) for xy in row] for row in cells], float)
+        self._area_cells = area_cells(cfg, np.shape(next(iter(library.condition_images.values())))[1:],
+                                      cfg.lab.goal_area_margin)
     # ---------------------------------------------------------------- knowledge --
     def affordances(self, image) -> dict[str, float]:
         x = np.asarray(image).ravel()

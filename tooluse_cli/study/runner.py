@@ -62,8 +62,10 @@ def free_play_trials(cfg: Config, events: int) -> int:
     time left holds from the first minutes, before any infant has finished."""
     L, conds = cfg.learning, len(cfg.conditions)
     runs = conds + L.focus_repeats
+    # A curtailed check mostly settles in its first round (a skill short of the threshold).
+    check = L.competence_runs // min(L.competence_rounds or 1, L.competence_runs)
     focus = (L.pibb_updates * L.pibb_samples * runs + (L.final_candidates + 1) * L.final_repeats * runs
-             + L.competence_runs * conds * (L.refocus_limit > 0))
+             + check * conds * (L.refocus_limit > 0))
     samples = L.extrinsic_samples or L.pibb_samples
     extrinsic = L.extrinsic_updates * samples * (L.single_condition_repeats + len(cfg.hooked_starts) + conds - 1)
     return int(L.explore_trials + events * focus * (1 + L.refocus_limit / 2) + extrinsic
