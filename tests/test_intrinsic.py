@@ -119,7 +119,8 @@ def _check_focus(library, L):
         rates = [e["competence"][name] for e in novel[L.event_starts - 1:]]
         assert len(rates) <= 1 + L.refocus_limit
         assert all(r < L.competence_threshold for r in rates[:-1]), (name, rates)
-        assert all(float(r * L.competence_runs).is_integer() for r in rates)    # one condition's share
+        # one condition's share of its runs (a curtailed check's: of up to competence_runs)
+        assert all(any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence_runs + 1)) for r in rates)
         if len(novel) < len(seen):     # inhibited: competent, or out of refocuses
             assert rates[-1] >= L.competence_threshold or len(rates) == 1 + L.refocus_limit, (name, rates)
 

@@ -180,23 +180,25 @@ class LearningConfig(_Section):
     refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
     competence_runs: Count = 20
     # ... run in this many rounds (at most one per run), a condition stopping once the threshold
-    # is settled for it (None: all at once; more: the same inhibitions, fewer runs on a rate
-    # that is already clear).
-    competence_rounds: Optional[Count] = None
+    # is settled for it (1: all at once). 4: the same inhibitions on 3.3x fewer check runs, the
+    # route probe and lab no worse on three paper infants (benchmarks/README.md, issue 28).
+    competence_rounds: Count = 4
     competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
     pibb_samples: Annotated[int, Field(ge=2, le=256)] = 8
     pibb_updates: Annotated[int, Field(ge=0, le=500)] = 6
     pibb_h: Annotated[float, Field(gt=0, le=1000)] = 10.0
     pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
     # PI^BB stops early once its samples' mean cost has not fallen for this many updates
-    # (None: every update is run).
+    # (None: every update is run). 2 took 0.76x the trials, and R's and P's a third, but lost
+    # far success and hooks on three paper infants: off (benchmarks/README.md, issue 28).
     pibb_patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     pibb_weight_sigma: Sigma = 0.25
     pibb_goal_sigma: Sigma = 0.15
     # The skill kept: the final_candidates cheapest evaluated parameter vectors and PI^BB's
     # mean, each run final_repeats more times from every condition; the cheapest on those runs
-    # (0: the cheapest evaluated, on its single noisy run).
-    final_candidates: Annotated[int, Field(ge=0, le=100)] = 3
+    # (0: the cheapest evaluated, on its single noisy run). 1 (was 3): half the repeats, no
+    # worse with the curtailed checks on three paper infants (issue 28).
+    final_candidates: Annotated[int, Field(ge=0, le=100)] = 1
     final_repeats: Annotated[int, Field(ge=1, le=100)] = 2
     # An event skill's shaping: the toy's shift along its direction counts up to this (m), well
     # below the 6 cm the toy must travel to the area, so an event skill is a push, not a

@@ -145,7 +145,7 @@ class FreePlay:
         key = (self.seed, 0xC0E, name_code(task.name), attempt)
         hits: dict[str, list[bool]] = {c: [] for c in self.states}
         may_fail = n - int(np.ceil(L.competence_threshold * n - 1e-9))   # failures that still reach it
-        rounds = min(L.competence_rounds or 1, n)
+        rounds = min(L.competence_rounds, n)
         for r in range(rounds):
             upto = n * (r + 1) // rounds
             which = {c: range(len(h), upto) for c, h in hits.items()
