@@ -24,15 +24,15 @@ import numpy as np
 from common import RESULTS, add_variant_args, config
 from tooluse_cli.bodies.state import WorldState, condition_state, toy_rest_pose
 from tooluse_cli.perception.filters import abstraction
-from tooluse_cli.phases.lab import area_cells
+from tooluse_cli.phases.lab import area_cells, toy_in_area
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
 from tooluse_cli.sim.world import World
 
 
-def share(toys: np.ndarray, cells: np.ndarray) -> np.ndarray:
-    """The share of each toy channel (n, rows, cols) on the area's cells."""
-    return (toys * cells).sum((1, 2)) / np.maximum(toys.sum((1, 2)), 1e-9)
+def accepted(toys: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """The lab's goal test on each toy channel (n, rows, cols)."""
+    return np.array([toy_in_area(t, cells) for t in toys], bool)
 
 
 def counts(inside: np.ndarray, accepted: np.ndarray, depth: np.ndarray | None = None) -> dict:
@@ -81,8 +81,8 @@ def main() -> None:
     for m in (float(v) for v in args.margins.split(",")):
         cells = area_cells(cfg, shape, m)
         rows[f"{m:g}"] = {"cells": int(cells.sum()),
-                          "placements": counts(depth > 0, share(toys, cells) >= 0.5, depth),
-                          "R_runs": counts(retrieved, share(runs, cells) >= 0.5) if len(runs) else None}
+                          "placements": counts(depth > 0, accepted(toys, cells), depth),
+                          "R_runs": counts(retrieved, accepted(runs, cells)) if len(runs) else None}
         print(f"margin {m * 100:.2f} cm:", json.dumps(rows[f"{m:g}"]), flush=True)
     result = {"benchmark": "goal_test", "placements": args.placements, "libraries": len(store.stored_dirs()),
               "margins": rows, "wall_s": round(time.perf_counter() - t0, 1), **provenance(cfg)}

@@ -259,6 +259,11 @@ class LearningConfig(_Section):
     # blade hooked behind the toy must stray to get past it, so from `close` a pull drags the toy.
     pull_max_detour: Annotated[float, Field(gt=0, le=1)] = 0.06
 
+    @property
+    def check_rounds(self) -> int:
+        """The competence check's rounds: at most one per run."""
+        return min(self.competence_rounds, self.competence_runs)
+
 
 class LabConfig(_Section):
     """The lab test (docs/model.md): sequences, action selection, Q-learning."""

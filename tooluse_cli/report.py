@@ -138,7 +138,7 @@ def trials_by_kind(library) -> dict[str, int]:
     for part, n in library.trials_by_part.items():
         skill, _, kind = part.partition("/")
         out[TRIAL_KINDS[skill if skill in ("R", "P") or not kind else kind]] += n
-    return {k: v for k, v in out.items() if v} if library.trials_by_part else {}
+    return {k: v for k, v in out.items() if v}
 
 
 def explore_summary(library) -> dict:

@@ -44,11 +44,15 @@ class FreePlay:
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
         # Where skills may practise: the conditions, and R's hooked starts.
         self.practice_states = {**self.states, **{h: condition_state(cfg, h) for h in cfg.hooked_starts}}
-        self.trials = self.diverged = 0
+        self.diverged = 0
         # Where the trials go, by part of free play ("explore", "affordances", and for each
         # skill "<skill>/<part>": "pibb" (its starts and updates), "final" (the candidates'
         # repeats), "competence" (its checks)): what a budget cut is weighed against.
         self.spent: dict[str, int] = {}
+
+    @property
+    def trials(self) -> int:
+        return sum(self.spent.values())
 
     # ---------------------------------------------------------------- helpers --
     def _stream(self, *key: int) -> np.random.Generator:
@@ -58,7 +62,6 @@ class FreePlay:
     def _map(self, jobs: list, part: str) -> list:
         """Run run_dmp jobs on the executor, counting the trials (by `part` of free play, and
         the void ones)."""
-        self.trials += len(jobs)
         self.spent[part] = self.spent.get(part, 0) + len(jobs)
         rollouts = self.ex.map(run_dmp, jobs)
         self.diverged += sum(r.diverged for r in rollouts)
@@ -144,12 +147,11 @@ class FreePlay:
         n, L = self.L.competence_runs, self.L
         key = (self.seed, 0xC0E, name_code(task.name), attempt)
         hits: dict[str, list[bool]] = {c: [] for c in self.states}
-        may_fail = n - int(np.ceil(L.competence_threshold * n - 1e-9))   # failures that still reach it
-        rounds = min(L.competence_rounds, n)
+        rounds = L.check_rounds
         for r in range(rounds):
             upto = n * (r + 1) // rounds
             which = {c: range(len(h), upto) for c, h in hits.items()
-                     if len(h) - sum(h) <= may_fail and sum(h) < n - may_fail}
+                     if not check_settled(h, n, L.competence_threshold)}
             if not which:
                 break
             rollouts = iter(self._map(repeated_jobs(task.name, theta, self.states, n, key, L, which),
@@ -377,6 +379,13 @@ class Exploration:
         if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
             self.inhibited.add(name)
         return best
+
+
+def check_settled(hits: list[bool], runs: int, threshold: float) -> bool:
+    """Is a condition's outcome against the threshold settled after these of its `runs`
+    check runs: too many failures to reach it, or enough successes?"""
+    needed = int(np.ceil(threshold * runs - 1e-9))
+    return len(hits) - sum(hits) > runs - needed or sum(hits) >= needed
 
 
 def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:

@@ -30,6 +30,13 @@ def area_cells(cfg: Config, shape: tuple[int, int], margin: float) -> np.ndarray
     return np.array([[in_area(cfg, xy, margin) for xy in row] for row in cells], float)
 
 
+def toy_in_area(toy: np.ndarray, cells: np.ndarray) -> bool:
+    """The goal test on a toy channel: at least half of the toy it shows (and some toy) lies on
+    the area's `cells` (`area_cells`)."""
+    total = float(toy.sum())
+    return total >= 0.5 and float((toy * cells).sum()) >= 0.5 * total
+
+
 @dataclass
 class Step:
     afforded: list[str]
@@ -85,9 +92,7 @@ class Lab:
         is a forward model's blend of the outcomes it was trained on, a skill that retrieves in
         two runs of three a blend of the toy in the area and elsewhere: its centroid can fall
         outside the area although most of the toy is in it (docs/model.md, The lab)."""
-        toy = np.asarray(image)[0]
-        total = float(toy.sum())
-        return total >= 0.5 and float((toy * self._area_cells).sum()) >= 0.5 * total
+        return toy_in_area(np.asarray(image)[0], self._area_cells)
 
     def new_q(self) -> LinearQ:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))

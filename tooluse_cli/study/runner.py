@@ -63,7 +63,7 @@ def free_play_trials(cfg: Config, events: int) -> int:
     L, conds = cfg.learning, len(cfg.conditions)
     runs = conds + L.focus_repeats
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
-    check = L.competence_runs // min(L.competence_rounds, L.competence_runs)
+    check = L.competence_runs // L.check_rounds
     focus = (L.pibb_updates * L.pibb_samples * runs + (L.final_candidates + 1) * L.final_repeats * runs
              + check * conds * (L.refocus_limit > 0))
     samples = L.extrinsic_samples or L.pibb_samples
