@@ -9,7 +9,7 @@ library took when it was learned. Writes benchmarks/results/free_play_<profile>[
 (the suffix when not 2 workers: `--workers 1` is the one-core measurement).
 
 Reliability (a skill achieves its outcome from some condition with >= 0.8 under motor noise) is
-judged twice: on the library's own rates (`learning.affordance_repeats` runs per condition, 3 in
+judged twice: on the library's own rates (`learning.affordance.repeats` runs per condition, 3 in
 the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh noisy runs
 (phases/reliability.py; 0 skips them). 40 by default: near 0.8 a rate on n runs has a standard
 error of 0.4/sqrt(n), 0.13 on 10 runs, which is as wide as the margins the claim is about
@@ -23,7 +23,8 @@ import time
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+from tooluse_cli.phases.intrinsic import get_or_learn_library
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.phases.reliability import success_rates
 from tooluse_cli.provenance import provenance
 from tooluse_cli.report import trials_by_kind

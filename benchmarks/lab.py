@@ -18,7 +18,7 @@ import numpy as np
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.phases.intrinsic import resolve_detectors
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
 from tooluse_cli.study.measures import lab_measure, lab_settings, lab_targets

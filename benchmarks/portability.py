@@ -68,7 +68,8 @@ def child(out: Path) -> None:
     from tooluse_cli import kernels
     from tooluse_cli.config import load_config
     from tooluse_cli.executors import SerialExecutor
-    from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.phases.lab import run_infant_lab
     from tooluse_cli.plugins import lab_strategies
 

@@ -16,7 +16,7 @@ import time
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.phases.intrinsic import resolve_detectors
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
 from tooluse_cli.study.measures import route_targets, routes_measure

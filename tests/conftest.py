@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-NUMPY_ONLY = {"test_config", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
+NUMPY_ONLY = {"test_config", "test_planning", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
               "test_plugins", "test_statistics"}
 
 
@@ -72,7 +72,8 @@ def tiny_library(tiny_cfg, tmp_path_factory):
 
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.mind.library import SkillLibrary
-    from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.plugins import resolve_detectors
     from tests.settings import TINY_DETECTORS, TINY_SEED
 
     def learn():

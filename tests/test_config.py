@@ -18,7 +18,7 @@ def test_precedence_profile_file_then_set(tmp_path):
     f.write_text("[lab]\ntests = 7\n[physics]\ntime_step = 0.002\n")
     cfg = load_config("paper", f, ["physics.time_step=0.001"])
     assert cfg.lab.tests == 7 and cfg.physics.time_step == 0.001
-    assert cfg.learning.pibb_samples == load_config("paper").learning.pibb_samples   # the profile's
+    assert cfg.learning.pibb.samples == load_config("paper").learning.pibb.samples   # the profile's
 
 
 def test_a_partial_nested_table_keeps_its_other_fields():
@@ -52,7 +52,7 @@ def test_partial_condition_refines_defaults():
     ("conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]", r"J1 = 10.0 deg is outside Table I"),
     ("nonsense", r"expected key=value"),
     ("physics.kd=[-5, 6, 3, 2, 0.6, 0.6, 0.6]", r"`physics.kd.0`: Input should be greater than or equal to 0"),
-    ("learning.pibb_patience=0", r"`learning.pibb_patience`: Input should be greater than or equal to 1"),
+    ("learning.pibb.patience=0", r"`learning.pibb.patience`: Input should be greater than or equal to 1"),
 ])
 def test_bad_values_name_the_key(override, message):
     with pytest.raises(ConfigError, match=message):

@@ -9,7 +9,8 @@ import pytest
 from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
-from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+from tooluse_cli.phases.intrinsic import FreePlay
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.report import explore_summary
 from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
 from tests.test_cli import tooluse
@@ -103,26 +104,26 @@ def _occurrences(lib):    # exploration does not depend on what was learned, onl
 
 def _check_focus(library, L):
     """The log follows the focus rule. An event is novel from its first occurrence until it is
-    inhibited; it is focused on at its `event_starts`-th occurrence and, with refocus, at each
-    later novel one, until a focus reaches the competence threshold or 1 + `refocus_limit`
+    inhibited; it is focused on at its `learning.focus.starts`-th occurrence and, with refocus, at each
+    later novel one, until a focus reaches the competence threshold or 1 + `learning.competence.refocus_limit`
     focuses were spent."""
     for name in set(library.skills) - {"P", "R"}:
         seen = [e for e in library.event_log if name in e["events"]]
         novel = [e for e in seen if name in e["novel"]]
         assert library.skills[name].discovered_at_trial == seen[0]["trial"]
         assert novel == seen[:len(novel)]
-        if L.refocus_limit == 0:
-            assert len(novel) == min(L.event_starts, len(seen)), (name, len(seen), len(novel))
+        if L.competence.refocus_limit == 0:
+            assert len(novel) == min(L.focus.starts, len(seen)), (name, len(seen), len(novel))
             assert not any("competence" in e for e in seen)
             continue
-        assert not any(name in e.get("competence", {}) for e in novel[:L.event_starts - 1])
-        rates = [e["competence"][name] for e in novel[L.event_starts - 1:]]
-        assert len(rates) <= 1 + L.refocus_limit
-        assert all(r < L.competence_threshold for r in rates[:-1]), (name, rates)
+        assert not any(name in e.get("competence", {}) for e in novel[:L.focus.starts - 1])
+        rates = [e["competence"][name] for e in novel[L.focus.starts - 1:]]
+        assert len(rates) <= 1 + L.competence.refocus_limit
+        assert all(r < L.competence.threshold for r in rates[:-1]), (name, rates)
         # one condition's share of its runs (a curtailed check's: of up to competence_runs)
-        assert all(any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence_runs + 1)) for r in rates)
+        assert all(any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence.runs + 1)) for r in rates)
         if len(novel) < len(seen):     # inhibited: competent, or out of refocuses
-            assert rates[-1] >= L.competence_threshold or len(rates) == 1 + L.refocus_limit, (name, rates)
+            assert rates[-1] >= L.competence.threshold or len(rates) == 1 + L.competence.refocus_limit, (name, rates)
 
 
 def _learn(overrides):
@@ -136,7 +137,7 @@ def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
     learned from the best of those K actions); one seen fewer times is learned after exploration.
     The default, 1, focuses at the first occurrence."""
     _check_focus(tiny_library, tiny_cfg.learning)
-    cfg, later = _learn(["learning.event_starts=3", "learning.refocus_limit=0"])
+    cfg, later = _learn(["learning.focus.starts=3", "learning.competence.refocus_limit=0"])
     _check_focus(later, cfg.learning)
     assert _occurrences(later) == _occurrences(tiny_library)
     # (Whether the later focus changes a skill's parameters depends on the draws: the first of
@@ -146,7 +147,7 @@ def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
 def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     """Competence-based inhibition: a skill whose check falls short of the threshold leaves its
     event novel, and the event's next occurrence makes the infant learn again."""
-    cfg, again = _learn(["learning.refocus_limit=2", "learning.competence_runs=4"])
+    cfg, again = _learn(["learning.competence.refocus_limit=2", "learning.competence.runs=4"])
     _check_focus(again, cfg.learning)
     assert _occurrences(again) == _occurrences(tiny_library)
     focuses = {n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS}
@@ -196,7 +197,7 @@ def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
         rng = np.random.default_rng(0)
         assert np.array_equal(fp._choose(task, lucky, works, conditions, rng), works)
         trials = fp.trials
-        unchecked = FreePlay(load_config(overrides=TINY + ["learning.final_candidates=0"]), TINY_SEED,
+        unchecked = FreePlay(load_config(overrides=TINY + ["learning.final.candidates=0"]), TINY_SEED,
                              resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
         assert np.array_equal(unchecked._choose(task, lucky, still, conditions, rng), still)
     assert trials == 2 * len(conditions) and unchecked.trials == 0
@@ -227,7 +228,7 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
 
 def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_library, tiny_cfg):
     """Every PI^BB sample (and the final check) runs once from every condition and
-    `focus_repeats` times more from the condition whose action produced the event."""
+    `learning.focus.repeats` times more from the condition whose action produced the event."""
     class Recording(SerialExecutor):
         def map(self, fn, items):
             items = list(items)
@@ -236,13 +237,13 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
 
     L = tiny_cfg.learning
     for repeats in (0, 2):
-        cfg = load_config(overrides=TINY + [f"learning.focus_repeats={repeats}"])
+        cfg = load_config(overrides=TINY + [f"learning.focus.repeats={repeats}"])
         with Recording(cfg) as ex:
             ex.starts = []
             fp = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
-            fp.learn(fp.tasks["S"], [serial_library.skills["S"].theta], list(fp.states), L.pibb_updates,
+            fp.learn(fp.tasks["S"], [serial_library.skills["S"].theta], list(fp.states), L.pibb.updates,
                      seen_in=["far_side"])
-        runs = L.pibb_updates * L.pibb_samples + (L.final_candidates + 1) * L.final_repeats
+        runs = L.pibb.updates * L.pibb.samples + (L.final.candidates + 1) * L.final.repeats
         by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
         # the start itself is evaluated once from every condition, before PI^BB
         assert by_condition == {c: 1 + runs * (1 + repeats * (c == "far_side")) for c in fp.states}
@@ -272,9 +273,9 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
     from tooluse_cli.report import trials_by_kind
     lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)
     parts = lib.trials_by_part
-    assert sum(parts.values()) == lib.trials and parts["explore"] == L.explore_trials
+    assert sum(parts.values()) == lib.trials and parts["explore"] == L.explore.trials
     events = [n for n, s in lib.skills.items() if s.origin == "event"]
-    assert parts["affordances"] == len(lib.skills) * conds * L.affordance_repeats + len(events) * conds * len(lib.skills)
+    assert parts["affordances"] == len(lib.skills) * conds * L.affordance.repeats + len(events) * conds * len(lib.skills)
     for name in lib.skills:
         assert parts[f"{name}/pibb"] > 0 and parts[f"{name}/final"] > 0
         assert (f"{name}/competence" in parts) == (name in events)
@@ -292,12 +293,12 @@ def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_l
     decision is the full check's, on fewer runs."""
     checks = {}
     for rounds in (1, 4):
-        cfg, play = _play(["learning.competence_runs=8", f"learning.competence_rounds={rounds}"])
+        cfg, play = _play(["learning.competence.runs=8", f"learning.competence.rounds={rounds}"])
         with play.ex:
             task = play.tasks["T"]
             checks[rounds] = play.check_hits(task, tiny_library.skills["T"].theta, attempt=0), play.trials
     (full, full_trials), (short, short_trials) = checks[1], checks[4]
-    thr, n = cfg.learning.competence_threshold, 8
+    thr, n = cfg.learning.competence.threshold, 8
     may_fail = n - int(np.ceil(thr * n - 1e-9))
     for c, hits in short.items():
         assert hits == full[c][:len(hits)] and len(full[c]) == n, c
@@ -312,7 +313,7 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
     """pibb_patience: the updates end at the first one whose samples' mean cost has not fallen
     below the lowest so far for `patience` updates (recomputed here from the costs PI^BB saw)."""
     from tooluse_cli.motor import Plateau
-    cfg, play = _play(["learning.pibb_updates=6", "learning.pibb_patience=1"])
+    cfg, play = _play(["learning.pibb.updates=6", "learning.pibb.patience=1"])
     task, seen = play.tasks["T"], []
 
     class Watched:              # the real task, its costs recorded as PI^BB gets them
@@ -323,12 +324,12 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
 
     conds = list(play.states)
     with play.ex:
-        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.pibb_updates)
-    per_update = cfg.learning.pibb_samples * len(conds)
-    final = (cfg.learning.final_candidates + 1) * cfg.learning.final_repeats * len(conds)
+        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.pibb.updates)
+    per_update = cfg.learning.pibb.samples * len(conds)
+    final = (cfg.learning.final.candidates + 1) * cfg.learning.final.repeats * len(conds)
     updates = (len(seen) - len(conds) - final) // per_update
     assert len(conds) + updates * per_update + final == len(seen)
     means = [np.mean(seen[len(conds) + u * per_update:len(conds) + (u + 1) * per_update]) for u in range(updates)]
     plateau = Plateau(1)
-    expected = next((u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb_updates)
+    expected = next((u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb.updates)
     assert updates == expected and 2 <= updates <= 6

@@ -47,7 +47,7 @@ def test_only_afforded_skills_are_candidates_and_all_when_none_is(tiny_cfg, tiny
     gated = 0
     for c, img in tiny_library.condition_images.items():
         aff = L.affordances(img)
-        above = [a for a, p in aff.items() if p > tiny_cfg.learning.affordance_threshold]
+        above = [a for a, p in aff.items() if p > tiny_cfg.learning.affordance.threshold]
         assert L.afforded(img) == (above or list(L.skills)), c
         gated += 0 < len(above) < len(L.skills)
     assert gated, "no condition affords some skills and not others: the gate is not exercised"

@@ -84,7 +84,7 @@ def test_store_keys_and_reuse(tmp_path):
     key = library_key(cfg, 3, ["S"])
     assert key != library_key(cfg, 4, ["S"]) and key != library_key(cfg, 3, ["S", "N"])
     assert key == library_key(load_config(overrides=["lab.tests=3"]), 3, ["S"])   # the lab is not free play
-    assert key != library_key(load_config(overrides=["learning.pibb_updates=2"]), 3, ["S"])
+    assert key != library_key(load_config(overrides=["learning.pibb.updates=2"]), 3, ["S"])
     store = RunStore(tmp_path / "store")
     assert store.get_library(key) is None
     store.put_library(key, _library())
@@ -107,13 +107,13 @@ def test_store_from_another_schema_or_corrupt_is_refused(tmp_path):
 
 def test_an_unset_optional_setting_leaves_library_keys_as_they_were():
     cfg = load_config()
-    assert cfg.learning.extrinsic_samples is None
+    assert cfg.learning.extrinsic.samples is None
     key = library_key(cfg, 3, ["S"])
     data = cfg.model_dump(mode="json")
-    del data["learning"]["extrinsic_samples"]         # as if the setting did not exist
+    del data["learning"]["extrinsic"]["samples"]         # as if the setting did not exist
     from tooluse_cli.store import _library_key
     assert _library_key(data, 3, ["S"]) == key
-    assert library_key(load_config(overrides=["learning.extrinsic_samples=16"]), 3, ["S"]) != key
+    assert library_key(load_config(overrides=["learning.extrinsic.samples=16"]), 3, ["S"]) != key
 
 
 def test_a_lab_setting_key_reads_back():

@@ -177,7 +177,7 @@ def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
     skills are shaped for."""
     (x, y), (cx, cy), half = cfg.conditions["close"].toy_xy, cfg.scene.area_centre, cfg.scene.area_size / 2
     gap = np.hypot(max(abs(x - cx) - half, 0.0), max(abs(y - cy) - half, 0.0))
-    assert gap >= 0.06 - 1e-9 and gap >= 2 * cfg.learning.event_shaping_cap
+    assert gap >= 0.06 - 1e-9 and gap >= 2 * cfg.learning.event.shaping_cap
 
 
 @pytest.mark.parametrize("condition", ["close", *FAR])
@@ -263,12 +263,12 @@ def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
 @pytest.mark.parametrize("condition", FAR)
 def test_a_hook_leaves_the_tool_at_the_toy_as_the_eye_sees_it(world, ik, cfg, condition):
     """MODEL.md §3: a directional event skill must end with the tool at the toy (within
-    `learning.event_tool_margin`, as the eye sees it): the scripted hook from every far posture
+    `learning.event.tool_margin`, as the eye sees it): the scripted hook from every far posture
     does, and a swing that leaves the tool over the table does not."""
     from tooluse_cli.phases.rollouts import rollout_of
     start = world.condition_state(condition)
     xy = cfg.conditions[condition].toy_xy
     hook = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (0.037, 0, 0.02)]), start))
-    assert hook.change.tool_gap <= cfg.learning.event_tool_margin, hook.change.tool_gap
+    assert hook.change.tool_gap <= cfg.learning.event.tool_margin, hook.change.tool_gap
     away = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (-0.02, -0.15, _UP)]), start))
-    assert away.change.tool_gap > 3 * cfg.learning.event_tool_margin, away.change.tool_gap
+    assert away.change.tool_gap > 3 * cfg.learning.event.tool_margin, away.change.tool_gap

@@ -103,7 +103,7 @@ def test_a_detector_without_detect_is_skipped_and_the_others_stay(tmp_path):
 def test_a_detector_whose_detect_raises_names_its_plugin(tmp_path, detect, message):
     from tests.settings import TINY
     path = plugin_dir(tmp_path, {"third": DETECTOR.replace("{detect}", detect)})
-    sets = [a for s in TINY for a in ("--set", s)] + ["--set", "learning.explore_trials=4"]
+    sets = [a for s in TINY for a in ("--set", s)] + ["--set", "learning.explore.trials=4"]
     out = tooluse(path, "explore", "--detectors", "Z,N", "--store", str(tmp_path / "store"),
                   "--workers", "1", *sets, timeout=300)
     if message is None:

@@ -55,10 +55,10 @@ def test_a_tiny_sweep_runs_resumes_and_reports(tmp_path):
 
 def test_bad_vary_is_one_error_line_before_any_work(tmp_path):
     for vary, says in (("learning.no_such_key=1,2", "unknown key `learning.no_such_key`"),
-                       ("learning.pibb_h=1,,2", "an empty value"),
-                       ("learning.pibb_h=nan,2", "learning.pibb_h"),
+                       ("learning.pibb.h=1,,2", "an empty value"),
+                       ("learning.pibb.h=nan,2", "learning.pibb.h"),
                        ("novalue", "expected KEY=V1,V2"),
-                       ("learning.pibb_h=2,2", "a value given twice")):
+                       ("learning.pibb.h=2,2", "a value given twice")):
         out = _sweep(tmp_path, vary)
         assert out.returncode == 2, (vary, out.stderr)
         lines = out.stderr.strip().splitlines()

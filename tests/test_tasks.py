@@ -4,7 +4,7 @@ import pytest
 
 from tooluse_cli.config import load_config
 from tooluse_cli.mind.tasks import PullTask, detour, make_tasks
-from tooluse_cli.phases.intrinsic import resolve_detectors
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.phases.rollouts import rollout_of
 from tooluse_cli.sim.scripted import blade_path, scripted_action
 
@@ -28,10 +28,10 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     round_it = [(x + 0.04, y + 0.12, 0.03), (x - 0.06, y + 0.12, 0.03), (area[0] + 0.035, area[1], 0.03)]
     r = rollout_of(world, world.run_trial(blade_path(ik, start.posture, round_it, tilt_deg=40.0,
                                                     yaw_deg=45.0), start))
-    assert np.linalg.norm(r.toy_displacement[:2]) < cfg.learning.pull_toy_tolerance
-    assert detour(r.tip_path) > cfg.learning.pull_max_detour
+    assert np.linalg.norm(r.toy_displacement[:2]) < cfg.learning.pull.toy_tolerance
+    assert detour(r.tip_path) > cfg.learning.pull.max_detour
     assert not PullTask(cfg).success(r)
-    loose = load_config(overrides=["learning.pull_max_detour=0.5"])
+    loose = load_config(overrides=["learning.pull.max_detour=0.5"])
     assert PullTask(loose).success(r)
     assert PullTask(cfg).cost(r) > PullTask(loose).cost(r)
 
@@ -40,7 +40,7 @@ def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, i
     """N's cost (MODEL.md §3): a push north that ends with the tool at the toy earns the bonus;
     a push the wrong way (south) costs no more than a miss, so a skill whose event comes from
     some conditions only is not pushed to do nothing; a run that moves the toy further than
-    `event_push_limit` fails its event and costs at least the bonus plus what it goes beyond
+    `learning.event.push_limit` fails its event and costs at least the bonus plus what it goes beyond
     (an event skill is a push, not a retrieval), and one that ends with the tool away from the
     toy produces no event."""
     import dataclasses
@@ -52,20 +52,20 @@ def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, i
           for kind in ("N", "S", "miss")}
     north, south = seen_shift(rs["N"].change), seen_shift(rs["S"].change)
     assert 0.05 < north < 0.08 and south > 0.08          # the scripted N pushes ~6 cm, S drags ~10
-    assert rs["N"].change.tool_gap <= cfg.learning.event_tool_margin < rs["miss"].change.tool_gap
+    assert rs["N"].change.tool_gap <= cfg.learning.event.tool_margin < rs["miss"].change.tool_gap
 
     def task(c):
         return make_tasks(c, resolve_detectors(c, ["N"]))["N"]
 
-    default, roomy = task(cfg), task(load_config(overrides=["learning.event_push_limit=0.08"]))
+    default, roomy = task(cfg), task(load_config(overrides=["learning.event.push_limit=0.08"]))
     assert roomy.success(rs["N"]) and roomy.cost(rs["N"]) < -BONUS
     assert roomy.cost(rs["miss"]) == 0.0 and not roomy.success(rs["miss"])
     assert roomy.cost(rs["S"]) == pytest.approx(BONUS + south - 0.08)
     # the default limit (5 cm) makes the same push a drag: no event, the bonus as a cost
     assert not default.success(rs["N"])
-    assert default.cost(rs["N"]) == pytest.approx(BONUS + north - cfg.learning.event_push_limit)
-    stiff = task(load_config(overrides=["learning.event_push_penalty=10"]))
-    assert stiff.cost(rs["N"]) == pytest.approx(BONUS + 10 * (north - cfg.learning.event_push_limit))
+    assert default.cost(rs["N"]) == pytest.approx(BONUS + north - cfg.learning.event.push_limit)
+    stiff = task(load_config(overrides=["learning.event.push_penalty=10"]))
+    assert stiff.cost(rs["N"]) == pytest.approx(BONUS + 10 * (north - cfg.learning.event.push_limit))
     # the same push ending with the tool 5 cm from the toy: no event, and no bonus
     away = dataclasses.replace(rs["N"], change=dataclasses.replace(rs["N"].change, tool_gap=0.05))
     assert not roomy.success(away) and roomy.cost(away) > roomy.cost(rs["N"]) + BONUS

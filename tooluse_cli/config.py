@@ -151,118 +151,203 @@ def default_hooked_starts() -> dict[str, ConditionConfig]:
             for name, q in postures.items()}
 
 
-class LearningConfig(_Section):
-    """Free play: exploration, PI^BB, affordances and forward models (docs/model.md)."""
+class DmpConfig(_Section):
+    """The motor primitive (docs/model.md, Motor skills)."""
+    # Gaussian basis functions per joint.
     n_basis: Annotated[int, Field(ge=2, le=50)] = 10
-    dmp_samples: Annotated[int, Field(ge=11, le=1001)] = 101
-    # Exploration: goal = current posture + N(0, goal_sigma) rad, weights ~ N(0, weight_sigma).
-    explore_trials: Annotated[int, Field(ge=0, le=100_000)] = 600
-    explore_weight_sigma: Sigma = 0.5
-    explore_goal_sigma: Sigma = 0.4
-    explore_batch: Annotated[int, Field(ge=1, le=256)] = 8
-    # PI^BB on each skill: K samples per update, each run from every condition.
-    # An event's skill is learned once the event has occurred this many times, from the best
-    # of the actions that produced it (1, the paper's: at its first occurrence; docs/model.md).
-    event_starts: Count = 1
-    # Each PI^BB sample of an event skill is run once from every condition and this many times
-    # more from the condition where its start produced the event (0: every condition alike).
-    focus_repeats: Annotated[int, Field(ge=0, le=50)] = 2
-    # Competence-based inhibition (the paper's infant "actively exercises multiple times to
-    # cause the event so as to learn to produce it reliably"): after a focus the skill is run
-    # competence_runs times from every condition with motor noise; the event is inhibited once
-    # the best condition's rate reaches competence_threshold, else its next occurrence makes
-    # the infant focus again, at most refocus_limit more times, keeping the most competent
-    # skill (0: inhibited after the first focus, no check run; docs/model.md). The threshold
-    # sits above the 0.8 a reliable skill must reach: the best of four conditions' 20-run
-    # rates reads high, by about one standard error (0.09) for a skill at 0.8. Ten refocuses:
-    # in the paper infants only T ever needs more than five, and two of the four T skills
-    # still short after five pass a later check (docs/model.md).
+    # Samples of the desired joint path over the trial.
+    samples: Annotated[int, Field(ge=11, le=1001)] = 101
+
+
+class ExploreConfig(_Section):
+    """Exploration: random DMPs babbling around the condition's posture."""
+    # Exploratory actions per infant (always all of them: free play stays separable).
+    trials: Annotated[int, Field(ge=0, le=100_000)] = 600
+    # Weights ~ N(0, weight_sigma); goal = the condition's posture + N(0, goal_sigma) rad.
+    weight_sigma: Sigma = 0.5
+    goal_sigma: Sigma = 0.4
+    # Exploratory actions run side by side on the executor.
+    batch: Annotated[int, Field(ge=1, le=256)] = 8
+
+
+class FocusConfig(_Section):
+    """Focusing on a novel IM event: where its skill's PI^BB starts and practises."""
+    # The event's occurrences before the infant focuses on it (1: at its first, as the paper).
+    starts: Count = 1
+    # Each PI^BB sample runs once from every condition and this many times more from the one
+    # where its start produced the event (0: every condition alike).
+    repeats: Annotated[int, Field(ge=0, le=50)] = 2
+
+
+class CompetenceConfig(_Section):
+    """Competence-based inhibition: after a focus the skill is checked; the event stays novel
+    (and refocuses at its next occurrence) until the check reaches the threshold or the
+    refocuses run out (docs/model.md, Free play)."""
+    # Further focuses at most (0: inhibited after the first, no check run).
     refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
-    competence_runs: Count = 20
-    # ... run in this many rounds (at most one per run), a condition stopping once the threshold
-    # is settled for it (1: all at once). 4: the same inhibitions on 3.3x fewer check runs, the
-    # route probe and lab no worse on three paper infants (benchmarks/README.md, issue 28).
-    competence_rounds: Count = 4
-    competence_threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
-    pibb_samples: Annotated[int, Field(ge=2, le=256)] = 8
-    pibb_updates: Annotated[int, Field(ge=0, le=500)] = 6
-    pibb_h: Annotated[float, Field(gt=0, le=1000)] = 10.0
-    pibb_decay: Annotated[float, Field(gt=0, le=1)] = 0.9
-    # PI^BB stops early once its samples' mean cost has not fallen for this many updates
-    # (None: every update is run). 2 took 0.76x the trials, and R's and P's a third, but lost
-    # far success and hooks on three paper infants: off (benchmarks/README.md, issue 28).
-    pibb_patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
-    pibb_weight_sigma: Sigma = 0.25
-    pibb_goal_sigma: Sigma = 0.15
-    # The skill kept: the final_candidates cheapest evaluated parameter vectors and PI^BB's
-    # mean, each run final_repeats more times from every condition; the cheapest on those runs
-    # (0: the cheapest evaluated, on its single noisy run). 1 (was 3): half the repeats, no
-    # worse with the curtailed checks on three paper infants (issue 28).
-    final_candidates: Annotated[int, Field(ge=0, le=100)] = 1
-    final_repeats: Annotated[int, Field(ge=1, le=100)] = 2
-    # An event skill's shaping: the toy's shift along its direction counts up to this (m), well
-    # below the 6 cm the toy must travel to the area, so an event skill is a push, not a
-    # retrieval (docs/model.md, the two-step structure); the success bonus then rewards producing the event reliably.
-    event_shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
-    # Any event skill's run that moves the toy further than this (m, as the eye sees it) costs
-    # in proportion to what it goes beyond, whatever its event: with the cap alone nothing
-    # stopped a push from going on into the area (seed 1's S retrieved from far_side in 5 of
-    # 20 noisy runs, seed 3's T in 3). Below the 6 cm to the area, twice the cap.
-    event_push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
-    # ... at this cost per metre beyond it (the success bonus is 0.2).
-    event_push_penalty: Annotated[float, Field(ge=0, le=100)] = 1.0
-    # A directional event skill (N, E, W, S) moves the toy with the tool (MODEL.md §3): a run
-    # produces its event only when at its end the tool is still within this of the toy, as the
-    # eye sees it (blade and toy outlines back-projected onto the table at the toy's mid
-    # height), and the toy moved less than event_push_limit; beyond the limit the run fails
-    # its event and costs at least the success bonus.
-    event_tool_margin: Annotated[float, Field(gt=0, le=0.2)] = 0.015
-    # An event skill's competence (when its event is inhibited): the best condition's rate
-    # ("best"), or the best far condition's ("far": a skill the far postures afford must work
-    # from them, MODEL.md §3; not their mean, which a 0.9 threshold would make every event
-    # refocus to its limit: ~420 trials a focus).
-    competence_over: Literal["best", "far"] = "far"
-    # R practises from `close` (counted this many times) and from every `hooked_starts` state,
-    # so that it retrieves from wherever a hooking skill leaves the tool (false: `close` alone).
-    retrieve_from_hooked: bool = True
-    # ... as gated primitives (MODEL.md §3): one DMP learned from `close`, one from the hooked
-    # starts, an execution running the one whose practice start is nearest its start posture
-    # (motor/gated.py); false: one DMP for every start (close counted retrieve_close_weight times).
-    retrieve_gated: bool = True
-    retrieve_close_weight: Annotated[int, Field(ge=1, le=10)] = 4
-    # R and P (extrinsic) get their own budget of updates: every infant practises them. 20: R
-    # practising from close (x4) and five hooked starts retrieved from close in 0.95, 0.95,
-    # 0.8, 1.0 of 20 noisy runs (seeds 0-3) against 0.8, 0.8, 0.7, 0.6 with 10 updates and
-    # close counted twice.
-    extrinsic_updates: Annotated[int, Field(ge=0, le=500)] = 20
-    # ... with this many PI^BB samples per update (None: pibb_samples, as for event skills).
-    extrinsic_samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
-    # ... starting from the best of this many of the best exploratory actions under their cost.
-    extrinsic_starts: Count = 5
-    # Practice runs with the infant's motor noise, so skills come out robust to it; a skill
-    # learned from one condition (R) runs each sample this many times.
-    practice_with_noise: bool = True
-    single_condition_repeats: Annotated[int, Field(ge=1, le=100)] = 3
-    # Motor noise of the executions that train affordances and forward models.
-    motor_noise_weight: Annotated[float, Field(ge=0, le=10)] = 0.05
-    motor_noise_goal: Annotated[float, Field(ge=0, le=10)] = 0.03
-    affordance_repeats: Annotated[int, Field(ge=1, le=100)] = 3
-    affordance_threshold: Annotated[float, Field(gt=0, lt=1)] = 0.5
-    # Gaussian-kernel width on the abstraction (Euclidean distance of the (2, 24, 32) images).
-    kernel_bandwidth: Annotated[float, Field(gt=0, le=1000)] = 0.5
-    # P brings the tool tip in "without the object": the toy must move less than this (m).
-    pull_toy_tolerance: Annotated[float, Field(gt=0, le=1)] = 0.01
-    # ... and it is a pull: the tip rises at most this much above where it started (m).
-    pull_max_lift: Annotated[float, Field(gt=0, le=1)] = 0.03
-    # ... nor sideways: the tip strays at most this far from the straight line between where it
-    # started and ended (m). Below the 7.5 cm (the blade's half-width and the toy's radius) a
-    # blade hooked behind the toy must stray to get past it, so from `close` a pull drags the toy.
-    pull_max_detour: Annotated[float, Field(gt=0, le=1)] = 0.06
+    # Noisy check runs per condition, and the rounds they run in (a condition stops once the
+    # threshold is settled for it; 1: all at once).
+    runs: Count = 20
+    rounds: Count = 4
+    # The success rate (of `over`) at which the event is inhibited.
+    threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
+    # Whose rate: the best condition's ("best") or the best far condition's ("far").
+    over: Literal["best", "far"] = "far"
 
     @property
     def check_rounds(self) -> int:
-        """The competence check's rounds: at most one per run."""
-        return min(self.competence_rounds, self.competence_runs)
+        """The check's rounds: at most one per run."""
+        return min(self.rounds, self.runs)
+
+
+class PibbConfig(_Section):
+    """PI^BB (docs/model.md, Motor skills): K samples per update, each run from every practice
+    start with motor noise."""
+    samples: Annotated[int, Field(ge=2, le=256)] = 8
+    updates: Annotated[int, Field(ge=0, le=500)] = 6
+    # Eliteness: weights exp(-h (J - min) / (max - min)).
+    h: Annotated[float, Field(gt=0, le=1000)] = 10.0
+    # Exploration noise: per-parameter sigma on weights and on the goal (rad), decayed by
+    # `decay` per update.
+    weight_sigma: Sigma = 0.25
+    goal_sigma: Sigma = 0.15
+    decay: Annotated[float, Field(gt=0, le=1)] = 0.9
+    # Stop once the samples' mean cost has not fallen for this many updates (unset: never).
+    patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
+
+
+class FinalConfig(_Section):
+    """The skill kept after PI^BB: the `candidates` cheapest evaluated parameter vectors and
+    PI^BB's mean, each run `repeats` more times from every practice start; the cheapest on
+    those fresh runs (0 candidates: the cheapest evaluated, on its one noisy run)."""
+    candidates: Annotated[int, Field(ge=0, le=100)] = 1
+    repeats: Annotated[int, Field(ge=1, le=100)] = 2
+
+
+class EventConfig(_Section):
+    """What an event skill's cost asks (mind/tasks.py; docs/model.md, Costs)."""
+    # The toy's shift along the event's direction counts up to this (m): a push, not a
+    # retrieval (the toy must travel 6 cm to the area).
+    shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
+    # A run moving the toy further than this (m, as the eye sees it) costs `push_penalty` per
+    # metre beyond it, whatever its event; a directional event beyond it fails.
+    push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
+    push_penalty: Annotated[float, Field(ge=0, le=100)] = 1.0
+    # A directional event (N, E, W, S) needs the tool within this of the toy at the end (m,
+    # as the eye sees it): it moves the toy with the tool.
+    tool_margin: Annotated[float, Field(gt=0, le=0.2)] = 0.015
+
+
+class ExtrinsicConfig(_Section):
+    """R and P, learned after exploration on the experimenter's reward."""
+    # PI^BB updates, and samples per update (unset: `pibb.samples`).
+    updates: Annotated[int, Field(ge=0, le=500)] = 20
+    samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
+    # PI^BB starts from the best of this many of the best exploratory actions under its cost.
+    starts: Count = 5
+
+
+class RetrieveConfig(_Section):
+    """Where R practises (docs/model.md, R and P)."""
+    # From `close` and every `hooked_starts` state (false: `close` alone).
+    from_hooked: bool = True
+    # As gated primitives: one DMP from `close`, one from the hooked starts, an execution
+    # running the one whose practice start is nearest (false: one DMP for every start).
+    gated: bool = True
+    # With one DMP for every start: `close` counted this many times among them.
+    close_weight: Annotated[int, Field(ge=1, le=10)] = 4
+
+
+class PracticeConfig(_Section):
+    """How practice runs are made."""
+    # Every practice run with the infant's motor noise (skills come out robust to it).
+    noise: bool = True
+    # A skill practised from one start runs each sample this many times.
+    single_condition_repeats: Annotated[int, Field(ge=1, le=100)] = 3
+
+
+class MotorNoiseConfig(_Section):
+    """The infant's motor noise: theta + N(0, sigma) on the DMP weights and on the goal (rad),
+    in the executions that train affordances and forward models, in practice and in the lab."""
+    weight: Annotated[float, Field(ge=0, le=10)] = 0.05
+    goal: Annotated[float, Field(ge=0, le=10)] = 0.03
+
+
+class AffordanceConfig(_Section):
+    """Affordances and forward models: one Gaussian-kernel regressor on the abstraction."""
+    # Noisy executions of every skill from every condition that train them.
+    repeats: Annotated[int, Field(ge=1, le=100)] = 3
+    # A skill is afforded in an image when its affordance exceeds this.
+    threshold: Annotated[float, Field(gt=0, lt=1)] = 0.5
+    # Kernel width (Euclidean distance of the (2, 24, 32) images; conditions lie 1.9-2.3 apart).
+    kernel_bandwidth: Annotated[float, Field(gt=0, le=1000)] = 0.5
+
+
+class PullConfig(_Section):
+    """P brings the tool tip into the area "without the object", by a pull."""
+    # The toy moves less than this (m).
+    toy_tolerance: Annotated[float, Field(gt=0, le=1)] = 0.01
+    # The tip rises at most this above where it started (m).
+    max_lift: Annotated[float, Field(gt=0, le=1)] = 0.03
+    # ... and strays at most this from the straight line between where it started and ended
+    # (m): below the 7.5 cm a blade hooked behind the toy must stray to pass it.
+    max_detour: Annotated[float, Field(gt=0, le=1)] = 0.06
+
+
+class LearningConfig(_Section):
+    """Free play: exploration, PI^BB, affordances and forward models (docs/model.md), one
+    table a part (`[learning.pibb]`, `--set learning.pibb.samples=4`)."""
+    dmp: DmpConfig = DmpConfig()
+    explore: ExploreConfig = ExploreConfig()
+    focus: FocusConfig = FocusConfig()
+    competence: CompetenceConfig = CompetenceConfig()
+    pibb: PibbConfig = PibbConfig()
+    final: FinalConfig = FinalConfig()
+    event: EventConfig = EventConfig()
+    extrinsic: ExtrinsicConfig = ExtrinsicConfig()
+    retrieve: RetrieveConfig = RetrieveConfig()
+    practice: PracticeConfig = PracticeConfig()
+    motor_noise: MotorNoiseConfig = MotorNoiseConfig()
+    affordance: AffordanceConfig = AffordanceConfig()
+    pull: PullConfig = PullConfig()
+
+
+# The flat keys of library schema 3 and their homes since schema 4, for the error that meets
+# an old config file or --set.
+RENAMED_LEARNING_KEYS = {
+    "n_basis": "dmp.n_basis", "dmp_samples": "dmp.samples", "explore_trials": "explore.trials",
+    "explore_weight_sigma": "explore.weight_sigma", "explore_goal_sigma": "explore.goal_sigma",
+    "explore_batch": "explore.batch", "event_starts": "focus.starts", "focus_repeats": "focus.repeats",
+    "refocus_limit": "competence.refocus_limit", "competence_runs": "competence.runs",
+    "competence_rounds": "competence.rounds", "competence_threshold": "competence.threshold",
+    "competence_over": "competence.over", "pibb_samples": "pibb.samples", "pibb_updates": "pibb.updates",
+    "pibb_h": "pibb.h", "pibb_decay": "pibb.decay", "pibb_patience": "pibb.patience",
+    "pibb_weight_sigma": "pibb.weight_sigma", "pibb_goal_sigma": "pibb.goal_sigma",
+    "final_candidates": "final.candidates", "final_repeats": "final.repeats",
+    "event_shaping_cap": "event.shaping_cap", "event_push_limit": "event.push_limit",
+    "event_push_penalty": "event.push_penalty", "event_tool_margin": "event.tool_margin",
+    "retrieve_from_hooked": "retrieve.from_hooked", "retrieve_gated": "retrieve.gated",
+    "retrieve_close_weight": "retrieve.close_weight", "extrinsic_updates": "extrinsic.updates",
+    "extrinsic_samples": "extrinsic.samples", "extrinsic_starts": "extrinsic.starts",
+    "practice_with_noise": "practice.noise", "single_condition_repeats": "practice.single_condition_repeats",
+    "motor_noise_weight": "motor_noise.weight", "motor_noise_goal": "motor_noise.goal",
+    "affordance_repeats": "affordance.repeats", "affordance_threshold": "affordance.threshold",
+    "kernel_bandwidth": "affordance.kernel_bandwidth", "pull_toy_tolerance": "pull.toy_tolerance",
+    "pull_max_lift": "pull.max_lift", "pull_max_detour": "pull.max_detour",
+}
+
+
+class PlanningConfig(_Section):
+    """Planning in imagination (plugins/tooluse_planning; docs/model.md, The lab)."""
+    # What a forward model imagines: one of the outcomes it was trained on, drawn by its kernel
+    # weight ("sample", Dyna's sample model), or their kernel-weighted blend ("blend").
+    model: Literal["sample", "blend"] = "blend"
+    # Imagined sequences choose by the lab's softmax with this weight on Q (unset: the test's
+    # `lab.beta_q`): exploration in imagination apart from the test's.
+    beta_q: Optional[Annotated[float, Field(ge=0, le=1000)]] = None
+    # Q's step size in imagination: lab.alpha / (1 + alpha_decay * n), n the updates the
+    # skill's Q has had (0: constant).
+    alpha_decay: Annotated[float, Field(ge=0, le=1000)] = 0.0
 
 
 class LabConfig(_Section):
@@ -275,14 +360,12 @@ class LabConfig(_Section):
     alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
     motor_noise: bool = True
-    # The imagined goal test counts the toy's cells in the area square grown by this (m): with
-    # the bare square it missed 67 of 246 rendered toys whose centre (the real reward's test)
-    # was in the area and accepted 9 of 354 outside, and missed 11 of 44 real R retrievals; at
-    # 5 mm, 20 and 27, all but one within 1 cm of the edge, and 3 of 44
-    # (benchmarks/goal_test.py; docs/model.md, The lab).
+    # The imagined goal test counts the toy's cells in the area square grown by this (m), where
+    # its errors against the real reward balance (benchmarks/goal_test.py; docs/model.md, The lab).
     goal_area_margin: Annotated[float, Field(ge=0, le=0.05)] = 0.005
     # Real sequences run side by side (trial and error learns from each batch in order).
     batch_sequences: Annotated[int, Field(ge=1, le=256)] = 2
+    planning: PlanningConfig = PlanningConfig()
 
 
 class StudyConfig(_Section):
@@ -323,7 +406,7 @@ class StudyConfig(_Section):
     @field_validator("h2_skills")
     @classmethod
     def _skills_never_lost(cls, v):
-        # An infant keeps what it had and gains more (longitudinally, MODEL.md §6).
+        # An infant keeps what it had and gains more (docs/model.md, Ages and hypotheses).
         if any(b < a for a, b in zip(v, v[1:])):
             raise ValueError("H2's skill counts may not fall with age")
         return v
@@ -337,8 +420,8 @@ class StudyConfig(_Section):
 
 
 class ClaimsConfig(_Section):
-    """The thresholds of the paper's claims and of the lab's targets (docs/model.md, the two-step structure), held once:
-    `compare` (its verdicts and `--check`) and benchmarks/lab.py read them from here."""
+    """The thresholds of the paper's claims and of the lab's targets, held once: `compare` (its
+    verdicts and `--check`) and benchmarks/lab.py read them from here."""
     # Close success at every age, both hypotheses (and planning 50 in the lab).
     close_min: Fraction = 0.9
     # Far success at the youngest age (planning 0) at most, at the oldest (planning 50) at least.
@@ -348,10 +431,10 @@ class ClaimsConfig(_Section):
     te_gap_max: Fraction = 0.2
     # The lab: close with affordances alone (planning 0) at least; far at planning 50 at least
     # this above planning 0. (Far with P, R and T alone is reported, no target: a T that
-    # leaves the tool behind the toy is a hook, MODEL.md §3.)
+    # leaves the tool behind the toy is a hook, docs/model.md, Costs.)
     close_no_planning_min: Fraction = 0.85
     far_rise_min: Fraction = 0.3
-    # The two-step structure per infant (MODEL.md §3a, study/measures.route_targets): from far
+    # The two-step structure per infant (docs/model.md; study/measures.route_targets): from far
     # every single skill retrieves in at most route_single_max of runs, in at least
     # route_single_infants of the infants; some skill then R in at least route_pair_min, in
     # route_pair_infants; R from close in route_close_R_min, in route_close_R_infants; every far
@@ -380,7 +463,7 @@ class Config(_Section):
     study: StudyConfig = StudyConfig()
     claims: ClaimsConfig = ClaimsConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
-    # The states besides `close` that R practises from (learning.retrieve_from_hooked).
+    # The states besides `close` that R practises from (learning.retrieve.from_hooked).
     hooked_starts: dict[str, ConditionConfig] = Field(default_factory=default_hooked_starts)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"
@@ -460,6 +543,9 @@ def _describe(err: ValidationError) -> str:
         allowed = sorted(section.model_fields) if isinstance(section, type) and issubclass(
             section, BaseModel) else []
         hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
+        old = e["loc"][-1]
+        if list(e["loc"][:-1]) == ["learning"] and old in RENAMED_LEARNING_KEYS:
+            hint = f" (since library schema 4 it is `learning.{RENAMED_LEARNING_KEYS[old]}`)"
         return f"config: unknown key `{loc}`{hint}"
     msg = e["msg"].removeprefix("Value error, ")
     return f"config: `{loc}`: {msg} (got {e.get('input')!r})"

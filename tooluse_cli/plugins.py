@@ -241,3 +241,12 @@ def pick(items: dict, name: str, what: str):
         raise UserError(f"unknown {what} {name!r} (installed: {', '.join(sorted(items)) or 'none'}"
                         f"{skipped_note()})")
     return items[name]
+
+
+def resolve_detectors(config, names: list[str] | None) -> dict:
+    """The installed IM-event detectors, or the named subset of them (an unknown name is an
+    error naming the installed)."""
+    installed = event_detectors(config)
+    if names is None:
+        return installed
+    return {n: pick(installed, n, "IM-event detector") for n in names}

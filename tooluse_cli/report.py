@@ -121,8 +121,8 @@ def _label_spot(placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47,
 
 def focuses(library, name: str) -> int:
     """How many times exploration focused on an event skill with a competence check (0 for R
-    and P, when no check was run, `learning.refocus_limit` = 0, and for an event seen fewer than
-    `event_starts` times, learned after exploration)."""
+    and P, when no check was run, `learning.competence.refocus_limit` = 0, and for an event seen fewer than
+    `learning.focus.starts` times, learned after exploration)."""
     return sum(name in e.get("competence", {}) for e in library.event_log)
 
 

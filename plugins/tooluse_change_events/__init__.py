@@ -59,7 +59,7 @@ class ChangeEventDetector:
     def score(self, change: ChangeObservation) -> float:
         """Shaping for learning the skill (higher is better, ~metres): the toy's shift along
         this direction minus half the sideways shift, each counted up to `shaping_cap`
-        (`learning.event_shaping_cap`: a push, not a drag to the area); for T, change without
+        (`learning.event.shaping_cap`: a push, not a drag to the area); for T, change without
         displacement."""
         if not change.changed or not np.all(np.isfinite(change.shift_m)):
             return 0.0
@@ -74,5 +74,5 @@ class ChangeEventDetector:
 
 @hookimpl
 def tooluse_event_detectors(config):
-    return [ChangeEventDetector(name, config.perception.jerk_shift, config.learning.event_shaping_cap)
+    return [ChangeEventDetector(name, config.perception.jerk_shift, config.learning.event.shaping_cap)
             for name in EVENT_CLASSES]

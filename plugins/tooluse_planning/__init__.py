@@ -17,15 +17,21 @@ class Planning:
     description = "imagined sequences through the forward models, Q-learning on them"
 
     def learn(self, lab, condition, sequences, q):
+        P = lab.cfg.lab.planning
+        # Imagination draws (the sample model's outcomes, its choices) from the lab's stream.
+        rng = lab.rng if P.model == "sample" else None
+        updates = dict.fromkeys(q.skills, 0)
         start = lab.library.condition_images[condition]
         for _ in range(sequences):
             image = start
             for t in range(lab.max_actions):
-                skill, _, _ = lab.choose(image, q)
-                imagined = lab.imagine(image, skill)
+                skill, _, _ = lab.choose(image, q, beta_q=P.beta_q)
+                imagined = lab.imagine(image, skill, rng)
                 reward = 1.0 if lab.imagined_goal(imagined) else 0.0
                 done = reward > 0 or t == lab.max_actions - 1
-                q.update(image, skill, reward, imagined, lab.afforded(imagined), done)
+                alpha = q.alpha / (1.0 + P.alpha_decay * updates[skill])
+                q.update(image, skill, reward, imagined, lab.afforded(imagined), done, alpha)
+                updates[skill] += 1
                 if reward > 0:
                     break
                 image = imagined

@@ -32,7 +32,7 @@ def replay(
     """Watch one execution of a skill, or the lab's first test sequence (--lab): the 3-D scene as
     a self-contained HTML animation (Drake's Meshcat; open it from disk) and the robot's camera
     view as an animated GIF with the outcome written on it."""
-    from tooluse_cli.phases.intrinsic import resolve_detectors
+    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.plugins import lab_strategies, pick
     from tooluse_cli.provenance import provenance
     from tooluse_cli.replay import record_lab, record_skill, write_gif, write_html

@@ -66,7 +66,8 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
-    from tooluse_cli.phases.intrinsic import get_or_learn_library, resolve_detectors
+    from tooluse_cli.phases.intrinsic import get_or_learn_library
+    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.progress import free_play_progress
     from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure, trials_by_kind
     from tooluse_cli.store import RunStore
@@ -78,7 +79,7 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
     run_store = RunStore(store)
     err = Console(stderr=True)
     with OnePool(cfg, workers) as pool:
-        with free_play_progress(err, cfg.learning.explore_trials, f"infant {seed}") as progress:
+        with free_play_progress(err, cfg.learning.explore.trials, f"infant {seed}") as progress:
             library, reused = get_or_learn_library(
                 cfg, seed, chosen, run_store, executor_factory(cfg, workers, True) if meshcat else pool,
                 progress)

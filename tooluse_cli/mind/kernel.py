@@ -17,17 +17,24 @@ class KernelRegressor:
     targets: np.ndarray     # (n, m)
     bandwidth: float
 
-    def predict(self, x: np.ndarray) -> np.ndarray:
-        """x (D,) or (B, D) -> (m,) or (B, m)."""
-        x = np.asarray(x, np.float64)
-        single = x.ndim == 1
-        xb = np.atleast_2d(x)
+    def _weights(self, x: np.ndarray) -> np.ndarray:
+        """x (D,) or (B, D) -> (B, n): the normalised kernel weight of every training row."""
+        xb = np.atleast_2d(np.asarray(x, np.float64))
         d2 = (xb**2).sum(1)[:, None] - 2 * xb @ self.inputs.T + (self.inputs**2).sum(1)[None, :]
         logits = -np.maximum(d2, 0.0) / (2 * self.bandwidth**2)
         w = np.exp(logits - logits.max(1, keepdims=True))
         w /= w.sum(1, keepdims=True)
-        out = w @ self.targets
-        return out[0] if single else out
+        return w
+
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        """x (D,) or (B, D) -> (m,) or (B, m): the kernel-weighted mean of the targets."""
+        out = self._weights(x) @ self.targets
+        return out[0] if np.ndim(x) == 1 else out
+
+    def sample(self, x: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """x (D,) -> (m,): one training target, drawn with its kernel weight (a sample model,
+        as in Dyna: an outcome that happened, where `predict` gives their blend)."""
+        return self.targets[int(rng.choice(len(self.targets), p=self._weights(x)[0]))]
 
     @classmethod
     def fit(cls, inputs, targets, bandwidth: float) -> "KernelRegressor":

@@ -19,9 +19,9 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.motor.gated import GatedPrimitives
 
-# 3: gated primitives (R), the toy's tripod contact and the portable kernels (every number a
-# seed gives changed with them, so libraries of /2 are not reused).
-SCHEMA = "tooluse.skill_library/3"
+# The library format and the config layout its key is made of (CHANGELOG.md says what each
+# bump changed); a library of another schema is not reused.
+SCHEMA = "tooluse.skill_library/4"
 
 
 @dataclass

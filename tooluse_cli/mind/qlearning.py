@@ -26,12 +26,15 @@ class LinearQ:
         phi = features(image)
         return {a: float(w @ phi) for a, w in self.w.items()}
 
-    def update(self, image, skill: str, reward: float, next_image, next_skills, done: bool) -> float:
-        """One Q-learning step; returns the TD error."""
+    def update(self, image, skill: str, reward: float, next_image, next_skills, done: bool,
+               alpha: float | None = None) -> float:
+        """One Q-learning step, with step size `alpha` (default: the constant one); returns the
+        TD error. The target is the reward, plus, unless `done`, gamma times the best Q among
+        `next_skills` in the next image."""
         target = reward
         if not done and next_skills:
             target += self.gamma * max(self.value(next_image, b) for b in next_skills)
         phi = features(image)
         delta = target - float(self.w[skill] @ phi)
-        self.w[skill] += self.alpha * delta * phi
+        self.w[skill] += (self.alpha if alpha is None else alpha) * delta * phi
         return delta

@@ -51,11 +51,11 @@ class EventTask:
     with the tool within `tool_margin` of the toy and the toy moved at most `push_limit`."""
     name: str
     detector: EventDetector
-    push_limit: float = np.inf      # learning.event_push_limit (m)
-    push_penalty: float = 1.0       # learning.event_push_penalty (per m beyond the limit)
+    push_limit: float = np.inf      # learning.event.push_limit (m)
+    push_penalty: float = 1.0       # learning.event.push_penalty (per m beyond the limit)
     holds: bool = False
-    tool_margin: float = 0.015      # learning.event_tool_margin (m)
-    shaping_cap: float = 0.025      # learning.event_shaping_cap (m)
+    tool_margin: float = 0.015      # learning.event.tool_margin (m)
+    shaping_cap: float = 0.025      # learning.event.shaping_cap (m)
 
     def success(self, r) -> bool:
         if not self.detector.detect(r.change):
@@ -99,14 +99,14 @@ class RetrieveTask:
 @dataclass(frozen=True)
 class PullTask:
     """P: the tool tip brought into the retrieval area "without the object" (paper Fig. 4):
-    the toy stays where it was (moved less than `learning.pull_toy_tolerance`), and by a pull:
-    the tool dragged in, not carried over (`pull_max_lift`) or around (`pull_max_detour`)
+    the toy stays where it was (moved less than `learning.pull.toy_tolerance`), and by a pull:
+    the tool dragged in, not carried over (`learning.pull.max_lift`) or around (`learning.pull.max_detour`)
     things on its way."""
     cfg: Config
     name: str = "P"
 
     def _toy_moved(self, r) -> bool:
-        return float(np.linalg.norm(r.toy_displacement[:2])) >= self.cfg.learning.pull_toy_tolerance
+        return float(np.linalg.norm(r.toy_displacement[:2])) >= self.cfg.learning.pull.toy_tolerance
 
     def _lift(self, r) -> float:
         """How far the tip rose above where it started: a pull drags the tool, it does not
@@ -117,8 +117,8 @@ class PullTask:
         """How far the tip strayed beyond a pull: above its start (lift) and sideways of the
         straight way in (detour); 0 for a pull."""
         L = self.cfg.learning
-        return (max(0.0, self._lift(r) - L.pull_max_lift)
-                + max(0.0, detour(r.tip_path) - L.pull_max_detour))
+        return (max(0.0, self._lift(r) - L.pull.max_lift)
+                + max(0.0, detour(r.tip_path) - L.pull.max_detour))
 
     def success(self, r) -> bool:
         return in_area(self.cfg, r.tip_end) and not self._toy_moved(r) and self._excess(r) == 0.0
@@ -130,9 +130,9 @@ class PullTask:
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:
     L = cfg.learning
-    tasks = {name: EventTask(name, det, L.event_push_limit, L.event_push_penalty,
-                             holds=bool(getattr(det, "moves_toy", False)), tool_margin=L.event_tool_margin,
-                             shaping_cap=L.event_shaping_cap)
+    tasks = {name: EventTask(name, det, L.event.push_limit, L.event.push_penalty,
+                             holds=bool(getattr(det, "moves_toy", False)), tool_margin=L.event.tool_margin,
+                             shaping_cap=L.event.shaping_cap)
              for name, det in detectors.items()}
     tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
     return tasks

@@ -76,8 +76,8 @@ class FreePlay:
         rng = rng or self.explore_rng
         names = list(self.states)
         c = names[rng.integers(len(names))]
-        goal = self.states[c].posture + rng.normal(0.0, self.L.explore_goal_sigma, 7)
-        w = rng.normal(0.0, self.L.explore_weight_sigma, 7 * self.L.n_basis)
+        goal = self.states[c].posture + rng.normal(0.0, self.L.explore.goal_sigma, 7)
+        w = rng.normal(0.0, self.L.explore.weight_sigma, 7 * self.L.dmp.n_basis)
         return np.r_[w, goal], c
 
     def _evaluate(self, task, thetas: np.ndarray, conditions: list[str],
@@ -85,8 +85,8 @@ class FreePlay:
         """Mean cost of each theta over the conditions, a list that may name one several times
         (practised with motor noise)."""
         if len(conditions) == 1:
-            conditions = conditions * self.L.single_condition_repeats
-        noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice_with_noise else (lambda th: th)
+            conditions = conditions * self.L.practice.single_condition_repeats
+        noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice.noise else (lambda th: th)
         rs = self._run([(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
                        f"{task.name}/{part}", return_arm=task.name in EXTRINSIC)
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
@@ -97,18 +97,18 @@ class FreePlay:
         random stream (one per attempt: a refocus is a new one) makes it independent of which
         other skills the infant learns.
         seen_in: the condition each start was run from when it produced the event; PI^BB then
-        practises the chosen start's condition `focus_repeats` more times per sample."""
+        practises the chosen start's condition `learning.focus.repeats` more times per sample."""
         # The first attempt keeps the stream a skill always had (so refocus_limit 0 learns the
         # libraries learned before refocusing existed).
         rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         if seen_in is not None:
-            conditions = [seen_in[k]] * self.L.focus_repeats + list(conditions)
+            conditions = [seen_in[k]] * self.L.focus.repeats + list(conditions)
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
-        opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb_weight_sigma, self.L.pibb_goal_sigma), rng,
-                   n_samples=samples or self.L.pibb_samples, h=self.L.pibb_h, decay=self.L.pibb_decay)
-        plateau = Plateau(self.L.pibb_patience)
+        opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb.weight_sigma, self.L.pibb.goal_sigma), rng,
+                   n_samples=samples or self.L.pibb.samples, h=self.L.pibb.h, decay=self.L.pibb.decay)
+        plateau = Plateau(self.L.pibb.patience)
         for u in range(updates):
             self.progress("learning", skill=task.name, update=u + 1, updates=updates,
                           trials=self.trials)
@@ -123,35 +123,35 @@ class FreePlay:
     def _choose(self, task, evaluated: list[tuple[float, np.ndarray]], mean: np.ndarray,
                 conditions: list[str], rng: np.random.Generator) -> np.ndarray:
         """The skill kept. Each evaluated theta was run once per condition with motor noise, so
-        the cheapest of them is partly the luckiest; the `final_candidates` cheapest and PI^BB's
-        mean are run again `final_repeats` times and the cheapest on these fresh runs is kept
+        the cheapest of them is partly the luckiest; the `learning.final.candidates` cheapest and PI^BB's
+        mean are run again `learning.final.repeats` times and the cheapest on these fresh runs is kept
         (0 candidates: the cheapest evaluated, unchecked)."""
         ranked = [theta for _, theta in sorted(evaluated, key=lambda item: item[0])]
-        if self.L.final_candidates == 0:
+        if self.L.final.candidates == 0:
             return ranked[0]
-        candidates = ranked[:self.L.final_candidates] + [mean]
+        candidates = ranked[:self.L.final.candidates] + [mean]
         # Every repeat of every candidate in one batch on the executor.
-        costs = self._evaluate(task, np.array(candidates * self.L.final_repeats), conditions, rng, "final")
-        return candidates[int(np.argmin(costs.reshape(self.L.final_repeats, -1).mean(0)))].copy()
+        costs = self._evaluate(task, np.array(candidates * self.L.final.repeats), conditions, rng, "final")
+        return candidates[int(np.argmin(costs.reshape(self.L.final.repeats, -1).mean(0)))].copy()
 
     def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
         """How reliably a just-learned skill produces its event: its success rate from each
-        condition over `competence_runs` runs with motor noise (own streams per attempt).
-        In `competence_rounds` rounds, a condition stops once the threshold is settled for
+        condition over `learning.competence.runs` runs with motor noise (own streams per attempt).
+        In `learning.competence.rounds` rounds, a condition stops once the threshold is settled for
         it (too many failures to reach it, or enough successes): the decision to inhibit is
         the full check's, a rate below the threshold is then measured on fewer runs."""
         return {c: float(np.mean(h)) for c, h in self.check_hits(task, theta, attempt).items()}
 
     def check_hits(self, task, theta: np.ndarray, attempt: int) -> dict[str, list[bool]]:
         """The competence check's outcomes, run by run, per condition (see `competence`)."""
-        n, L = self.L.competence_runs, self.L
+        n, L = self.L.competence.runs, self.L
         key = (self.seed, 0xC0E, name_code(task.name), attempt)
         hits: dict[str, list[bool]] = {c: [] for c in self.states}
-        rounds = L.check_rounds
+        rounds = L.competence.check_rounds
         for r in range(rounds):
             upto = n * (r + 1) // rounds
             which = {c: range(len(h), upto) for c, h in hits.items()
-                     if not check_settled(h, n, L.competence_threshold)}
+                     if not check_settled(h, n, L.competence.threshold)}
             if not which:
                 break
             rollouts = iter(self._map(repeated_jobs(task.name, theta, self.states, n, key, L, which),
@@ -161,10 +161,10 @@ class FreePlay:
         return hits
 
     def competence_score(self, rates: dict[str, float]) -> float:
-        """One number for a skill's check rates (`learning.competence_over`): the best
+        """One number for a skill's check rates (`learning.competence.over`): the best
         condition's, or the best far condition's (the far postures afford every event skill,
         so it must work from them, not only from `close`)."""
-        return max(v for c, v in rates.items() if self.L.competence_over == "best" or c != "close")
+        return max(v for c, v in rates.items() if self.L.competence.over == "best" or c != "close")
 
     # ------------------------------------------------------------------ phases --
     def explore(self) -> "Exploration":
@@ -173,22 +173,22 @@ class FreePlay:
 
     def retrieve_conditions(self) -> list[str]:
         """The starts R practises from, one entry per run of each sample (one DMP for all)."""
-        if not self.L.retrieve_from_hooked:
+        if not self.L.retrieve.from_hooked:
             return ["close"]
-        return ["close"] * self.L.retrieve_close_weight + list(self.cfg.hooked_starts)
+        return ["close"] * self.L.retrieve.close_weight + list(self.cfg.hooked_starts)
 
     def learn_retrieve(self, starts: list[np.ndarray]):
-        """R's parameters: with `retrieve_gated`, one DMP practised from `close` and one from
+        """R's parameters: with `learning.retrieve.gated`, one DMP practised from `close` and one from
         the hooked starts, gated by the start (motor/gated.py; the second on its own stream);
         else one DMP for all its starts."""
         task, L = self.tasks["R"], self.L
-        if not (L.retrieve_gated and L.retrieve_from_hooked):
-            return self.learn(task, starts, self.retrieve_conditions(), L.extrinsic_updates,
-                              samples=L.extrinsic_samples)
+        if not (L.retrieve.gated and L.retrieve.from_hooked):
+            return self.learn(task, starts, self.retrieve_conditions(), L.extrinsic.updates,
+                              samples=L.extrinsic.samples)
         hooked = list(self.cfg.hooked_starts)
-        close = self.learn(task, starts, ["close"], L.extrinsic_updates, samples=L.extrinsic_samples)
-        from_hooked = self.learn(task, starts, hooked, L.extrinsic_updates, attempt=1,
-                                 samples=L.extrinsic_samples)
+        close = self.learn(task, starts, ["close"], L.extrinsic.updates, samples=L.extrinsic.samples)
+        from_hooked = self.learn(task, starts, hooked, L.extrinsic.updates, attempt=1,
+                                 samples=L.extrinsic.samples)
         return GatedPrimitives(np.array([self.practice_states[c].posture for c in ["close", *hooked]]),
                                np.array([close] + [from_hooked] * len(hooked)))
 
@@ -199,7 +199,7 @@ class FreePlay:
         each condition's image)"""
         conds = list(self.states)
         first = [(name, c, k) for name in thetas for c in conds
-                 for k in range(self.L.affordance_repeats)]
+                 for k in range(self.L.affordance.repeats)]
         rs = self._run_skills([(n, "", self.states[c], c, k) for n, c, k in first], thetas)
         data = {name: [] for name in thetas}
         successes = {name: {c: [] for c in conds} for name in thetas}
@@ -243,7 +243,7 @@ class FreePlay:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
             self.progress("event", skill=name, trial=explored.explored, trials=self.trials)
             thetas[name] = self.learn_retrieve(starts) if name == "R" else self.learn(
-                self.tasks[name], starts, conditions, self.L.extrinsic_updates, samples=self.L.extrinsic_samples)
+                self.tasks[name], starts, conditions, self.L.extrinsic.updates, samples=self.L.extrinsic.samples)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
@@ -258,9 +258,9 @@ class FreePlay:
                 success={c: float(np.mean(v)) for c, v in successes[name].items()}, afforded={},
                 affordance=KernelRegressor.fit([r.image_before for r in rs],
                                                [[self.tasks[name].success(r)] for r in rs],
-                                               self.L.kernel_bandwidth),
+                                               self.L.affordance.kernel_bandwidth),
                 forward_model=KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
-                                                  self.L.kernel_bandwidth),
+                                                  self.L.affordance.kernel_bandwidth),
                 sources=[src for src, _ in data[name]], competence=found[2] if found else None)
         samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
         shape = (0, samples, 3)      # a condition no exploratory action started from
@@ -269,7 +269,7 @@ class FreePlay:
             missing=sorted(set(self.detectors) - set(learned)), event_log=explored.log,
             trials=self.trials, wall_s=round(time.perf_counter() - t0, 2), condition_images=images,
             exploration_tips={c: np.array(v) if v else np.zeros(shape) for c, v in explored.tips.items()},
-            provenance=provenance(self.cfg), affordance_threshold=self.L.affordance_threshold,
+            provenance=provenance(self.cfg), affordance_threshold=self.L.affordance.threshold,
             diverged_trials=self.diverged, trials_by_part=dict(sorted(self.spent.items())))
         library.update_afforded()
         return library
@@ -278,12 +278,12 @@ class FreePlay:
 class Exploration:
     """Free play's exploration phase, stepped trial by trial: random actions for the whole
     budget. A detected event that is still novel makes the infant focus once it has occurred
-    `event_starts` times (1: at its first occurrence): PI^BB learns its skill from the best of
+    `learning.focus.starts` times (1: at its first occurrence): PI^BB learns its skill from the best of
     the actions that produced it, from every condition and most from the one where that action
     produced it. Then the event is inhibited, once the skill produces it reliably (competence:
-    `competence_threshold` from some condition) or after `refocus_limit` further focuses: until
+    `learning.competence.threshold` from some condition) or after `learning.competence.refocus_limit` further focuses: until
     then each new occurrence makes the infant focus again, from the better of its skill and the
-    new action. Events seen fewer than `event_starts` times are learned after exploration from
+    new action. Events seen fewer than `learning.focus.starts` times are learned after exploration from
     what there is.
 
     What it leaves (after `run`): `learned` {event: (theta, trial first seen, competence or
@@ -304,14 +304,14 @@ class Exploration:
 
     def run(self) -> "Exploration":
         play = self.play
-        while self.explored < self.L.explore_trials:
-            batch = [play._random_action() for _ in range(min(self.L.explore_batch,
-                                                              self.L.explore_trials - self.explored))]
+        while self.explored < self.L.explore.trials:
+            batch = [play._random_action() for _ in range(min(self.L.explore.batch,
+                                                              self.L.explore.trials - self.explored))]
             rollouts = play._run([(th, play.states[c]) for th, c in batch], "explore")
             for (theta, c), r in zip(batch, rollouts):
                 self.explored += 1
                 self.observe(theta, c, r)
-                play.progress("explore", explored=self.explored, budget=self.L.explore_trials,
+                play.progress("explore", explored=self.explored, budget=self.L.explore.trials,
                               found=sorted(self.learned), trials=play.trials)
         for name in self.producers:
             if name not in self.learned:
@@ -329,7 +329,7 @@ class Exploration:
             best = self.extrinsic_start[name]
             best.append((self.play.tasks[name].cost(r), self.explored, theta))
             best.sort(key=lambda item: item[:2])
-            del best[self.L.extrinsic_starts:]
+            del best[self.L.extrinsic.starts:]
         fired = [n for n, det in self.play.detectors.items() if det.detect(r.change)]
         if fired:
             self.occurred(fired, theta, c)
@@ -346,7 +346,7 @@ class Exploration:
             if name in self.learned:     # not yet competent: practise again, from the better of
                 rates = self.kept_rates(name)       # the kept skill and this new action
                 competence = self.focus(name, [self.learned[name][0], theta], [max(rates, key=rates.get), c])
-            elif len(self.producers[name]) == self.L.event_starts:
+            elif len(self.producers[name]) == self.L.focus.starts:
                 competence = self.first_focus(name)
             else:
                 continue
@@ -366,8 +366,8 @@ class Exploration:
         the most competent of its focuses."""
         play = self.play
         attempt = len(self.focuses.setdefault(name, []))
-        theta = play.learn(play.tasks[name], starts, list(play.states), self.L.pibb_updates, seen_in, attempt)
-        if self.L.refocus_limit == 0:       # nothing to decide: no runs spent on it
+        theta = play.learn(play.tasks[name], starts, list(play.states), self.L.pibb.updates, seen_in, attempt)
+        if self.L.competence.refocus_limit == 0:       # nothing to decide: no runs spent on it
             self.learned[name] = (theta, self.producers[name][0][0], None)
             self.inhibited.add(name)
             return None
@@ -376,7 +376,7 @@ class Exploration:
         if not self.focuses[name] or best > play.competence_score(self.kept_rates(name)):
             self.learned[name] = (theta, self.producers[name][0][0], best)
         self.focuses[name].append(rates)
-        if best >= self.L.competence_threshold or attempt >= self.L.refocus_limit:
+        if best >= self.L.competence.threshold or attempt >= self.L.competence.refocus_limit:
             self.inhibited.add(name)
         return best
 
@@ -386,16 +386,6 @@ def check_settled(hits: list[bool], runs: int, threshold: float) -> bool:
     check runs: too many failures to reach it, or enough successes?"""
     needed = int(np.ceil(threshold * runs - 1e-9))
     return len(hits) - sum(hits) > runs - needed or sum(hits) >= needed
-
-
-def resolve_detectors(cfg: Config, names: list[str] | None) -> dict:
-    """The installed detectors, or the named subset of them (unknown names are an error)."""
-    from tooluse_cli.plugins import event_detectors, pick
-
-    installed = event_detectors(cfg)
-    if names is None:
-        return installed
-    return {n: pick(installed, n, "IM-event detector") for n in names}
 
 
 def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_executor,

@@ -75,12 +75,16 @@ class Lab:
         return self._candidates(self.affordances(image))
 
     def _candidates(self, aff: dict[str, float]) -> list[str]:
-        chosen = [a for a, p in aff.items() if p > self.cfg.learning.affordance_threshold]
+        chosen = [a for a, p in aff.items() if p > self.cfg.learning.affordance.threshold]
         return chosen or list(self.skills)
 
-    def imagine(self, image, skill: str) -> np.ndarray:
-        fm = self.library.skills[skill].forward_model
-        return fm.predict(np.asarray(image).ravel()).reshape(np.shape(image))
+    def imagine(self, image, skill: str, rng: np.random.Generator | None = None) -> np.ndarray:
+        """The image the skill's forward model expects after it: the blend of the outcomes it was
+        trained on, kernel-weighted by how alike their starts are to `image`; with `rng`, one
+        of those outcomes drawn by that weight (a sample model: an outcome that happened)."""
+        fm, x = self.library.skills[skill].forward_model, np.asarray(image).ravel()
+        out = fm.predict(x) if rng is None else fm.sample(x, rng)
+        return out.reshape(np.shape(image))
 
     def imagined_goal(self, image) -> bool:
         """Does an (imagined) image match the goal: the toy in the retrieval area?"""
@@ -98,14 +102,23 @@ class Lab:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))
         return LinearQ(self.skills, dim, self.L.alpha, self.L.gamma)
 
-    def choose(self, image, q: LinearQ | None) -> tuple[str, list[str], dict[str, float]]:
+    def policy(self, image, q: LinearQ | None, beta_q: float | None = None) -> tuple[list[str], np.ndarray]:
+        """The softmax over the afforded skills, preferences beta_affordance x affordance +
+        beta_q (default `lab.beta_q`) x Q. -> (candidates, their probabilities)"""
         aff = self.affordances(image)
         cands = self._candidates(aff)
         qv = q.values(image) if q is not None else {}
-        prefs = np.array([self.L.beta_affordance * aff[a] + self.L.beta_q * qv.get(a, 0.0) for a in cands])
+        bq = self.L.beta_q if beta_q is None else beta_q
+        prefs = np.array([self.L.beta_affordance * aff[a] + bq * qv.get(a, 0.0) for a in cands])
         p = np.exp(prefs - prefs.max())
-        p /= p.sum()
-        k = int(self.rng.choice(len(cands), p=p))
+        return cands, p / p.sum()
+
+    def choose(self, image, q: LinearQ | None, beta_q: float | None = None,
+               rng: np.random.Generator | None = None) -> tuple[str, list[str], dict[str, float]]:
+        """A skill drawn by `policy` from `rng` (default: the lab's stream).
+        -> (skill, candidates, their probabilities)"""
+        cands, p = self.policy(image, q, beta_q)
+        k = int((rng or self.rng).choice(len(cands), p=p))
         return cands[k], cands, {a: round(float(pk), 4) for a, pk in zip(cands, p)}
 
     # ----------------------------------------------------------------- acting --

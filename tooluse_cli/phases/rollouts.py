@@ -40,18 +40,18 @@ class Rollout:
 
 
 def dmp_of(cfg) -> DMP:
-    return DMP(n_basis=cfg.learning.n_basis, samples=cfg.learning.dmp_samples)
+    return DMP(n_basis=cfg.learning.dmp.n_basis, samples=cfg.learning.dmp.samples)
 
 
 def param_sigma(learning, weight: float, goal: float) -> np.ndarray:
     """Per-parameter standard deviations for theta = [weights, goal]."""
-    return np.r_[np.full(7 * learning.n_basis, weight), np.full(7, goal)]
+    return np.r_[np.full(7 * learning.dmp.n_basis, weight), np.full(7, goal)]
 
 
 def with_motor_noise(theta: np.ndarray, rng: np.random.Generator, learning) -> np.ndarray:
     """theta perturbed by the infant's motor noise (the same in free play and the lab)."""
     return theta + rng.normal(0, 1, theta.shape) * param_sigma(
-        learning, learning.motor_noise_weight, learning.motor_noise_goal)
+        learning, learning.motor_noise.weight, learning.motor_noise.goal)
 
 
 def name_code(name: str) -> int:

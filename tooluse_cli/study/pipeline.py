@@ -11,8 +11,7 @@ from tooluse_cli.study.runner import run_study
 
 
 def _plugins(cfg: Config):
-    from tooluse_cli.phases.intrinsic import resolve_detectors
-    from tooluse_cli.plugins import hypotheses, lab_strategies
+    from tooluse_cli.plugins import hypotheses, lab_strategies, resolve_detectors
     return hypotheses(cfg), lab_strategies(cfg), resolve_detectors(cfg, None)
 
 

@@ -33,7 +33,8 @@ class Task:
 def run_task(task: Task) -> dict:
     """In a worker: free play with all detectors, or one lab job on the given library."""
     from tooluse_cli.executors import InWorker, ensure_world
-    from tooluse_cli.phases.intrinsic import FreePlay, resolve_detectors
+    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.phases.lab import lab_condition, run_infant_lab
     from tooluse_cli.plugins import lab_strategies
 
@@ -61,15 +62,15 @@ def free_play_trials(cfg: Config, events: int) -> int:
     limit): what the progress bar weighs a library by, against a lab job's trials, so that its
     time left holds from the first minutes, before any infant has finished."""
     L, conds = cfg.learning, len(cfg.conditions)
-    runs = conds + L.focus_repeats
+    runs = conds + L.focus.repeats
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
-    check = L.competence_runs // L.check_rounds
-    focus = (L.pibb_updates * L.pibb_samples * runs + (L.final_candidates + 1) * L.final_repeats * runs
-             + check * conds * (L.refocus_limit > 0))
-    samples = L.extrinsic_samples or L.pibb_samples
-    extrinsic = L.extrinsic_updates * samples * (L.single_condition_repeats + len(cfg.hooked_starts) + conds - 1)
-    return int(L.explore_trials + events * focus * (1 + L.refocus_limit / 2) + extrinsic
-               + (events + 2) * conds * L.affordance_repeats * (1 + events))
+    check = L.competence.runs // L.competence.check_rounds
+    focus = (L.pibb.updates * L.pibb.samples * runs + (L.final.candidates + 1) * L.final.repeats * runs
+             + check * conds * (L.competence.refocus_limit > 0))
+    samples = L.extrinsic.samples or L.pibb.samples
+    extrinsic = L.extrinsic.updates * samples * (L.practice.single_condition_repeats + len(cfg.hooked_starts) + conds - 1)
+    return int(L.explore.trials + events * focus * (1 + L.competence.refocus_limit / 2) + extrinsic
+               + (events + 2) * conds * L.affordance.repeats * (1 + events))
 
 
 def lab_job_trials(cfg: Config, job: LabJob) -> int:

@@ -67,7 +67,7 @@ def parse_vary(item: str) -> tuple[str, list[str]]:
     key, sep, raw = item.partition("=")
     key = key.strip()
     if not sep or not key or not raw.strip():
-        raise UserError(f"--vary {item!r}: expected KEY=V1,V2,... (e.g. learning.motor_noise_weight=0.025,0.1)")
+        raise UserError(f"--vary {item!r}: expected KEY=V1,V2,... (e.g. learning.motor_noise.weight=0.025,0.1)")
     values = split_values(raw)
     if any(v == "" for v in values):
         raise UserError(f"--vary {item!r}: an empty value")
@@ -117,7 +117,7 @@ def point_id(measure: str, cfg: Config, point: Point, infants: int, runs: int) -
 def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: int, store,
                   make_executor, progress=None) -> dict:
     """One point's measure: its numbers and its claims (name -> holds)."""
-    from tooluse_cli.phases.intrinsic import resolve_detectors
+    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.study import measures
 
     detectors = resolve_detectors(cfg, None)
