@@ -23,7 +23,7 @@ import time
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.phases.intrinsic import get_or_learn_library
+from tooluse_cli.study.runner import ensure_library
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.phases.reliability import success_rates
 from tooluse_cli.provenance import provenance
@@ -78,7 +78,7 @@ def main() -> None:
     with LocalExecutor(cfg, args.workers) if runs else contextlib.nullcontext() as measure:
         for seed in seeds:
             t0 = time.perf_counter()
-            lib, reused = get_or_learn_library(cfg, seed, detectors, store,
+            lib, reused = ensure_library(cfg, seed, detectors, store,
                                                lambda: LocalExecutor(cfg, args.workers))
             learned_s = round(time.perf_counter() - t0, 1)
             rates = success_rates(cfg, lib, detectors, measure, runs) if runs else None

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-NUMPY_ONLY = {"test_config", "test_planning", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
+NUMPY_ONLY = {"test_analysis", "test_config", "test_planning", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
               "test_plugins", "test_statistics"}
 
 

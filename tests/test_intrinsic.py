@@ -1,5 +1,6 @@
 """A real (tiny) free-play infant: exploration in Drake, PI^BB, affordances; determinism
 across executors; the explore command with its store and figures."""
+import sqlite3
 import dataclasses
 import json
 
@@ -89,8 +90,9 @@ def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
     key = library_key(cfg, 2, ["T"])
     store.library_dir(key).mkdir(parents=True)
     (store.library_dir(key) / "library.json").write_text("{")
-    store._db.execute("INSERT INTO libraries (key, seed, detectors, created, version) VALUES (?, 2, 'T', 'now', 'x')", (key,))
-    store._db.commit()
+    with sqlite3.connect(tmp_path / "s" / "index.sqlite") as db:      # as if indexed, then damaged
+        db.execute("INSERT INTO libraries (key, seed, detectors, created, version) VALUES (?, 2, 'T', 'now', 'x')",
+                   (key,))
     args = ["explore", "--seed", "2", "--detectors", "T", "--store", str(tmp_path / "s")]
     for item in TINY:
         args += ["--set", item]

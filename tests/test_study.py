@@ -56,10 +56,18 @@ def _cross(far_young, far_old, close=1.0, te=None):
 
 def test_claims_hold_and_fail_on_the_numbers():
     cfg = load_config(overrides=["study.ages=[14, 24]", "study.h1_sequences=[0, 50]", "study.h2_skills=[3, 7]"])
-    sudden = {"h1-planning": {"mean": 0.5, "ci_low": 0.4, "ci_high": 0.6},
-              "h2-planning": {"mean": 0.9, "ci_low": 0.8, "ci_high": 1.0}}
+    sudden = {"h1-planning": {"mean": 0.5, "ci_low": 0.4, "ci_high": 0.6, "infants_rising": 8, "infants": 10},
+              "h2-planning": {"mean": 0.9, "ci_low": 0.8, "ci_high": 1.0, "infants_rising": 6, "infants": 10}}
     good = analysis.claims(cfg, _cross(0.1, 0.8, te=0.1), sudden)
-    assert all(c["holds"] for c in good.values()), good
+    assert all(c["holds"] and c["verdict"] == "holds" for c in good.values()), good
+    # Suddenness from too few rising curves, or trial and error against a flat planning curve,
+    # cannot be judged: not "holds", and --check fails on it.
+    few = {**sudden, "h2-planning": {**sudden["h2-planning"], "infants_rising": 4}}
+    judged = analysis.claims(cfg, _cross(0.1, 0.8, te=0.1), few)["h2_more_sudden_than_h1"]
+    assert judged["verdict"] == "cannot judge" and not judged["holds"] and "4 of 10" in judged["because"]
+    flat = analysis.claims(cfg, _cross(0.1, 0.25, te=0.0), sudden)["trial_and_error_below_planning"]
+    assert flat["verdict"] == "cannot judge" and not flat["holds"]
+    assert analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["verdict"] == "fails"
     assert not analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["holds"]
     assert not analysis.claims(cfg, _cross(0.1, 0.8, close=0.85), sudden)["close_high_at_every_age"]["holds"]
     assert not analysis.claims(cfg, _cross(0.1, 0.8, te=-0.05), sudden)["trial_and_error_below_planning"]["holds"]
@@ -285,7 +293,7 @@ def test_compare_check_fails_when_a_claim_fails_and_verify_compares_runs(study, 
     out = tooluse("compare", "--store", str(root / "store"), "--out", str(tmp_path / "again"), "--check", *SET)
     assert out.returncode == 1
     assert out.stderr.strip().splitlines()[-1] == \
-        f"check: {len(failed)} of {len(s['claims'])} claims do not hold: {', '.join(failed)}"
+        f"check: {len(failed)} of {len(s['claims'])} claims do not hold or cannot be judged: {', '.join(failed)}"
     assert "does not hold" in out.stdout                   # the claims table is printed
     rerun = tmp_path / "again" / "summary.json"
     same = tooluse("verify", str(rerun), "--against", str(root / "out"))

@@ -359,6 +359,9 @@ class LabConfig(_Section):
     beta_q: Annotated[float, Field(ge=-1000, le=1000)] = 8.0
     alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
+    # Q's features: the unit-norm abstraction and a bias feature shared by every image (true),
+    # or the abstraction alone (false).
+    q_bias: bool = True
     motor_noise: bool = True
     # The imagined goal test counts the toy's cells in the area square grown by this (m), where
     # its errors against the real reward balance (benchmarks/goal_test.py; docs/model.md, The lab).
@@ -429,6 +432,9 @@ class ClaimsConfig(_Section):
     far_old_min: Fraction = 0.7
     # Trial and error's far success below planning's by at most this (mean over the ages).
     te_gap_max: Fraction = 0.2
+    # Suddenness is judged only when at least this share of each design's infants (and two) has
+    # a far curve rising by `study.min_rise`: a CI from one infant is no comparison.
+    min_rising_share: Fraction = 0.5
     # The lab: close with affordances alone (planning 0) at least; far at planning 50 at least
     # this above planning 0. (Far with P, R and T alone is reported, no target: a T that
     # leaves the tool behind the toy is a hook, docs/model.md, Costs.)

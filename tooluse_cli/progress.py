@@ -1,67 +1,125 @@
-"""Live progress for long work (rich), fed by the phases' progress callbacks."""
+"""Drawing long work's progress (`events`): a rich bar on a terminal; elsewhere (a script, CI,
+a log file) a short line now and then, so that a log shows the work moving."""
 from __future__ import annotations
 
+import time
 from contextlib import contextmanager
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
+                           TimeRemainingColumn)
+
+from tooluse_cli import events
+
+LINE_EVERY_S = 30.0      # without a terminal: at most one line this often, besides milestones
+
+
+class _Lines:
+    """Plain progress lines for a console that is not a terminal: every milestone, and the
+    rest at most every LINE_EVERY_S seconds."""
+
+    def __init__(self, console: Console, label: str):
+        self.console, self.label = console, label
+        self.t0 = self.last = time.monotonic()
+
+    def say(self, text: str, milestone: bool = False) -> None:
+        now = time.monotonic()
+        if milestone or now - self.last >= LINE_EVERY_S:
+            self.last = now
+            self.console.print(f"{self.label} [{_clock(now - self.t0)}] {text}", highlight=False,
+                               soft_wrap=True)
+
+
+def _clock(seconds: float) -> str:
+    m, s = divmod(int(seconds), 60)
+    return f"{m // 60}:{m % 60:02d}:{s:02d}"
 
 
 @contextmanager
 def free_play_progress(console: Console, budget: int, label: str = "free play"):
-    """Yields a callback for FreePlay: the bar counts exploratory actions against the budget;
+    """Yields a Progress for FreePlay: the bar counts exploratory actions against the budget;
     the text says what the infant does now and how many trials it has used."""
     columns = (TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                TextColumn("{task.fields[status]}"), TimeElapsedColumn())
+    lines = None if console.is_terminal else _Lines(console, label)
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(label, total=budget, status="")
-        found: list[str] = []
 
-        def update(kind: str, **info):
-            trials = info.get("trials", 0)
-            if kind == "explore":
-                found[:] = info["found"]
-                bar.update(task, completed=info["explored"],
-                           status=f"found {','.join(found) or '-'} | {trials} trials")
-            elif kind == "learning":
-                bar.update(task, status=f"learning {info['skill']} "
-                                        f"(update {info['update']}/{info['updates']}) | {trials} trials")
-            elif kind == "event":
-                bar.update(task, status=f"focus on {info['skill']} | {trials} trials")
-            elif kind == "affordances":
-                bar.update(task, completed=budget, status=f"affordances and forward models | {trials} trials")
+        def update(event: events.Event) -> None:
+            match event:
+                case events.Explored(explored=n, found=found, trials=trials):
+                    status = f"found {','.join(found) or '-'} | {trials} trials"
+                    bar.update(task, completed=n, status=status)
+                    text = f"explored {n}/{budget}, {status}"
+                case events.PibbUpdate(skill=skill, update=u, updates=us, trials=trials):
+                    text = f"learning {skill} (update {u}/{us}) | {trials} trials"
+                    bar.update(task, status=text)
+                case events.Focus(skill=skill, trials=trials):
+                    text = f"focus on {skill} | {trials} trials"
+                    bar.update(task, status=text)
+                case events.Affordances(trials=trials):
+                    text = f"affordances and forward models | {trials} trials"
+                    bar.update(task, completed=budget, status=text)
+                case _:
+                    return
+            if lines is not None:
+                lines.say(text, milestone=isinstance(event, (events.Focus, events.Affordances)))
 
         yield update
 
 
 @contextmanager
 def study_progress(console: Console, label: str):
-    """Yields a callback for the study runner: one bar over the whole study's work (libraries,
+    """Yields a Progress for the study runner: one bar over the whole study's work (libraries,
     then lab jobs; what the store already holds is not counted), the infants finished, and the
     time left estimated from the work done, each unit weighed by the trials it is expected to
     take (`runner.free_play_trials`: an infant's free play is hundreds of lab jobs' worth)."""
-    from rich.progress import TimeRemainingColumn
-
     columns = (TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
                TextColumn("{task.fields[status]}"))
+    lines = None if console.is_terminal else _Lines(console, label)
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(label, total=None, status="")
-        count = {"done": 0, "all": 0}
+        count = {"infants": 0, "of": 0, "libraries": 0, "jobs": 0, "weight": 0, "done": 0}
 
-        def update(kind: str, **info):
-            if kind == "start":
-                count.update(done=info["infants_done"], all=info["infants"])
-                bar.update(task, total=info.get("weight", info["total"]), completed=0,
-                           status=f"infants done {count['done']}/{count['all']}")
-            elif kind == "library":
-                bar.update(task, advance=info.get("weight", 1),
-                           status=f"infants done {count['done']}/{count['all']} | "
-                                  f"infant {info['seed']} learned in {info['wall_s']:.0f} s")
-            elif kind == "job":
-                count["done"] += bool(info["infant_done"])
-                bar.update(task, advance=info.get("weight", 1),
-                           status=f"infants done {count['done']}/{count['all']} | "
-                                  f"infant {info['seed']}: {info['job']}")
+        def update(event: events.Event) -> None:
+            match event:
+                case events.StudyStarted(infants=n, infants_done=done, weight=weight):
+                    count.update(infants=done, of=n, weight=weight, done=0)
+                    bar.update(task, total=weight, completed=0, status=f"infants done {done}/{n}")
+                    text, milestone = f"to do: {weight} expected trials for {n - done} of {n} infants", True
+                case events.LibraryLearned(seed=seed, wall_s=wall, weight=w):
+                    count["libraries"] += 1
+                    count["done"] += w
+                    status = f"infants done {count['infants']}/{count['of']} | infant {seed} learned in {wall:.0f} s"
+                    bar.update(task, advance=w, status=status)
+                    text, milestone = f"infant {seed} learned in {wall:.0f} s", True
+                case events.JobDone(seed=seed, job=job, infant_done=finished, weight=w):
+                    count["infants"] += finished
+                    count["jobs"] += 1
+                    count["done"] += w
+                    bar.update(task, advance=w, status=f"infants done {count['infants']}/{count['of']} | "
+                                                       f"infant {seed}: {job}")
+                    text, milestone = f"lab job {count['jobs']} done (infant {seed}: {job})", False
+                case events.PointDone(done=done, points=n, label=point, resumed=resumed):
+                    bar.update(task, description=f"{label} (point {done}/{n} done)")
+                    text = f"point {done}/{n} {'kept from before' if resumed else 'measured'}: {point}"
+                    if lines is not None:
+                        lines.say(text, milestone=True)
+                    return
+                case _:
+                    return
+            if lines is not None:
+                left = _time_left(lines, count["done"], count["weight"])
+                lines.say(f"{text}; libraries learned {count['libraries']}, lab jobs done {count['jobs']}, "
+                          f"infants done {count['infants']}/{count['of']}{left}", milestone)
 
         yield update
+
+
+def _time_left(lines: _Lines, done: int, weight: int) -> str:
+    """', about H:MM:SS left' from the work done so far (by expected trials), once there is some."""
+    elapsed = time.monotonic() - lines.t0
+    if done <= 0 or weight <= done or elapsed < 1:
+        return ""
+    return f", about {_clock(elapsed * (weight - done) / done)} left"

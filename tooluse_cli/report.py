@@ -1,4 +1,5 @@
-"""Figures people would rather look at than tables (matplotlib, Agg; PNG and SVG)."""
+"""What the commands show: summaries (the JSON they write), the tables they print (rich) and
+the figures people would rather look at than tables (matplotlib, Agg; PNG and SVG)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -9,15 +10,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
+from rich.table import Table  # noqa: E402
 
-from tooluse_cli.bodies.state import toy_start
-from tooluse_cli.config import Config  # noqa: E402
 from tooluse_cli.bodies.modelgen import TOY_RADIUS  # noqa: E402
+from tooluse_cli.bodies.state import toy_start  # noqa: E402
+from tooluse_cli.config import Config  # noqa: E402
 
 SKILL_ORDER = ("P", "R", "T", "N", "E", "W", "S")
 
 
-def _save(fig, path: Path) -> list[Path]:
+def save_figure(fig, path: Path) -> list[Path]:
+    """A figure as PNG and SVG beside each other (`path` without its suffix), then closed."""
     out = []
     for ext in (".png", ".svg"):
         p = path.with_suffix(ext)
@@ -48,7 +51,7 @@ def exploration_figure(cfg: Config, tips: dict[str, np.ndarray], path: Path) -> 
         ax.set_ylim(0.15, 0.75)
     np.atleast_1d(axes)[0].set_ylabel("North (m)")
     fig.suptitle("Exploration: tool-tip trajectories from the four initial conditions")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def abstraction_rgb(image: np.ndarray) -> np.ndarray:
@@ -103,7 +106,7 @@ def affordance_figure(library, path: Path) -> list[Path]:
                       fontweight="bold" if library.skills[s].afforded.get(c) else "normal")
     heat.set_title("affordance (bold: afforded)", fontsize=9)
     fig.suptitle("Affordances learned in free play (links: afforded)", fontsize=10)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _label_spot(placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47, 0.78), clear=(0.09, 0.3)):
@@ -158,3 +161,120 @@ def explore_summary(library) -> dict:
         "events": len(library.event_log),
         "provenance": library.provenance,     # how the library was made (free play's config)
     }
+
+
+# ------------------------------------------------------------------- tables --
+def number(x) -> str:
+    """A rate or statistic for a table: two decimals, "-" when undefined."""
+    return "-" if x is None else f"{x:.2f}"
+
+
+def explore_tables(library, summary: dict, conditions: list[str], reused: bool,
+                   reliability_runs: int) -> list:
+    """What `explore` prints: the skills (discovery, competence, success per condition,
+    afforded) and the notes under them."""
+    void = f", {library.diverged_trials} void (physics diverged)" if library.diverged_trials else ""
+    table = Table(title=f"Infant {library.seed}: skills ({library.trials} trials{void}, {library.wall_s:.0f} s"
+                        f"{', from the store' if reused else ''})")
+    for col in ("skill", "discovered at", "competence (focuses)", *conditions):
+        table.add_column(col)
+    measured = summary.get("reliability", {}).get("success", {})
+    for name, s in library.skills.items():
+        fresh = measured.get(name)
+        cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
+                 for c in conditions]
+        competence = "-" if s.competence is None else f"{s.competence:.2f} ({summary['skills'][name]['focuses']})"
+        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial),
+                      competence, *cells)
+    out = [table, "competence: the kept skill's best rate on its check after a focus; success under motor "
+                  "noise per condition"
+                  f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
+                  "; * = afforded there"]
+    spent = trials_by_kind(library)
+    if spent:
+        out.append("trials: " + ", ".join(f"{k} {v}" for k, v in spent.items()))
+    if library.missing:
+        out.append(f"[yellow]not found within the budget: {', '.join(library.missing)}")
+    return out
+
+
+def lab_summary(library, strategy: str, sequences: int, tests: int, skills: list[str],
+                results: dict, conditions: dict, provenance: dict) -> dict:
+    """The test-lab command's summary.json content: {close|far: result} of `run_infant_lab`."""
+    return {"seed": library.seed, "strategy": strategy, "sequences": sequences, "tests": tests,
+            "skills": skills,
+            "success": {label: r["success"] for label, r in results.items()},
+            "mean_actions_to_success": {label: r["mean_actions_to_success"] for label, r in results.items()},
+            "traces": {label: r["traces"] for label, r in results.items()},
+            "conditions": conditions, "provenance": provenance}
+
+
+def lab_tables(summary: dict) -> list:
+    """What `test-lab` prints: success per condition, then each condition's first test sequence
+    step by step (afforded, selection probabilities, chosen, reward: the paper's Tables II-V)."""
+    table = Table(title=f"Lab: infant {summary['seed']}, {summary['strategy']}, {summary['sequences']} "
+                        f"sequences, skills {','.join(summary['skills'])}")
+    for col in ("condition", "success", "mean actions to success"):
+        table.add_column(col)
+    for label, rate in summary["success"].items():
+        m = summary["mean_actions_to_success"][label]
+        table.add_row(f"{label} ({summary['conditions'][label]})", f"{rate:.2f}", "-" if m is None else f"{m:.1f}")
+    out = [table]
+    for label, traces in summary["traces"].items():
+        trace = Table(title=f"Example test sequence, {label}")
+        for col in ("step", "afforded", "selection probabilities", "chosen", "reward"):
+            trace.add_column(col)
+        for k, step in enumerate(traces[0], 1):
+            probs = " ".join(f"{a}:{p:.2f}" for a, p in step["probabilities"].items())
+            trace.add_row(str(k), ",".join(step["afforded"]), probs, step["chosen"], f"{step['reward']:g}")
+        out.append(trace)
+    return out
+
+
+def longitudinal_table(summary: dict, out_dir: Path) -> list:
+    """What `longitudinal` prints: each infant's far curve and its suddenness."""
+    ages = summary["ages"]
+    table = Table(title=f"Longitudinal {summary['design']}: far success per infant ({out_dir})")
+    for col in ("infant", *map(str, ages), "suddenness"):
+        table.add_column(col)
+    for seed, curve in summary["curves"].items():
+        table.add_row(seed, *(f"{curve[str(a)]['far']:.1f}" for a in ages), number(summary["suddenness"][seed]))
+    s = summary["suddenness_summary"]
+    return [table, f"suddenness: mean {number(s['mean'])}, 95% CI [{number(s['ci_low'])}, {number(s['ci_high'])}], "
+                   f"{s['infants_rising']} of {s['infants']} infants rising"]
+
+
+def compare_tables(summary: dict, out_dir: Path) -> list:
+    """What `compare` prints: the cross-section's far curves with suddenness and r, then the
+    verdict on each claim."""
+    table = Table(title=f"Cross-section, far success (mean) by age ({out_dir})")
+    ages = summary["ages"]
+    for col in ("design", *map(str, ages), "suddenness [CI]", "r"):
+        table.add_column(col)
+    for d, g in summary["cross_section"].items():
+        s = summary["suddenness"][d]
+        table.add_row(d, *(number(g[str(a)]["far"]["mean"]) for a in ages),
+                      f"{number(s['mean'])} [{number(s['ci_low'])}, {number(s['ci_high'])}]",
+                      number(summary["pearson_r"][d]))
+    out = [table]
+    for name, c in summary["claims_detail"].items():
+        out.append(f"{VERDICT_MARK[c['verdict']]}[/]: {name}: {c['because']}")
+    out.append(f"report: {out_dir / 'report.md'}")
+    return out
+
+
+VERDICT_MARK = {"holds": "[green]holds", "fails": "[red]does not hold",
+                "cannot judge": "[yellow]cannot judge"}
+
+
+def sweep_table(summary: dict, out_dir: Path) -> list:
+    """What `sweep` prints: one row a point, each claim ✔/✗, then which claims flip."""
+    from tooluse_cli.study.sweep import point_label
+
+    table = Table(title=f"Sweep: {summary['measure']}, infants per point: {summary['infants']} ({out_dir / 'sweep.md'})")
+    claims = sorted({c for r in summary["points"] for c in r["claims"]})
+    for col in ("point", *claims):
+        table.add_column(col, overflow="fold")
+    for r in summary["points"]:
+        table.add_row(point_label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims))
+    return [table] + [f"flips: {c} (does not hold at {'; '.join(where)})" for c, where in summary["flips"].items()]

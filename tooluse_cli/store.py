@@ -210,6 +210,14 @@ class RunStore:
         """-> False when another command had stored it first (`put_infant`)."""
         return self.put_infant(key, library, {})
 
+    def keep_library(self, key: str, library: SkillLibrary) -> SkillLibrary:
+        """Store a library just learned; -> the stored copy: this one, or the one another command
+        stored under the same key first (the same infant: the first kept)."""
+        return library if self.put_library(key, library) else self.get_library(key)
+
+    def lab_result_count(self) -> int:
+        return self._db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
+
     def lab_results(self, keys) -> dict[str, dict]:
         """The stored results among `keys` (result key -> result)."""
         keys = list(keys)

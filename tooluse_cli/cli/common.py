@@ -107,10 +107,10 @@ def skill_names(option: Optional[str], known, whose: str = "this infant has") ->
 def load_library(cfg, library: Optional[str], seed: Optional[int], store: Path, make_executor, err):
     """--library DIR|KEY, or --seed S (from the store, learned first when absent)."""
     from tooluse_cli.mind.library import SkillLibrary
-    from tooluse_cli.phases.intrinsic import get_or_learn_library
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.progress import free_play_progress
     from tooluse_cli.store import RunStore
+    from tooluse_cli.study.runner import ensure_library
 
     if (library is None) == (seed is None):
         raise UserError("give exactly one of --library RUN or --seed S")
@@ -122,8 +122,7 @@ def load_library(cfg, library: Optional[str], seed: Optional[int], store: Path, 
             raise UserError(f"no skill library at {library}, nor under that key in the run store {store}")
         return found
     with free_play_progress(err, cfg.learning.explore.trials, f"infant {seed} (free play)") as progress:
-        lib, _ = get_or_learn_library(cfg, seed, resolve_detectors(cfg, None), RunStore(store),
-                                      make_executor, progress)
+        lib, _ = ensure_library(cfg, seed, resolve_detectors(cfg, None), RunStore(store), make_executor, progress)
     return lib
 
 

@@ -129,7 +129,7 @@ def store_check(store: StoreOpt = Path("tooluse-runs")) -> None:
     run_store = RunStore(store)
     problems = run_store.check()
     libraries = len(set(run_store.stored_dirs()))
-    results = run_store._db.execute("SELECT COUNT(*) FROM lab_results").fetchone()[0]
+    results = run_store.lab_result_count()
     for _, problem in problems:
         console.print(f"[red]bad[/]: {problem}", soft_wrap=True)
     console.print(f"run store {store}: {libraries} libraries, {results} lab results, "

@@ -66,23 +66,21 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
             profile: ProfileOpt = None, config: ConfigOpt = None, set_: SetOpt = None) -> None:
     """Free play: explore with random DMPs, learn a skill for every novel IM event (PI^BB),
     learn R and P, then affordances and forward models. Reuses a stored library when there."""
-    from tooluse_cli.phases.intrinsic import get_or_learn_library
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.progress import free_play_progress
-    from tooluse_cli.report import affordance_figure, explore_summary, exploration_figure, trials_by_kind
+    from tooluse_cli.report import affordance_figure, explore_summary, explore_tables, exploration_figure
     from tooluse_cli.store import RunStore
+    from tooluse_cli.study.runner import ensure_library
 
     cfg = run_config(profile, config, set_)
-    names = detector_names(detectors)
-    chosen = resolve_detectors(cfg, names)
+    chosen = resolve_detectors(cfg, detector_names(detectors))
     out_dir = output_dir(out) if out is not None else None
     run_store = RunStore(store)
     err = Console(stderr=True)
     with OnePool(cfg, workers) as pool:
         with free_play_progress(err, cfg.learning.explore.trials, f"infant {seed}") as progress:
-            library, reused = get_or_learn_library(
-                cfg, seed, chosen, run_store, executor_factory(cfg, workers, True) if meshcat else pool,
-                progress)
+            library, reused = ensure_library(cfg, seed, chosen, run_store,
+                                             executor_factory(cfg, workers, True) if meshcat else pool, progress)
         summary = explore_summary(library)
         if reliability_runs:
             from tooluse_cli.phases.reliability import success_rates
@@ -99,31 +97,8 @@ def explore(seed: Annotated[int, typer.Option("--seed", min=0, max=MAX_SEED, hel
     if json_out:
         print(json.dumps(summary, indent=2))
         return
-    void = f", {library.diverged_trials} void (physics diverged)" if library.diverged_trials else ""
-    table = Table(title=f"Infant {seed}: skills ({library.trials} trials{void}, {library.wall_s:.0f} s"
-                        f"{', from the store' if reused else ''})")
-    conds = list(cfg.conditions)
-    for col in ("skill", "discovered at", "competence (focuses)", *conds):
-        table.add_column(col)
-    measured = summary.get("reliability", {}).get("success", {})
-    for name, s in library.skills.items():
-        fresh = measured.get(name)
-        cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
-                 for c in conds]
-        skill = summary["skills"][name]
-        competence = "-" if s.competence is None else f"{s.competence:.2f} ({skill['focuses']})"
-        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial),
-                      competence, *cells)
-    console.print(table)
-    console.print("competence: the kept skill's best rate on its check after a focus; "
-                  "success under motor noise per condition"
-                  f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
-                  "; * = afforded there")
-    spent = trials_by_kind(library)
-    if spent:
-        console.print("trials: " + ", ".join(f"{k} {v}" for k, v in spent.items()))
-    if library.missing:
-        console.print(f"[yellow]not found within the budget: {', '.join(library.missing)}")
+    for shown in explore_tables(library, summary, list(cfg.conditions), reused, reliability_runs):
+        console.print(shown)
 
 
 def test_lab(
@@ -143,6 +118,7 @@ def test_lab(
     from tooluse_cli.phases.lab import lab_condition, run_infant_lab
     from tooluse_cli.plugins import lab_strategies, pick
     from tooluse_cli.provenance import provenance
+    from tooluse_cli.report import lab_summary, lab_tables
 
     cfg = run_config(profile, config, set_)
     strategies = lab_strategies(cfg)
@@ -167,29 +143,11 @@ def test_lab(
                 with err.status(f"{strategy}: {c} ({sequences} sequences, {n_tests} tests)"):
                     results[label] = run_infant_lab(cfg, lib, chosen, strategies[strategy], c,
                                                     sequences, n_tests, ex)
-    summary = {"seed": lib.seed, "strategy": strategy, "sequences": sequences, "tests": n_tests,
-               "skills": chosen,
-               "success": {label: r["success"] for label, r in results.items()},
-               "mean_actions_to_success": {label: r["mean_actions_to_success"] for label, r in results.items()},
-               "traces": {label: r["traces"] for label, r in results.items()},
-               "conditions": conditions, "provenance": provenance(cfg)}
+    summary = lab_summary(lib, strategy, sequences, n_tests, chosen, results, conditions, provenance(cfg))
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if json_out:
         print(json.dumps(summary, indent=2))
         return
-    table = Table(title=f"Lab: infant {lib.seed}, {strategy}, {sequences} sequences, skills {','.join(chosen)}")
-    for col in ("condition", "success", "mean actions to success"):
-        table.add_column(col)
-    for label, r in results.items():
-        m = r["mean_actions_to_success"]
-        table.add_row(f"{label} ({conditions[label]})", f"{r['success']:.2f}", "-" if m is None else f"{m:.1f}")
-    console.print(table)
-    for label, r in results.items():
-        trace = Table(title=f"Example test sequence, {label}")
-        for col in ("step", "afforded", "selection probabilities", "chosen", "reward"):
-            trace.add_column(col)
-        for k, step in enumerate(r["traces"][0], 1):
-            probs = " ".join(f"{a}:{p:.2f}" for a, p in step["probabilities"].items())
-            trace.add_row(str(k), ",".join(step["afforded"]), probs, step["chosen"], f"{step['reward']:g}")
-        console.print(trace)
+    for shown in lab_tables(summary):
+        console.print(shown)

@@ -10,7 +10,6 @@ from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from tooluse_cli.cli.common import (check_study_config, console, output_dir, study_config, study_executor,
                                     write_json)
@@ -31,6 +30,7 @@ def longitudinal(
     (paper Fig. 11) and how sudden each is. Resumes from the store."""
 
     from tooluse_cli.progress import study_progress
+    from tooluse_cli.report import longitudinal_table
     from tooluse_cli.store import RunStore
     from tooluse_cli.study.figures import longitudinal_figure
     from tooluse_cli.study.pipeline import longitudinal as run_longitudinal
@@ -45,21 +45,8 @@ def longitudinal(
     if json_out:
         print(json.dumps(summary, indent=2))
         return
-    ages = summary["ages"]
-    table = Table(title=f"Longitudinal {summary['design']}: far success per infant ({out_dir})")
-    for col in ("infant", *map(str, ages), "suddenness"):
-        table.add_column(col)
-    for seed, curve in summary["curves"].items():
-        table.add_row(seed, *(f"{curve[str(a)]['far']:.1f}" for a in ages),
-                      _num(summary["suddenness"][seed]))
-    console.print(table)
-    s = summary["suddenness_summary"]
-    console.print(f"suddenness: mean {_num(s['mean'])}, 95% CI [{_num(s['ci_low'])}, {_num(s['ci_high'])}], "
-                  f"{s['infants_rising']} of {s['infants']} infants rising")
-
-
-def _num(x) -> str:
-    return "-" if x is None else f"{x:.2f}"
+    for shown in longitudinal_table(summary, out_dir):
+        console.print(shown)
 
 
 def compare(
@@ -75,6 +62,7 @@ def compare(
     from the store."""
 
     from tooluse_cli.progress import study_progress
+    from tooluse_cli.report import compare_tables
     from tooluse_cli.store import RunStore
     from tooluse_cli.study.figures import compare_figures, report_markdown
     from tooluse_cli.study.infant_data import load_csv
@@ -93,28 +81,12 @@ def compare(
     if json_out:
         print(json.dumps(summary, indent=2))
     else:
-        _compare_tables(summary, out_dir)
+        for shown in compare_tables(summary, out_dir):
+            console.print(shown, soft_wrap=True)
     if check and failed:
-        print(f"check: {len(failed)} of {len(summary['claims'])} claims do not hold: {', '.join(failed)}",
-              file=sys.stderr)
+        print(f"check: {len(failed)} of {len(summary['claims'])} claims do not hold or cannot be judged: "
+              f"{', '.join(failed)}", file=sys.stderr)
         raise typer.Exit(1)
-
-
-def _compare_tables(summary: dict, out_dir: Path) -> None:
-    table = Table(title=f"Cross-section, far success (mean) by age ({out_dir})")
-    ages = summary["ages"]
-    for col in ("design", *map(str, ages), "suddenness [CI]", "r"):
-        table.add_column(col)
-    for d, g in summary["cross_section"].items():
-        s = summary["suddenness"][d]
-        table.add_row(d, *(_num(g[str(a)]["far"]["mean"]) for a in ages),
-                      f"{_num(s['mean'])} [{_num(s['ci_low'])}, {_num(s['ci_high'])}]",
-                      _num(summary["pearson_r"][d]))
-    console.print(table)
-    for name, c in summary["claims_detail"].items():
-        mark = "[green]holds" if c["holds"] else "[red]does not hold"
-        console.print(f"{mark}[/]: {name}: {c['because']}")
-    console.print(f"report: {out_dir / 'report.md'}")
 
 
 def sweep(
@@ -130,49 +102,25 @@ def sweep(
     """How far the conclusions hold: one measure at every combination of the varied settings
     (and seed groups), each judged by the claims' thresholds; which claims flip across the grid.
     Points share what the run store holds; an interrupted sweep resumes."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
+    from tooluse_cli.progress import study_progress
+    from tooluse_cli.report import sweep_table
     from tooluse_cli.store import RunStore
     from tooluse_cli.study import sweep as sw
 
-    if measure not in sw.MEASURES:
-        raise UserError(f"unknown measure {measure!r} (choose {', '.join(sw.MEASURES)})")
-    varies = [sw.parse_vary(item) for item in vary or []]
-    points = sw.grid(varies, sw.parse_seeds(first_seed, 0))
-    base = study_config(profile, config, set_, infants)     # the command's own settings, checked
-    configs = sw.point_configs(points, profile, config, [*(set_ or []), *(
-        [f"study.infants={infants}"] if infants is not None else [])])
-    for cfg in configs.values():
+    extra = [f"study.infants={infants}"] if infants is not None else []
+    plan = sw.plan(measure, vary or [], first_seed, profile, config, [*(set_ or []), *extra])
+    for cfg in plan.configs.values():
         check_study_config(cfg)
     out_dir = output_dir(out)
-    make = study_executor(base, executor, scheduler, workers)
-    n = base.study.infants
-    err = Console(stderr=True)
-    columns = (TextColumn("[bold]sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-               TextColumn("{task.fields[status]}"))
-    with Progress(*columns, console=err, disable=not err.is_terminal) as bar:
-        task = bar.add_task("sweep", total=len(points), status=points[0].label if points else "")
-
-        def advance(done, total, label, resumed):
-            bar.update(task, completed=done, status=f"{label}{' (kept from before)' if resumed else ''}")
-
-        def inner(kind, **info):
-            if kind in ("library", "job"):
-                bar.update(task, status=f"infant {info['seed']}: {info.get('job', 'free play')}")
-
-        summary = sw.run_sweep(measure, configs, n, runs, RunStore(store), make, out_dir, advance, inner)
+    make = study_executor(plan.base, executor, scheduler, workers)
+    with study_progress(Console(stderr=True), f"sweep {measure}") as progress:
+        summary = sw.run_sweep(measure, plan.configs, plan.base.study.infants, runs, RunStore(store), make,
+                               out_dir, progress)
     write_json(out_dir / "sweep.json", summary)
     (out_dir / "sweep.md").write_text(sw.markdown(summary))
     sw.figures(summary, out_dir)
     if json_out:
         print(json.dumps(summary, indent=2))
         return
-    table = Table(title=f"Sweep: {measure}, infants per point: {n} ({out_dir / 'sweep.md'})")
-    claims = sorted({c for r in summary["points"] for c in r["claims"]})
-    for col in ("point", *claims):
-        table.add_column(col, overflow="fold")
-    for r in summary["points"]:
-        table.add_row(sw._label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims))
-    console.print(table)
-    for c, where in summary["flips"].items():
-        console.print(f"flips: {c} (does not hold at {'; '.join(where)})", soft_wrap=True)
+    for shown in sweep_table(summary, out_dir):
+        console.print(shown, soft_wrap=True)

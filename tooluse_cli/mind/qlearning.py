@@ -4,26 +4,32 @@ from __future__ import annotations
 import numpy as np
 
 
-def features(image: np.ndarray) -> np.ndarray:
-    """Unit-norm abstraction plus a bias: step sizes then mean the same for every image."""
+def features(image: np.ndarray, bias: bool = True) -> np.ndarray:
+    """The unit-norm abstraction (step sizes then mean the same for every image), with a bias
+    feature appended unless `bias` is false."""
     x = np.asarray(image, float).ravel()
     n = np.linalg.norm(x)
-    return np.r_[x / n if n > 0 else x, 1.0]
+    x = x / n if n > 0 else x
+    return np.r_[x, 1.0] if bias else x
 
 
 class LinearQ:
     """Q(s, a) = w_a . phi(s), one weight vector per skill, learned by Q-learning."""
 
-    def __init__(self, skills, dim: int, alpha: float, gamma: float):
+    def __init__(self, skills, dim: int, alpha: float, gamma: float, bias: bool = True):
         self.skills = list(skills)
-        self.w = {a: np.zeros(dim + 1) for a in self.skills}
+        self.bias = bias
+        self.w = {a: np.zeros(dim + bias) for a in self.skills}
         self.alpha, self.gamma = alpha, gamma
 
+    def features(self, image) -> np.ndarray:
+        return features(image, self.bias)
+
     def value(self, image, skill: str) -> float:
-        return float(self.w[skill] @ features(image))
+        return float(self.w[skill] @ self.features(image))
 
     def values(self, image) -> dict[str, float]:
-        phi = features(image)
+        phi = self.features(image)
         return {a: float(w @ phi) for a, w in self.w.items()}
 
     def update(self, image, skill: str, reward: float, next_image, next_skills, done: bool,
@@ -34,7 +40,7 @@ class LinearQ:
         target = reward
         if not done and next_skills:
             target += self.gamma * max(self.value(next_image, b) for b in next_skills)
-        phi = features(image)
+        phi = self.features(image)
         delta = target - float(self.w[skill] @ phi)
         self.w[skill] += (self.alpha if alpha is None else alpha) * delta * phi
         return delta

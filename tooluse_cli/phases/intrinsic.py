@@ -14,10 +14,10 @@ the study grows an infant under hypothesis 2 without relearning what it had."""
 from __future__ import annotations
 
 import time
-from typing import Callable
 
 import numpy as np
 
+from tooluse_cli import events
 from tooluse_cli.config import Config
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
@@ -28,18 +28,17 @@ from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, 
 from tooluse_cli.provenance import provenance
 from tooluse_cli.bodies.state import condition_state
 
-Progress = Callable[..., None]
 TIPS_PER_CONDITION = 25
 
 
 class FreePlay:
     def __init__(self, cfg: Config, seed: int, detectors: dict, executor,
-                 progress: Progress | None = None):
+                 progress: events.Progress | None = None):
         self.cfg, self.L, self.seed = cfg, cfg.learning, seed
         self.detectors = dict(sorted(detectors.items()))
         self.tasks = make_tasks(cfg, self.detectors)
         self.ex = executor
-        self.progress = progress or (lambda *a, **k: None)
+        self.progress = progress or events.ignore
         self.explore_rng = np.random.default_rng([seed, 0x1AB])
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
         # Where skills may practise: the conditions, and R's hooked starts.
@@ -110,8 +109,7 @@ class FreePlay:
                    n_samples=samples or self.L.pibb.samples, h=self.L.pibb.h, decay=self.L.pibb.decay)
         plateau = Plateau(self.L.pibb.patience)
         for u in range(updates):
-            self.progress("learning", skill=task.name, update=u + 1, updates=updates,
-                          trials=self.trials)
+            self.progress(events.PibbUpdate(task.name, u + 1, updates, self.trials))
             thetas = opt.ask()
             costs = self._evaluate(task, thetas, conditions, rng)
             opt.tell(costs)
@@ -210,7 +208,7 @@ class FreePlay:
             images.setdefault(c, r.image_before)
             if name not in EXTRINSIC and k == 0:
                 second += [(n, name, r.end, c, 0) for n in thetas]
-        self.progress("affordances", trials=self.trials)
+        self.progress(events.Affordances(self.trials))
         for (name, source, *_), r in zip(second, self._run_skills(second, thetas)):
             data[name].append((source, r))
         return data, successes, images
@@ -241,7 +239,7 @@ class FreePlay:
             starts = [theta for *_, theta in explored.extrinsic_start[name]]
             if not starts:
                 starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
-            self.progress("event", skill=name, trial=explored.explored, trials=self.trials)
+            self.progress(events.Focus(name, explored.explored, self.trials))
             thetas[name] = self.learn_retrieve(starts) if name == "R" else self.learn(
                 self.tasks[name], starts, conditions, self.L.extrinsic.updates, samples=self.L.extrinsic.samples)
         thetas = dict(sorted(thetas.items()))
@@ -311,8 +309,8 @@ class Exploration:
             for (theta, c), r in zip(batch, rollouts):
                 self.explored += 1
                 self.observe(theta, c, r)
-                play.progress("explore", explored=self.explored, budget=self.L.explore.trials,
-                              found=sorted(self.learned), trials=play.trials)
+                play.progress(events.Explored(self.explored, self.L.explore.trials,
+                                              tuple(sorted(self.learned)), play.trials))
         for name in self.producers:
             if name not in self.learned:
                 self.first_focus(name)
@@ -341,7 +339,7 @@ class Exploration:
         self.log.append(entry)
         for name in entry["novel"]:
             if name not in self.producers:
-                self.play.progress("event", skill=name, trial=self.explored, trials=self.play.trials)
+                self.play.progress(events.Focus(name, self.explored, self.play.trials))
             self.producers.setdefault(name, []).append((self.explored, theta, c))
             if name in self.learned:     # not yet competent: practise again, from the better of
                 rates = self.kept_rates(name)       # the kept skill and this new action
@@ -386,18 +384,3 @@ def check_settled(hits: list[bool], runs: int, threshold: float) -> bool:
     check runs: too many failures to reach it, or enough successes?"""
     needed = int(np.ceil(threshold * runs - 1e-9))
     return len(hits) - sum(hits) > runs - needed or sum(hits) >= needed
-
-
-def get_or_learn_library(cfg: Config, seed: int, detectors: dict, store, make_executor,
-                         progress: Progress | None = None) -> tuple[SkillLibrary, bool]:
-    """The infant's library from the store, else learned now and stored. -> (library, reused)"""
-    from tooluse_cli.store import library_key
-
-    key = library_key(cfg, seed, detectors)
-    found = store.get_library(key)
-    if found is not None:
-        return found, True
-    with make_executor() as ex:
-        library = FreePlay(cfg, seed, detectors, ex, progress).run()
-    # Another command may have stored the same infant first: its copy is the one kept.
-    return (library if store.put_library(key, library) else store.get_library(key)), False

@@ -100,7 +100,7 @@ class Lab:
 
     def new_q(self) -> LinearQ:
         dim = int(np.prod(np.shape(next(iter(self.library.condition_images.values())))))
-        return LinearQ(self.skills, dim, self.L.alpha, self.L.gamma)
+        return LinearQ(self.skills, dim, self.L.alpha, self.L.gamma, self.L.q_bias)
 
     def policy(self, image, q: LinearQ | None, beta_q: float | None = None) -> tuple[list[str], np.ndarray]:
         """The softmax over the afforded skills, preferences beta_affordance x affordance +

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tooluse_cli.report import _save, plt
+from tooluse_cli.report import number, plt, save_figure
 
 COLOURS = {"close": "tab:blue", "far": "tab:red"}
 
@@ -28,7 +28,7 @@ def group_figure(cross: dict, ages, title: str, path: Path, designs=None) -> lis
                         label=f"{design}, {cond}" if len(designs or cross) > 1 else cond)
     ax.set(xlabel="age (months)", ylabel="success rate", ylim=(-0.05, 1.05), xticks=ages, title=title)
     ax.legend(fontsize=7, loc="best")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def individual_figure(curves: dict, ages, title: str, path: Path) -> list[Path]:
@@ -39,7 +39,7 @@ def individual_figure(curves: dict, ages, title: str, path: Path) -> list[Path]:
     ax.set(xlabel="age (months)", ylabel="far success rate", ylim=(-0.05, 1.05), xticks=ages, title=title)
     if len(curves) <= 10:
         ax.legend(fontsize=6, ncol=2, loc="upper left")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def suddenness_figure(summary: dict, path: Path) -> list[Path]:
@@ -57,7 +57,7 @@ def suddenness_figure(summary: dict, path: Path) -> list[Path]:
     ax.set_xticks(range(len(designs)), designs, fontsize=8)
     ax.set(ylabel="suddenness (largest step / total rise)", ylim=(0, 1.05),
            title="Suddenness of individual far curves")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def infant_figure(summary: dict, path: Path) -> list[Path]:
@@ -90,7 +90,7 @@ def infant_figure(summary: dict, path: Path) -> list[Path]:
                 + "\n".join(_wrap(l) for l in lines), va="top", fontsize=7, family="monospace")
         title = "Infant data (Rat-Fischer et al. 2012; Fagard et al. 2014)"
     ax.set_title(title, fontsize=9)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _wrap(text: str, width: int = 78) -> str:
@@ -122,10 +122,6 @@ def longitudinal_figure(summary: dict, out: Path) -> list[Path]:
                              out / f"fig11_{summary['design'].replace('-', '_')}")
 
 
-def _f(x) -> str:
-    return "-" if x is None else f"{x:.2f}"
-
-
 def report_markdown(summary: dict) -> str:
     """The compare report: tables, Pearson r, suddenness with CIs, verdicts."""
     ages = _ages(summary)
@@ -134,14 +130,14 @@ def report_markdown(summary: dict) -> str:
            f"Infants per age: {summary['infants_per_age']} ({summary['cross_section_seeds']} seeds across "
            f"ages), first seed {summary['first_seed']}. tooluse {prov['versions'].get('tooluse')}, "
            f"drake {prov['versions'].get('drake')}; the resolved config is in summary.json.", "",
-           "## Claims", "", "| claim | holds | because |", "|---|---|---|"]
+           "## Claims", "", "| claim | verdict | because |", "|---|---|---|"]
     for name, c in summary["claims_detail"].items():
-        out.append(f"| {name} | {'yes' if c['holds'] else 'no'} | {c['because']} |")
+        out.append(f"| {name} | {c['verdict']} | {c['because']} |")
     out += ["", "## Cross-section (mean ± s.e. success)", ""]
     for d, g in summary["cross_section"].items():
         out += [f"### {d}", "", "| age | close | far |", "|---|---|---|"]
         for a in ages:
-            cells = [f"{_f(g[str(a)][c]['mean'])} ± {_f(g[str(a)][c]['se'])}" for c in ("close", "far")]
+            cells = [f"{number(g[str(a)][c]['mean'])} ± {number(g[str(a)][c]['se'])}" for c in ("close", "far")]
             out.append(f"| {a} | {cells[0]} | {cells[1]} |")
         out.append("")
     out += ["## Longitudinal: suddenness of individual far curves", "",
@@ -150,11 +146,11 @@ def report_markdown(summary: dict) -> str:
             "| design | mean | CI | infants rising / all |", "|---|---|---|---|"]
     for d, s in summary["suddenness"].items():
         ci = "-" if s["ci_low"] is None else f"[{s['ci_low']:.2f}, {s['ci_high']:.2f}]"
-        out.append(f"| {d} | {_f(s['mean'])} | {ci} | {s['infants_rising']} / {s['infants']} |")
+        out.append(f"| {d} | {number(s['mean'])} | {ci} | {s['infants_rising']} / {s['infants']} |")
     out += ["", "## Pearson r against the infant far curve", ""]
     if summary["pearson_r_note"]:
         out.append(summary["pearson_r_note"] + ".")
-    out += ["", "| design | r |", "|---|---|"] + [f"| {d} | {_f(r)} |" for d, r in summary["pearson_r"].items()]
+    out += ["", "| design | r |", "|---|---|"] + [f"| {d} | {number(r)} |" for d, r in summary["pearson_r"].items()]
     out += ["", "## Infant reference", ""]
     ref = summary["infant_reference"]
     out += [f"- {v}" for v in ref["provenance"].values()]

@@ -27,7 +27,7 @@ def longitudinal(cfg: Config, hypothesis: str, strategy: str, first_seed: int, s
     return {"design": design.name, "hypothesis": design.hypothesis, "strategy": design.strategy,
             "first_seed": first_seed, "ages": list(cfg.study.ages),
             "curves": {str(s): {str(a): v for a, v in c.items()} for s, c in by_seed.items()},
-            "suddenness": {str(s): analysis._num(v) for s, v in sudden.items()},
+            "suddenness": {str(s): analysis.json_number(v) for s, v in sudden.items()},
             "suddenness_summary": analysis.suddenness_summary(sudden, first_seed, cfg.study.bootstrap),
             "group": _jsonable(analysis.group_means(by_seed, cfg.study.ages)),
             "provenance": provenance(cfg)}
@@ -60,7 +60,7 @@ def compare(cfg: Config, first_seed: int, infant_points, store, make_executor, p
         "longitudinal": {d: {str(s): {str(a): v for a, v in c.items()} for s, c in by.items()}
                          for d, by in long_curves.items()},
         "suddenness": sudden,
-        "suddenness_by_infant": {d: {str(s): analysis._num(x) for s, x in v.items()} for d, v in sudden_by.items()},
+        "suddenness_by_infant": {d: {str(s): analysis.json_number(x) for s, x in v.items()} for d, v in sudden_by.items()},
         "pearson_r": r,
         "pearson_r_note": None if infant_far else
             "no infant numbers: the reference holds statements only; pass --infant-data FILE",
@@ -77,5 +77,5 @@ def _jsonable(group: dict) -> dict:
     def fix(x):
         if isinstance(x, dict):
             return {str(k): fix(v) for k, v in x.items()}
-        return analysis._num(x) if isinstance(x, float) else x
+        return analysis.json_number(x) if isinstance(x, float) else x
     return fix(group)

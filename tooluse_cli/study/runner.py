@@ -10,14 +10,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Callable
 
+from tooluse_cli import events
 from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.study.designs import Cell, LabJob
 from tooluse_cli.store import RunStore, lab_result_key, library_key
-
-Progress = Callable[..., None]
 
 
 @dataclass(frozen=True)
@@ -30,20 +28,37 @@ class Task:
     job: LabJob | None = None
 
 
-def run_task(task: Task) -> dict:
+@dataclass(frozen=True)
+class Learned:
+    """A task's outcome: an infant's free play."""
+    seed: int
+    library: SkillLibrary
+    wall_s: float
+
+
+@dataclass(frozen=True)
+class Ran:
+    """A task's outcome: one lab job, `result` as the store keeps it (the fields
+    `store.check_lab_result` checks, an example trace and the job's wall time)."""
+    seed: int
+    job: str
+    result: dict
+    wall_s: float
+
+
+def run_task(task: Task) -> Learned | Ran:
     """In a worker: free play with all detectors, or one lab job on the given library."""
     from tooluse_cli.executors import InWorker, ensure_world
     from tooluse_cli.phases.intrinsic import FreePlay
-    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.phases.lab import lab_condition, run_infant_lab
-    from tooluse_cli.plugins import lab_strategies
+    from tooluse_cli.plugins import lab_strategies, resolve_detectors
 
     t0 = time.perf_counter()
     cfg = ensure_world(task.cfg_data).cfg
     ex = InWorker()
     if task.job is None:
         library = FreePlay(cfg, task.seed, resolve_detectors(cfg, list(task.detectors)), ex).run()
-        return {"seed": task.seed, "library": library, "wall_s": round(time.perf_counter() - t0, 2)}
+        return Learned(task.seed, library, round(time.perf_counter() - t0, 2))
     job, library = task.job, task.library
     skills = [s for s in job.skills if s in library.skills]   # events it never found are absent
     res = run_infant_lab(cfg, library, skills, lab_strategies(cfg)[job.strategy],
@@ -54,10 +69,10 @@ def run_task(task: Task) -> dict:
     result = {"seed": task.seed, "skills": skills, "success": res["success"],
               "mean_actions_to_success": res["mean_actions_to_success"],
               "example_trace": res["traces"][0] if res["traces"] else [], "wall_s": wall}
-    return {"seed": task.seed, "job": job.key(), "result": result, "wall_s": wall}
+    return Ran(task.seed, job.key(), result, wall)
 
 
-def free_play_trials(cfg: Config, events: int) -> int:
+def free_play_trials(cfg: Config, events_: int) -> int:
     """About how many trials one infant's free play takes (its refocuses taken at half their
     limit): what the progress bar weighs a library by, against a lab job's trials, so that its
     time left holds from the first minutes, before any infant has finished."""
@@ -68,9 +83,10 @@ def free_play_trials(cfg: Config, events: int) -> int:
     focus = (L.pibb.updates * L.pibb.samples * runs + (L.final.candidates + 1) * L.final.repeats * runs
              + check * conds * (L.competence.refocus_limit > 0))
     samples = L.extrinsic.samples or L.pibb.samples
-    extrinsic = L.extrinsic.updates * samples * (L.practice.single_condition_repeats + len(cfg.hooked_starts) + conds - 1)
-    return int(L.explore.trials + events * focus * (1 + L.competence.refocus_limit / 2) + extrinsic
-               + (events + 2) * conds * L.affordance.repeats * (1 + events))
+    extrinsic = L.extrinsic.updates * samples * (L.practice.single_condition_repeats
+                                                 + len(cfg.hooked_starts) + conds - 1)
+    return int(L.explore.trials + events_ * focus * (1 + L.competence.refocus_limit / 2) + extrinsic
+               + (events_ + 2) * conds * L.affordance.repeats * (1 + events_))
 
 
 def lab_job_trials(cfg: Config, job: LabJob) -> int:
@@ -80,11 +96,11 @@ def lab_job_trials(cfg: Config, job: LabJob) -> int:
 
 
 def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, detectors: dict,
-              progress: Progress | None = None) -> dict[tuple[int, str], dict]:
+              progress: events.Progress | None = None) -> dict[tuple[int, str], dict]:
     """Runs what the store does not hold yet: first the missing libraries, then the missing
     lab jobs (many small tasks keep every worker busy; the longest, trial and error, go
     first). -> {(seed, job key): result} for every cell."""
-    progress = progress or (lambda *a, **k: None)
+    progress = progress or events.ignore
     names = tuple(sorted(detectors))
     data = cfg.model_dump(mode="json")
     jobs_by_seed: dict[int, dict[str, LabJob]] = {}
@@ -99,11 +115,10 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
     pending = {seed: jobs for seed, jobs in pending.items() if jobs}
     libraries = {seed: store.get_library(lib_keys[seed]) for seed in pending}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
-    n_jobs = sum(map(len, pending.values()))
     per_library = free_play_trials(cfg, len(names))
     weight = len(to_learn) * per_library + sum(lab_job_trials(cfg, j) for js in pending.values() for j in js)
-    progress("start", total=len(to_learn) + n_jobs, done=0, infants=len(jobs_by_seed),
-             infants_done=len(jobs_by_seed) - len(pending), weight=weight)
+    progress(events.StudyStarted(len(to_learn) + sum(map(len, pending.values())), len(jobs_by_seed),
+                                 len(jobs_by_seed) - len(pending), weight))
     if not pending:
         return {key: stored[rk] for key, rk in result_keys.items()}
     left = {seed: len(jobs) for seed, jobs in pending.items()}
@@ -113,39 +128,51 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
                  for seed, jobs in pending.items() for job in jobs]
         tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
         for out in ex.imap_unordered(run_task, tasks):
-            seed, jk = out["seed"], out["job"]
-            store.put_infant(lib_keys[seed], None, {result_keys[(seed, jk)]: (jk, out["result"])})
-            stored[result_keys[(seed, jk)]] = out["result"]
-            left[seed] -= 1
-            progress("job", seed=seed, job=jk, wall_s=out["wall_s"], infant_done=left[seed] == 0,
-                     weight=lab_job_trials(cfg, jobs_by_seed[seed][jk]))
+            store.put_infant(lib_keys[out.seed], None, {result_keys[(out.seed, out.job)]: (out.job, out.result)})
+            stored[result_keys[(out.seed, out.job)]] = out.result
+            left[out.seed] -= 1
+            progress(events.JobDone(out.seed, out.job, out.wall_s, left[out.seed] == 0,
+                                    lab_job_trials(cfg, jobs_by_seed[out.seed][out.job])))
     return {key: stored[rk] for key, rk in result_keys.items()}
 
 
 def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str, ...],
-           progress: Progress) -> dict[int, SkillLibrary]:
+           progress: events.Progress) -> dict[int, SkillLibrary]:
     """Free play of these infants, whole infants side by side on the workers, each stored as it
-    finishes (what another command stored first is kept: `RunStore.put_infant`)."""
+    finishes (`RunStore.keep_library`)."""
     data, out_libs, weight = cfg.model_dump(mode="json"), {}, free_play_trials(cfg, len(names))
     for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in seeds]):
-        key = library_key(cfg, out["seed"], names)
-        kept = store.put_infant(key, out["library"], {})
-        out_libs[out["seed"]] = out["library"] if kept else store.get_library(key)
-        progress("library", seed=out["seed"], wall_s=out["wall_s"], weight=weight)
+        out_libs[out.seed] = store.keep_library(library_key(cfg, out.seed, names), out.library)
+        progress(events.LibraryLearned(out.seed, out.wall_s, weight))
     return out_libs
 
 
 def ensure_libraries(cfg: Config, seeds: list[int], store: RunStore, make_executor, detectors: dict,
-                     progress: Progress | None = None) -> dict[int, SkillLibrary]:
-    """The infants' libraries (all detectors): from the store, the missing ones learned side by
-    side. -> {seed: library}"""
-    progress = progress or (lambda *a, **k: None)
+                     progress: events.Progress | None = None) -> dict[int, SkillLibrary]:
+    """The infants' libraries: from the store, the missing ones learned whole, side by side on
+    the workers. -> {seed: library}"""
+    progress = progress or events.ignore
     names = tuple(sorted(detectors))
     libraries = {seed: store.get_library(library_key(cfg, seed, names)) for seed in seeds}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
-    progress("start", total=len(to_learn), done=0, infants=len(seeds), infants_done=len(seeds) - len(to_learn),
-             weight=len(to_learn) * free_play_trials(cfg, len(names)))
+    progress(events.StudyStarted(len(to_learn), len(seeds), len(seeds) - len(to_learn),
+                                 len(to_learn) * free_play_trials(cfg, len(names))))
     if to_learn:
         with make_executor() as ex:
             libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
     return libraries
+
+
+def ensure_library(cfg: Config, seed: int, detectors: dict, store: RunStore, make_executor,
+                   progress: events.Progress | None = None) -> tuple[SkillLibrary, bool]:
+    """One infant's library: from the store, else learned here, its trials spread over the
+    workers (free play's own progress), and stored. -> (library, reused)"""
+    from tooluse_cli.phases.intrinsic import FreePlay
+
+    key = library_key(cfg, seed, detectors)
+    found = store.get_library(key)
+    if found is not None:
+        return found, True
+    with make_executor() as ex:
+        library = FreePlay(cfg, seed, detectors, ex, progress).run()
+    return store.keep_library(key, library), False

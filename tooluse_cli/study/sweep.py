@@ -10,6 +10,7 @@ per infant), `lab` (the lab's targets), `study` (the claims of `compare`), each 
 point's `claims.*` (study/measures.py)."""
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
 import json
@@ -19,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tooluse_cli import events
 from tooluse_cli.config import Config, config_to_dict, load_config, parse_override
 from tooluse_cli.errors import ConfigError, UserError
 
@@ -97,6 +99,24 @@ def grid(varies: list[tuple[str, list[str]]], seeds: list[int]) -> list[Point]:
     return [Point(tuple(c), s) for c in combos for s in seeds]
 
 
+@dataclass(frozen=True)
+class Plan:
+    """A sweep before it runs: every point's config, and the command's own (`base`: the
+    workers', the infants per point)."""
+    base: Config
+    configs: dict[Point, Config]
+
+
+def plan(measure: str, vary: list[str], first_seed: str | None, profile, config_file, overrides) -> Plan:
+    """The sweep `tooluse sweep` describes, every point's config checked as `--set` checks one
+    (before any work): `vary` as given to --vary, `first_seed` to --first-seed."""
+    if measure not in MEASURES:
+        raise UserError(f"unknown measure {measure!r} (choose {', '.join(MEASURES)})")
+    points = grid([parse_vary(item) for item in vary], parse_seeds(first_seed, 0))
+    base = load_config(profile, config_file, overrides)
+    return Plan(base, point_configs(points, profile, config_file, overrides))
+
+
 def point_configs(points: list[Point], profile, config_file, overrides) -> dict[Point, Config]:
     """Every point's config, each checked as `--set` checks one (before any work)."""
     out = {}
@@ -114,9 +134,23 @@ def point_id(measure: str, cfg: Config, point: Point, infants: int, runs: int) -
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:16]
 
 
+@dataclass(frozen=True)
+class PointMeasure:
+    """One point's measure: its claims (name -> holds), its numbers, each headline measure per
+    infant (what the figures plot), and per seed or per claim detail where the measure has it."""
+    claims: dict[str, bool]
+    numbers: dict
+    per_infant: dict[str, list[float]]
+    per_seed: dict | None = None
+    claims_detail: dict | None = None
+
+    def as_dict(self) -> dict:
+        return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
+
+
 def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: int, store,
-                  make_executor, progress=None) -> dict:
-    """One point's measure: its numbers and its claims (name -> holds)."""
+                  make_executor, progress=None) -> PointMeasure:
+    """One point's measure."""
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.study import measures
 
@@ -130,14 +164,14 @@ def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: i
         headline = {"best single from far": [v["best_single"] for v in per_seed.values()],
                     "best hook then R from far": [v["best_hook_then_R"] for v in per_seed.values()],
                     "R from close": [v["close_R"] for v in per_seed.values()]}
-        return {"claims": targets["claims"], "numbers": targets, "per_infant": headline, "per_seed": per_seed}
+        return PointMeasure(targets["claims"], targets, headline, per_seed=per_seed)
     if measure == "lab":
         lab = measures.lab_measure(cfg, seeds, store, make_executor, detectors, progress)
         rows = lab["per_seed"].values()
         headline = {f"{name.replace('_', ' ')}, {c}": [r[name][c]["success"] for r in rows]
                     for name in ("planning_0", "planning_50", "trial_and_error_50") for c in ("close", "far")}
-        return {"claims": measures.lab_targets(cfg, lab["mean_success"]), "numbers": lab["mean_success"],
-                "per_infant": headline, "per_seed": lab["per_seed"]}
+        return PointMeasure(measures.lab_targets(cfg, lab["mean_success"]), lab["mean_success"], headline,
+                            per_seed=lab["per_seed"])
     if measure == "study":
         from tooluse_cli.study.pipeline import compare
         summary = compare(cfg, point.first_seed, None, store, make_executor, progress)
@@ -148,15 +182,16 @@ def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: i
                        "suddenness": summary["suddenness"][d]} for d, g in summary["cross_section"].items()}
         headline = {f"{d}: far at {old} months": [c[old]["far"] for c in summary["longitudinal"][d].values()]
                     for d in summary["longitudinal"]}
-        return {"claims": summary["claims"], "numbers": numbers, "per_infant": headline,
-                "claims_detail": summary["claims_detail"]}
+        return PointMeasure(summary["claims"], numbers, headline, claims_detail=summary["claims_detail"])
     raise UserError(f"unknown measure {measure!r} (choose {', '.join(MEASURES)})")
 
 
 def run_sweep(measure: str, points: dict[Point, Config], infants: int, runs: int, store, make_executor,
-              out_dir: Path, progress=None, point_progress=None) -> dict:
+              out_dir: Path, progress: events.Progress | None = None) -> dict:
     """Every point, resuming from `out_dir/points/` where a finished point is kept."""
     from tooluse_cli.provenance import provenance
+
+    progress = progress or events.ignore
 
     kept = out_dir / "points"
     kept.mkdir(parents=True, exist_ok=True)
@@ -173,7 +208,7 @@ def run_sweep(measure: str, points: dict[Point, Config], infants: int, runs: int
             resumed = True
         else:
             t0 = time.perf_counter()
-            result = measure_point(measure, cfg, point, infants, runs, store, make_executor, point_progress)
+            result = measure_point(measure, cfg, point, infants, runs, store, make_executor, progress).as_dict()
             row = {"id": pid, "settings": dict(point.settings), "first_seed": point.first_seed,
                    "infants": infants, **result, "wall_s": round(time.perf_counter() - t0, 1),
                    "provenance": provenance(cfg)}
@@ -182,8 +217,7 @@ def run_sweep(measure: str, points: dict[Point, Config], infants: int, runs: int
             tmp.replace(path)
             resumed = False
         rows.append(row)
-        if progress is not None:
-            progress(i + 1, len(points), point.label, resumed)
+        progress(events.PointDone(i + 1, len(points), point.label, resumed))
     return {"measure": measure, "infants": infants, "runs": runs if measure == "routes" else None,
             "varied": sorted({k for p in points for k, _ in p.settings}),
             "first_seeds": sorted({p.first_seed for p in points}),
@@ -197,11 +231,11 @@ def flips(rows: list[dict]) -> dict[str, list[str]]:
     for c in names:
         held = [bool(r["claims"].get(c)) for r in rows]
         if any(held) and not all(held):
-            out[c] = [_label(r) for r, h in zip(rows, held) if not h]
+            out[c] = [point_label(r) for r, h in zip(rows, held) if not h]
     return out
 
 
-def _label(row: dict) -> str:
+def point_label(row: dict) -> str:
     return ", ".join([f"{k}={v}" for k, v in row["settings"].items()] + [f"first_seed={row['first_seed']}"])
 
 
@@ -219,7 +253,7 @@ def markdown(summary: dict) -> str:
     lines += ["", "## Numbers per point", ""]
     for r in rows:
         spread = "; ".join(f"{name} {np.mean(v):.2f} ± {_se(v):.2f}" for name, v in r["per_infant"].items())
-        lines.append(f"- {_label(r)}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)")
+        lines.append(f"- {point_label(r)}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)")
     lines += ["", "## Claims that flip across the grid", ""]
     if summary["flips"]:
         lines += [f"- {c}: does not hold at {'; '.join(where)}" for c, where in summary["flips"].items()]
@@ -236,7 +270,7 @@ def _se(values) -> float:
 def figures(summary: dict, out_dir: Path) -> list[Path]:
     """Per varied key: each headline measure (mean ± s.e. over infants, and every infant) against
     the key's value, the other keys' points pooled by value order."""
-    from tooluse_cli.report import _save, plt
+    from tooluse_cli.report import plt, save_figure
 
     made = []
     for key in summary["varied"]:
@@ -254,5 +288,5 @@ def figures(summary: dict, out_dir: Path) -> list[Path]:
         ax.set(xticks=range(len(values)), xticklabels=values, xlabel=key, ylabel="success rate",
                ylim=(-0.05, 1.05), title=f"sweep: {summary['measure']}")
         ax.legend(fontsize=7, loc="best")
-        made += _save(fig, out_dir / f"sweep_{key.replace('.', '_')}")
+        made += save_figure(fig, out_dir / f"sweep_{key.replace('.', '_')}")
     return made
