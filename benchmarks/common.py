@@ -1,5 +1,6 @@
 """What the study benchmarks share: their command line (profile, seeds, workers, store,
 overrides) and where their results go."""
+
 from __future__ import annotations
 
 import argparse
@@ -15,7 +16,9 @@ RESULTS = Path(__file__).parent / "results"
 
 def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
     """The shared arguments; `extra(parser)` adds a benchmark's own."""
-    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=doc, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     if extra is not None:
         extra(ap)
     ap.add_argument("--profile", default="paper")
@@ -30,11 +33,20 @@ def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
 
 def add_variant_args(ap: argparse.ArgumentParser) -> None:
     """--set (a variant of the config, as the CLI takes it) and --out (where the result goes)."""
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="override one setting, as `tooluse --set` (repeatable)")
-    ap.add_argument("--out", type=Path, default=None,
-                    help="result file (default: results/<name>.json; with --set, "
-                         "results/<name>_set-<hash of the overrides>.json)")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one setting, as `tooluse --set` (repeatable)",
+    )
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="result file (default: results/<name>.json; with --set, "
+        "results/variants/<name>_set-<hash of the overrides>.json)",
+    )
 
 
 def config(args: argparse.Namespace) -> Config:
@@ -45,11 +57,12 @@ def config(args: argparse.Namespace) -> Config:
         sys.exit(f"error: {exc}")
 
 
-def result_path(args: argparse.Namespace, name: str) -> Path:
-    """Where a benchmark writes: --out, else the committed reference file, which a variant
-    (--set) never overwrites: it gets a name of its own."""
+def result_path(args: argparse.Namespace, name: str, variant: str = "") -> Path:
+    """Where a benchmark writes: --out, else its one reference file per profile,
+    results/<name>.json; a variant (--set, or the benchmark's own `variant` suffix) never overwrites
+    it: it goes to results/variants/, named by what differs."""
     if args.out is not None:
         return args.out
     if args.set:
-        name += "_set-" + hashlib.sha256("\n".join(sorted(args.set)).encode()).hexdigest()[:8]
-    return RESULTS / f"{name}.json"
+        variant += "_set-" + hashlib.sha256("\n".join(sorted(args.set)).encode()).hexdigest()[:8]
+    return RESULTS / "variants" / f"{name}{variant}.json" if variant else RESULTS / f"{name}.json"

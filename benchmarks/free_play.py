@@ -5,8 +5,9 @@
 
 Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
 so this re-reads rather than re-learns what explore already computed; `wall_s` is the time the
-library took when it was learned. Writes benchmarks/results/free_play_<profile>[_w<workers>].json
-(the suffix when not 2 workers: `--workers 1` is the one-core measurement).
+library took when it was learned. Writes benchmarks/results/free_play_<profile>.json
+(results/variants/free_play_<profile>_w<workers>.json when not 2 workers: `--workers 1` is
+the one-core measurement).
 
 Reliability (a skill achieves its outcome from some condition with >= 0.8 under motor noise) is
 judged twice: on the library's own rates (`learning.affordance.repeats` runs per condition, 3 in
@@ -15,6 +16,7 @@ the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh nois
 error of 0.4/sqrt(n), 0.13 on 10 runs, which is as wide as the margins the claim is about
 (seed 7's T read 0.8 on 10 runs and 0.775 on 40).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -23,12 +25,12 @@ import time
 
 from common import config, result_path, study_args
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.study.runner import ensure_library
-from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.phases.reliability import success_rates
+from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
 from tooluse_cli.report import trials_by_kind
 from tooluse_cli.store import RunStore
+from tooluse_cli.study.runner import ensure_library
 
 SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
 
@@ -49,13 +51,23 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
         "all_seven": SEVEN <= learned,
         "every_skill_reliable_somewhere": not weak,
         "unreliable": weak,
-        **({} if rates is None else {
-            "every_skill_reliable_in_runs": not weak_in_runs, "unreliable_in_runs": weak_in_runs,
-            "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())}}),
+        **(
+            {}
+            if rates is None
+            else {
+                "every_skill_reliable_in_runs": not weak_in_runs,
+                "unreliable_in_runs": weak_in_runs,
+                "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())},
+            }
+        ),
         "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
-        "far_afford_hook_not_R": all(({"W", "S"} & a) and "R" not in a for a in far_afforded.values()),
+        "far_afford_hook_not_R": all(
+            ({"W", "S"} & a) and "R" not in a for a in far_afforded.values()
+        ),
         "afforded": {"close": sorted(close), **{c: sorted(a) for c, a in far_afforded.items()}},
-        "missing": lib.missing, "trials": lib.trials, "wall_s": lib.wall_s,
+        "missing": lib.missing,
+        "trials": lib.trials,
+        "wall_s": lib.wall_s,
         "trials_by_kind": trials_by_kind(lib),
     }
 
@@ -63,11 +75,15 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
 def mean_by_kind(spent: list[dict[str, int]]) -> dict[str, int]:
     """The mean of each kind's trials over the infants that recorded them ({} if none did)."""
     spent = [s for s in spent if s]
-    return {k: round(sum(s.get(k, 0) for s in spent) / len(spent)) for k in spent[0]} if spent else {}
+    return (
+        {k: round(sum(s.get(k, 0) for s in spent) / len(spent)) for k in spent[0]} if spent else {}
+    )
 
 
 def main() -> None:
-    args, seeds = study_args(__doc__, lambda ap: ap.add_argument("--reliability-runs", type=int, default=40))
+    args, seeds = study_args(
+        __doc__, lambda ap: ap.add_argument("--reliability-runs", type=int, default=40)
+    )
     cfg = config(args)
     detectors = resolve_detectors(cfg, None)
     store = RunStore(args.store)
@@ -78,25 +94,41 @@ def main() -> None:
     with LocalExecutor(cfg, args.workers) if runs else contextlib.nullcontext() as measure:
         for seed in seeds:
             t0 = time.perf_counter()
-            lib, reused = ensure_library(cfg, seed, detectors, store,
-                                               lambda: LocalExecutor(cfg, args.workers))
+            lib, reused = ensure_library(
+                cfg, seed, detectors, store, lambda: LocalExecutor(cfg, args.workers)
+            )
             learned_s = round(time.perf_counter() - t0, 1)
             rates = success_rates(cfg, lib, detectors, measure, runs) if runs else None
-            per_seed[seed] = {**criteria(lib, far, rates), "reused": reused, "this_run_s": learned_s}
+            per_seed[seed] = {
+                **criteria(lib, far, rates),
+                "reused": reused,
+                "this_run_s": learned_s,
+            }
             print(seed, json.dumps(per_seed[seed]), flush=True)
-    keys = ("all_seven", "every_skill_reliable_somewhere", "close_affords_R_not_N_P",
-            "far_afford_hook_not_R") + (("every_skill_reliable_in_runs",) if runs else ())
+    keys = (
+        "all_seven",
+        "every_skill_reliable_somewhere",
+        "close_affords_R_not_N_P",
+        "far_afford_hook_not_R",
+    ) + (("every_skill_reliable_in_runs",) if runs else ())
     totals = {k: sum(bool(v[k]) for v in per_seed.values()) for k in keys}
     walls = [v["wall_s"] for v in per_seed.values()]
-    result = {"benchmark": "free_play", "profile": args.profile, "seeds": seeds,
-              "workers_when_learned": args.workers, "reliability_runs": runs,
-              "infants_meeting": totals,
-              "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
-              "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
-              "trials_by_kind_per_infant": mean_by_kind([v["trials_by_kind"] for v in per_seed.values()]),
-              "per_seed": per_seed, **provenance(cfg)}
-    suffix = "" if args.workers == 2 else f"_w{args.workers}"
-    out = result_path(args, f"free_play_{args.profile}{suffix}")
+    result = {
+        "benchmark": "free_play",
+        "profile": args.profile,
+        "seeds": seeds,
+        "workers_when_learned": args.workers,
+        "reliability_runs": runs,
+        "infants_meeting": totals,
+        "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
+        "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
+        "trials_by_kind_per_infant": mean_by_kind([v["trials_by_kind"] for v in per_seed.values()]),
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
+    out = result_path(
+        args, f"free_play_{args.profile}", "" if args.workers == 2 else f"_w{args.workers}"
+    )
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({"infants_meeting": totals, "of": len(seeds)}))
 

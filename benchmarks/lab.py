@@ -9,6 +9,7 @@ Skill libraries come from the run store (learned first where absent). Every lab 
 whole on a worker, side by side (the study's runner), and is stored: a rerun reads it back,
 and the study reuses the jobs it shares. Writes benchmarks/results/lab_<profile>.json.
 """
+
 from __future__ import annotations
 
 import json
@@ -28,18 +29,49 @@ def main() -> None:
     args, seeds = study_args(__doc__)
     cfg = config(args)
     t0 = time.perf_counter()
-    measured = lab_measure(cfg, seeds, RunStore(args.store), lambda: LocalExecutor(cfg, args.workers),
-                           resolve_detectors(cfg, None))
+    measured = lab_measure(
+        cfg,
+        seeds,
+        RunStore(args.store),
+        lambda: LocalExecutor(cfg, args.workers),
+        resolve_detectors(cfg, None),
+    )
     per_seed, means = measured["per_seed"], measured["mean_success"]
     for seed, res in per_seed.items():
-        print(seed, json.dumps({k: {c: v[c]["success"] for c in v} for k, v in res.items()}), flush=True)
-    walls = {name: round(float(np.mean([r[name][c]["wall_s"] for r in per_seed.values()
-                                        for c in ("close", "far") if r[name][c]["wall_s"] is not None]
-                                       or [np.nan])), 2) for name in lab_settings()}
-    result = {"benchmark": "lab", "profile": args.profile, "seeds": seeds, "tests": cfg.lab.tests,
-              "mean_success": means, "claims": lab_targets(cfg, means),
-              "wall_s": round(time.perf_counter() - t0, 1), "wall_s_per_job": walls,
-              "per_seed": per_seed, **provenance(cfg)}
+        print(
+            seed,
+            json.dumps({k: {c: v[c]["success"] for c in v} for k, v in res.items()}),
+            flush=True,
+        )
+    walls = {
+        name: round(
+            float(
+                np.mean(
+                    [
+                        r[name][c]["wall_s"]
+                        for r in per_seed.values()
+                        for c in ("close", "far")
+                        if r[name][c]["wall_s"] is not None
+                    ]
+                    or [np.nan]
+                )
+            ),
+            2,
+        )
+        for name in lab_settings()
+    }
+    result = {
+        "benchmark": "lab",
+        "profile": args.profile,
+        "seeds": seeds,
+        "tests": cfg.lab.tests,
+        "mean_success": means,
+        "claims": lab_targets(cfg, means),
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "wall_s_per_job": walls,
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
     out = result_path(args, f"lab_{args.profile}")
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps({"mean_success": means, "claims": result["claims"]}, indent=1))

@@ -15,6 +15,7 @@ and the study get for the setting).
 Libraries come from the run store (learned first where absent). Writes
 benchmarks/results/planning_probe_<profile>.json.
 """
+
 from __future__ import annotations
 
 import json
@@ -41,7 +42,11 @@ def greedy_chain(lab, q, image) -> dict:
         steps.append({"skill": cands[k], "p": round(float(p[k]), 3)})
         if goal:
             break
-    return {"chain": "".join(s["skill"] for s in steps), "steps": steps, "imagined_retrieved": bool(goal)}
+    return {
+        "chain": "".join(s["skill"] for s in steps),
+        "steps": steps,
+        "imagined_retrieved": bool(goal),
+    }
 
 
 def sampled_success(lab, q, image0, runs: int, rng) -> float:
@@ -62,23 +67,34 @@ def probe_task(args) -> dict:
     """In a worker: one infant at one N: planning as the lab job runs it, the chain it leaves,
     then the real test on the same stream."""
     from tooluse_cli.executors import InWorker, ensure_world
-    from tooluse_cli.phases.lab import Lab, lab_condition, lab_rng
+    from tooluse_cli.phases.lab import Lab, lab_condition, lab_rng, lab_test_rng
     from tooluse_cli.plugins import lab_strategies
 
     cfg_data, library, label, n, tests, imagined_runs = args
     cfg = ensure_world(cfg_data).cfg
     skills = sorted(library.skills)
     condition = lab_condition(cfg, label)
-    lab = Lab(cfg, library, skills, InWorker(), lab_rng(library.seed, "planning", n, skills, condition))
+    lab = Lab(
+        cfg, library, skills, InWorker(), lab_rng(library.seed, "planning", n, skills, condition)
+    )
     q = lab.new_q()
     lab_strategies(cfg)["planning"].learn(lab=lab, condition=condition, sequences=n, q=q)
     image0 = library.condition_images[condition]
-    out = {"seed": library.seed, "sequences": n, **greedy_chain(lab, q, image0),
-           "q": {a: round(v, 3) for a, v in q.values(image0).items()},
-           "sampled_success": sampled_success(lab, q, image0, imagined_runs,
-                                              np.random.default_rng([library.seed, n, 0x5A3])) if imagined_runs else None}
+    out = {
+        "seed": library.seed,
+        "sequences": n,
+        **greedy_chain(lab, q, image0),
+        "q": {a: round(v, 3) for a, v in q.values(image0).items()},
+        "sampled_success": sampled_success(
+            lab, q, image0, imagined_runs, np.random.default_rng([library.seed, n, 0x5A3])
+        )
+        if imagined_runs
+        else None,
+    }
     if tests:
-        traces = lab.run_sequences(condition, q, tests, learn=False)
+        traces = lab.run_sequences(
+            condition, q, tests, learn=False, rng=lab_test_rng(library.seed, skills, condition)
+        )
         out["real_success"] = float(np.mean([bool(t) and t[-1].reward > 0 for t in traces]))
         out["real_chains"] = sorted({"".join(s.chosen for s in t) for t in traces})
     return out
@@ -90,29 +106,57 @@ def main() -> None:
         ap.add_argument("--condition", default="far", choices=["close", "far"])
         ap.add_argument("--tests", type=int, default=10)
         ap.add_argument("--imagined-runs", type=int, default=200)
+
     args, seeds = study_args(__doc__, extra)
     cfg = config(args)
     levels = [int(n) for n in args.sequences.split(",")]
     store, detectors = RunStore(args.store), resolve_detectors(cfg, None)
     t0 = time.perf_counter()
-    make = lambda: LocalExecutor(cfg, args.workers)    # noqa: E731
+    make = lambda: LocalExecutor(cfg, args.workers)  # noqa: E731
     libraries = ensure_libraries(cfg, seeds, store, make, detectors)
     data = cfg.model_dump(mode="json")
-    tasks = [(data, libraries[s], args.condition, n, args.tests, args.imagined_runs) for s in seeds for n in levels]
+    tasks = [
+        (data, libraries[s], args.condition, n, args.tests, args.imagined_runs)
+        for s in seeds
+        for n in levels
+    ]
     with make() as ex:
         done = list(ex.imap_unordered(probe_task, tasks))
     per_seed: dict[str, dict] = {}
     for r in sorted(done, key=lambda r: (r["seed"], r["sequences"])):
-        per_seed.setdefault(str(r["seed"]), {})[str(r["sequences"])] = {k: v for k, v in r.items() if k not in ("seed", "sequences")}
+        per_seed.setdefault(str(r["seed"]), {})[str(r["sequences"])] = {
+            k: v for k, v in r.items() if k not in ("seed", "sequences")
+        }
     for seed, by_n in per_seed.items():
-        print(seed, "  ".join(f"{n}: {v['chain']}{'+' if v['imagined_retrieved'] else '-'} "
-                              f"s{v['sampled_success']} r{v.get('real_success')}" for n, v in by_n.items()), flush=True)
-    means = {str(n): {k: round(float(np.mean([v[str(n)][k] for v in per_seed.values()])), 3)
-                      for k in ("sampled_success", "real_success") if args.tests or k != "real_success"}
-             for n in levels}
-    result = {"benchmark": "planning_probe", "profile": args.profile, "seeds": seeds, "condition": args.condition,
-              "tests": args.tests, "imagined_runs": args.imagined_runs, "means": means,
-              "wall_s": round(time.perf_counter() - t0, 1), "per_seed": per_seed, **provenance(cfg)}
+        print(
+            seed,
+            "  ".join(
+                f"{n}: {v['chain']}{'+' if v['imagined_retrieved'] else '-'} "
+                f"s{v['sampled_success']} r{v.get('real_success')}"
+                for n, v in by_n.items()
+            ),
+            flush=True,
+        )
+    means = {
+        str(n): {
+            k: round(float(np.mean([v[str(n)][k] for v in per_seed.values()])), 3)
+            for k in ("sampled_success", "real_success")
+            if args.tests or k != "real_success"
+        }
+        for n in levels
+    }
+    result = {
+        "benchmark": "planning_probe",
+        "profile": args.profile,
+        "seeds": seeds,
+        "condition": args.condition,
+        "tests": args.tests,
+        "imagined_runs": args.imagined_runs,
+        "means": means,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
     out = result_path(args, f"planning_probe_{args.profile}")
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps(means, indent=1))

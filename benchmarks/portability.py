@@ -11,6 +11,7 @@ comes from). Writes results/portability.json.
     python benchmarks/portability.py [--variants NAME,...] [--out FILE]
     python benchmarks/portability.py --child OUT.json      (one run: what the parent compares)
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,9 +40,12 @@ EMULATED = {
     "libm-without-fma": {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"},
     # every choice above at once except libm's: a CPU with FMA3 but no AVX-512 and other
     # OpenBLAS and llvmpipe kernels (e.g. an AMD host against an Intel one)
-    "all-at-once": {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR",
-                    "DRAKE_DISABLE_CPU_FEATURES": "AVX512F", "OPENBLAS_CORETYPE": "Sandybridge",
-                    "LP_NATIVE_VECTOR_WIDTH": "256"},
+    "all-at-once": {
+        "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR",
+        "DRAKE_DISABLE_CPU_FEATURES": "AVX512F",
+        "OPENBLAS_CORETYPE": "Sandybridge",
+        "LP_NATIVE_VECTOR_WIDTH": "256",
+    },
 }
 
 
@@ -55,6 +59,7 @@ def variants() -> dict[str, dict[str, str]]:
 
 def _digest(*arrays) -> str:
     import numpy as np
+
     h = hashlib.sha256()
     for a in arrays:
         h.update(np.ascontiguousarray(a).tobytes())
@@ -69,9 +74,8 @@ def child(out: Path) -> None:
     from tooluse_cli.config import load_config
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.phases.intrinsic import FreePlay
-    from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.phases.lab import run_infant_lab
-    from tooluse_cli.plugins import lab_strategies
+    from tooluse_cli.plugins import lab_strategies, resolve_detectors
 
     cfg = load_config(overrides=TINY)
     trials: list[str] = []
@@ -80,8 +84,12 @@ def child(out: Path) -> None:
         def map(self, fn, items):
             results = super().map(fn, items)
             for r in results:
-                trials.append([_digest(r.end.posture, r.end.toy.xyz, r.end.toy.quat_wxyz, r.tip_path),
-                               _digest(r.image_before, r.image_after, r.change.before, r.change.after)])
+                trials.append(
+                    [
+                        _digest(r.end.posture, r.end.toy.xyz, r.end.toy.quat_wxyz, r.tip_path),
+                        _digest(r.image_before, r.image_after, r.change.before, r.change.after),
+                    ]
+                )
             return results
 
     with Recording(cfg) as ex:
@@ -91,22 +99,57 @@ def child(out: Path) -> None:
         lab = {}
         for strategy, sequences in (("planning", 5), ("trial-and-error", 2)):
             for condition in ("close", cfg.lab_far_condition):
-                res = run_infant_lab(cfg, library, sorted(library.skills), strategies[strategy],
-                                     condition, sequences, 2, ex)
-                lab[f"{strategy}|{condition}"] = {"success": res["success"], "traces": res["traces"]}
+                res = run_infant_lab(
+                    cfg,
+                    library,
+                    sorted(library.skills),
+                    strategies[strategy],
+                    condition,
+                    sequences,
+                    2,
+                    ex,
+                )
+                lab[f"{strategy}|{condition}"] = {
+                    "success": res["success"],
+                    "traces": res["traces"],
+                }
     thetas = {n: _digest(s.theta) for n, s in sorted(library.skills.items())}
-    out.write_text(json.dumps({"kernels": kernels.record(), "trials": trials,
-                               "free_play_trials": free_play, "thetas": thetas, "lab": lab}))
+    out.write_text(
+        json.dumps(
+            {
+                "kernels": kernels.record(),
+                "trials": trials,
+                "free_play_trials": free_play,
+                "thetas": thetas,
+                "lab": lab,
+            }
+        )
+    )
 
 
 def run_variant(env_extra: dict[str, str], out: Path) -> dict:
-    env = {k: v for k, v in os.environ.items() if k not in (
-        "NPY_DISABLE_CPU_FEATURES", "NPY_ENABLE_CPU_FEATURES", "OPENBLAS_CORETYPE",
-        "OPENBLAS_NUM_THREADS", "LP_NATIVE_VECTOR_WIDTH", "DRAKE_DISABLE_CPU_FEATURES",
-        "GLIBC_TUNABLES", "TOOLUSE_KERNELS")}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k
+        not in (
+            "NPY_DISABLE_CPU_FEATURES",
+            "NPY_ENABLE_CPU_FEATURES",
+            "OPENBLAS_CORETYPE",
+            "OPENBLAS_NUM_THREADS",
+            "LP_NATIVE_VECTOR_WIDTH",
+            "DRAKE_DISABLE_CPU_FEATURES",
+            "GLIBC_TUNABLES",
+            "TOOLUSE_KERNELS",
+        )
+    }
     env.update(env_extra)
-    subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", str(out)],
-                   env=env, check=True, cwd=str(ROOT))
+    subprocess.run(
+        [sys.executable, str(Path(__file__).resolve()), "--child", str(out)],
+        env=env,
+        check=True,
+        cwd=str(ROOT),
+    )
     return json.loads(out.read_text())
 
 
@@ -122,15 +165,23 @@ def first_divergence(run: dict, reference: dict) -> dict:
 
     physics, pictures = first(0), first(1)
     firsts = [i for i in (physics, pictures) if i is not None]
-    return {"first_diverging_trial": min(firsts) if firsts else None,
-            "first_physics": physics, "first_pictures": pictures,
-            "phase": None if not firsts else ("free play" if min(firsts) < reference["free_play_trials"] else "lab"),
-            "trials": len(a), "same_thetas": run["thetas"] == reference["thetas"],
-            "same_lab": run["lab"] == reference["lab"]}
+    return {
+        "first_diverging_trial": min(firsts) if firsts else None,
+        "first_physics": physics,
+        "first_pictures": pictures,
+        "phase": None
+        if not firsts
+        else ("free play" if min(firsts) < reference["free_play_trials"] else "lab"),
+        "trials": len(a),
+        "same_thetas": run["thetas"] == reference["thetas"],
+        "same_lab": run["lab"] == reference["lab"],
+    }
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--child", type=Path)
     ap.add_argument("--variants", default=None, help="comma-separated names (default: all)")
     ap.add_argument("--out", type=Path, default=HERE / "results" / "portability.json")
@@ -139,6 +190,7 @@ def main() -> None:
         child(args.child)
         return
     import tempfile
+
     sys.path.insert(0, str(ROOT))
     from tooluse_cli.provenance import machine, versions
 
@@ -150,14 +202,19 @@ def main() -> None:
         for name, env in chosen.items():
             t0 = time.perf_counter()
             runs[name] = run_variant(env, Path(tmp) / f"{name}.json")
-            row = {"env": env, "wall_s": round(time.perf_counter() - t0, 1),
-                   "kernels": runs[name]["kernels"]}
+            row = {
+                "env": env,
+                "wall_s": round(time.perf_counter() - t0, 1),
+                "kernels": runs[name]["kernels"],
+            }
             if name != "portable":
                 row.update(first_divergence(runs[name], runs["portable"]))
             report[name] = row
             print(name, {k: v for k, v in row.items() if k not in ("kernels", "env")}, flush=True)
-    args.out.write_text(json.dumps({"variants": report, "machine": machine(), "versions": versions()},
-                                   indent=1) + "\n")
+    args.out.write_text(
+        json.dumps({"variants": report, "machine": machine(), "versions": versions()}, indent=1)
+        + "\n"
+    )
     print(f"wrote {args.out}")
 
 

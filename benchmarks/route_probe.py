@@ -9,6 +9,7 @@ conditions afford; the targets' thresholds are `claims.route_*`.
 Libraries come from the run store (learned first where absent, with the keys `tooluse explore`
 uses). Writes benchmarks/results/route_probe_<profile>.json.
 """
+
 from __future__ import annotations
 
 import json
@@ -30,15 +31,27 @@ def main() -> None:
     t0 = time.perf_counter()
     # As `tooluse sweep routes` measures: missing infants learned side by side, then every
     # infant's routes as one task on a worker.
-    make = lambda: LocalExecutor(cfg, args.workers)    # noqa: E731
+    make = lambda: LocalExecutor(cfg, args.workers)  # noqa: E731
     libraries = ensure_libraries(cfg, seeds, store, make, detectors)
     per_seed = routes_measure(cfg, libraries, make, args.runs)
     for seed, routes in per_seed.items():
-        print(seed, json.dumps({k: routes[k] for k in ("single", "then_R", "close_R", "far_afforded")}), flush=True)
+        print(
+            seed,
+            json.dumps({k: routes[k] for k in ("single", "then_R", "close_R", "far_afforded")}),
+            flush=True,
+        )
     targets = route_targets(cfg, per_seed)
-    result = {"benchmark": "route_probe", "profile": args.profile, "seeds": seeds, "runs": args.runs,
-              "far_condition": cfg.lab_far_condition, "targets": targets,
-              "wall_s": round(time.perf_counter() - t0, 1), "per_seed": per_seed, **provenance(cfg)}
+    result = {
+        "benchmark": "route_probe",
+        "profile": args.profile,
+        "seeds": seeds,
+        "runs": args.runs,
+        "far_condition": cfg.lab_far_condition,
+        "targets": targets,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
     out = result_path(args, f"route_probe_{args.profile}")
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps(targets))

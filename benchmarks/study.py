@@ -4,10 +4,11 @@ figures, report), as a user runs it.
     python benchmarks/study.py --profile quick --workers 2 [--infants N] [--first-seed S]
         [--set KEY=VALUE ...] [--out FILE]
 
-Writes benchmarks/results/study_<profile>_w<workers>[_n<infants>].json (a variant, --set,
-gets its own name: common.result_path) with the wall time,
+Writes benchmarks/results/study_<profile>.json (2 workers, the profile's infants; other workers,
+infants or a --set are variants in results/variants/: common.result_path) with the wall time,
 the work done (libraries, lab jobs), worker seconds by kind of work, the claims and the
 summary's cross-section, plus the machine, versions and resolved config from the summary."""
+
 from __future__ import annotations
 
 import argparse
@@ -47,11 +48,25 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=0)
     add_variant_args(ap)
     args = ap.parse_args()
-    config(args)      # a bad profile or override stops here, with its one-line error
+    config(args)  # a bad profile or override stops here, with its one-line error
     with tempfile.TemporaryDirectory() as tmp:
         store, out = Path(tmp) / "store", Path(tmp) / "out"
-        cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--profile", args.profile, "--workers",
-               str(args.workers), "--first-seed", str(args.first_seed), "--store", str(store), "--out", str(out)]
+        cmd = [
+            sys.executable,
+            "-m",
+            "tooluse_cli",
+            "compare",
+            "--profile",
+            args.profile,
+            "--workers",
+            str(args.workers),
+            "--first-seed",
+            str(args.first_seed),
+            "--store",
+            str(store),
+            "--out",
+            str(out),
+        ]
         if args.infants:
             cmd += ["--infants", str(args.infants)]
         for override in args.set:
@@ -64,17 +79,33 @@ def main() -> None:
             libraries = db.execute("SELECT COUNT(*) FROM libraries").fetchone()[0]
             rows = db.execute("SELECT job, result FROM lab_results").fetchall()
         breakdown = compute_breakdown(store, rows)
-    result = {"benchmark": "study", "command": " ".join(cmd[3:]), "profile": args.profile,
-              "workers": args.workers, "cpu_count": os.cpu_count(), "wall_s": round(wall, 1),
-              "libraries": libraries, "lab_jobs": len(rows), "compute_s": breakdown,
-              "claims": summary["claims"],
-              "cross_section": summary["cross_section"], "suddenness": summary["suddenness"],
-              "versions": summary["provenance"]["versions"], "config": summary["provenance"]["config"]}
-    name = f"study_{args.profile}_w{args.workers}" + (f"_n{args.infants}" if args.infants else "")
-    path = result_path(args, name)
+    result = {
+        "benchmark": "study",
+        "command": " ".join(cmd[3:]),
+        "profile": args.profile,
+        "workers": args.workers,
+        "cpu_count": os.cpu_count(),
+        "wall_s": round(wall, 1),
+        "libraries": libraries,
+        "lab_jobs": len(rows),
+        "compute_s": breakdown,
+        "claims": summary["claims"],
+        "cross_section": summary["cross_section"],
+        "suddenness": summary["suddenness"],
+        "versions": summary["provenance"]["versions"],
+        "config": summary["provenance"]["config"],
+    }
+    variant = ("" if args.workers == 2 else f"_w{args.workers}") + (
+        f"_n{args.infants}" if args.infants else ""
+    )
+    path = result_path(args, f"study_{args.profile}", variant)
     path.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps({k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "compute_s", "claims")},
-                     indent=2))
+    print(
+        json.dumps(
+            {k: result[k] for k in ("wall_s", "libraries", "lab_jobs", "compute_s", "claims")},
+            indent=2,
+        )
+    )
 
 
 if __name__ == "__main__":

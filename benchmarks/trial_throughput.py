@@ -4,6 +4,7 @@ exploratory sweeps that mostly miss it, each with the before/after eye and chang
 
     python benchmarks/trial_throughput.py [--trials 60] [--reps 3] [--set KEY=VALUE] [--out FILE]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -14,9 +15,10 @@ import time
 import numpy as np
 
 from common import add_variant_args, config, result_path
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.executors import LocalExecutor, worker_world
 from tooluse_cli.provenance import provenance
-from tooluse_cli.bodies import kinematics as kin
+
 
 def make_mix(cfg, n: int, seed: int = 0) -> list[tuple]:
     """Half scripted pushes/strikes from `close`, half smooth random sweeps from any condition."""
@@ -25,8 +27,10 @@ def make_mix(cfg, n: int, seed: int = 0) -> list[tuple]:
 
     world, ik, rng = World(cfg), BladeIK(), np.random.default_rng(seed)
     close = world.condition_state("close")
-    scripted = [scripted_action(ik, close.posture, cfg.conditions["close"].toy_xy, k)
-                for k in ("N", "E", "W", "S", "T")]
+    scripted = [
+        scripted_action(ik, close.posture, cfg.conditions["close"].toy_xy, k)
+        for k in ("N", "E", "W", "S", "T")
+    ]
     names = list(cfg.conditions)
     jobs = []
     for i in range(n):
@@ -37,7 +41,7 @@ def make_mix(cfg, n: int, seed: int = 0) -> list[tuple]:
             q0 = world.condition_state(name).posture
             goal = rng.uniform(kin.Q_MIN, kin.Q_MAX)
             s = np.linspace(0, 1, 101)
-            s = 10 * s**3 - 15 * s**4 + 6 * s**5          # minimum-jerk sweep
+            s = 10 * s**3 - 15 * s**4 + 6 * s**5  # minimum-jerk sweep
             jobs.append((q0[:, None] + (goal - q0)[:, None] * s, name))
     return jobs
 
@@ -51,15 +55,19 @@ def run_one(job) -> float:
 
 def measure(cfg, jobs, workers: int) -> dict:
     with LocalExecutor(cfg, workers) as ex:
-        ex.map(run_one, jobs[: 2 * workers])           # warm up: every worker built and rendering
+        ex.map(run_one, jobs[: 2 * workers])  # warm up: every worker built and rendering
         t0 = time.perf_counter()
         moved = ex.map(run_one, jobs)
         wall = time.perf_counter() - t0
     n = len(jobs)
-    return {"workers": workers, "trials": n, "wall_s": round(wall, 3),
-            "trials_per_s": round(n / wall, 2),
-            "real_time_factor_per_worker": round(n * cfg.trial.duration / wall / workers, 1),
-            "trials_moving_toy": int(sum(m > 0.005 for m in moved))}
+    return {
+        "workers": workers,
+        "trials": n,
+        "wall_s": round(wall, 3),
+        "trials_per_s": round(n / wall, 2),
+        "real_time_factor_per_worker": round(n * cfg.trial.duration / wall / workers, 1),
+        "trials_moving_toy": int(sum(m > 0.005 for m in moved)),
+    }
 
 
 def main() -> None:
@@ -80,11 +88,13 @@ def main() -> None:
             print(json.dumps(r), flush=True)
     best = {w: max(r["trials_per_s"] for r in runs if r["workers"] == w) for w in (1, 2)}
     result = {
-        "benchmark": "trial_throughput", "date": time.strftime("%Y-%m-%d"),
+        "benchmark": "trial_throughput",
+        "date": time.strftime("%Y-%m-%d"),
         "machine": {"cpus": os.cpu_count()},
         "trials_per_s": {"1": best[1], "2": best[2]},
         "speedup_2_vs_1": round(best[2] / best[1], 2),
-        "runs": runs, **provenance(cfg),
+        "runs": runs,
+        **provenance(cfg),
     }
     out = result_path(args, "trial_throughput")
     out.parent.mkdir(parents=True, exist_ok=True)

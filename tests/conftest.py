@@ -1,42 +1,40 @@
 """Shared fixtures: one real World (Drake diagram + renderers) and one IK solver per session.
 
-Every test is marked `sim` (it runs Drake: physics, rendering, or the CLI that does) except those
-of the numpy-only modules below: `pytest -m "not sim"` collects only those (a `sim` module may
-import pydrake as it is collected), runs them in seconds, and fails if they imported pydrake after
-all. A new module is `sim` until it is listed here."""
+A test that runs Drake (physics, rendering, or the CLI that does) carries the `sim` mark, its
+own or its module's (`pytestmark = pytest.mark.sim`); every other test is numpy-only and must
+not load pydrake. `pytest -m "not sim"` runs those in seconds. The guard holds whatever the
+expression and under xdist: when no selected test is `sim`, collecting may not have loaded
+pydrake, and a test without the mark that loads it fails (no test module imports pydrake at
+import time, so that the fast tier can collect every module)."""
+
 from __future__ import annotations
 
 import sys
 
 import pytest
 
-NUMPY_ONLY = {"test_analysis", "test_config", "test_planning", "test_hypotheses", "test_infant_data", "test_mind", "test_motor",
-              "test_plugins", "test_statistics"}
-
-
-def _fast_tier(config) -> bool:
-    return (config.getoption("-m") or "").replace(" ", "") == "notsim"
-
-
-def pytest_ignore_collect(collection_path, config):
-    """The fast tier does not even import the `sim` modules (their tests would be deselected)."""
-    if _fast_tier(config) and collection_path.suffix == ".py" and collection_path.name.startswith("test_"):
-        return collection_path.stem not in NUMPY_ONLY
-    return None
-
-
-def pytest_collection_modifyitems(config, items):
-    for item in items:
-        if item.module.__name__.rsplit(".", 1)[-1] not in NUMPY_ONLY:
-            item.add_marker(pytest.mark.sim)
-
-
-def pytest_sessionfinish(session, exitstatus):
-    if _fast_tier(session.config) and "pydrake" in sys.modules and exitstatus == 0:
-        print("\nerror: a test outside the `sim` mark imported pydrake", file=sys.stderr)
-        session.exitstatus = 1
-
 from tooluse_cli.config import Config, load_config
+
+
+def _is_sim(item) -> bool:
+    return item.get_closest_marker("sim") is not None
+
+
+def pytest_collection_finish(session):
+    if session.items and not any(map(_is_sim, session.items)) and "pydrake" in sys.modules:
+        raise pytest.UsageError(
+            "no selected test is marked `sim`, yet collecting them loaded pydrake: "
+            "a test module imports it at import time"
+        )
+
+
+@pytest.fixture(autouse=True)
+def _numpy_only_tests_leave_pydrake_alone(request):
+    """A test without the `sim` mark may not be the one that loads pydrake."""
+    loaded = "pydrake" in sys.modules
+    yield
+    if not loaded and not _is_sim(request.node) and "pydrake" in sys.modules:
+        pytest.fail("this test loaded pydrake: mark it `sim` (tests/conftest.py)", pytrace=False)
 
 
 @pytest.fixture(scope="session")
@@ -47,18 +45,21 @@ def cfg() -> Config:
 @pytest.fixture(scope="session")
 def world(cfg):
     from tooluse_cli.sim.world import World
+
     return World(cfg)
 
 
 @pytest.fixture(scope="session")
 def ik():
     from tooluse_cli.sim.scripted import BladeIK
+
     return BladeIK()
 
 
 @pytest.fixture(scope="session")
 def tiny_cfg():
     from tests.settings import TINY
+
     return load_config(overrides=TINY)
 
 
@@ -70,19 +71,23 @@ def tiny_library(tiny_cfg, tmp_path_factory):
     import fcntl
     import os
 
+    from tests.settings import TINY_DETECTORS, TINY_SEED
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.mind.library import SkillLibrary
     from tooluse_cli.phases.intrinsic import FreePlay
     from tooluse_cli.plugins import resolve_detectors
-    from tests.settings import TINY_DETECTORS, TINY_SEED
 
     def learn():
         with SerialExecutor(tiny_cfg) as ex:
-            return FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
+            return FreePlay(
+                tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex
+            ).run()
 
     if "PYTEST_XDIST_WORKER" not in os.environ:
         return learn()
-    shared = tmp_path_factory.getbasetemp().parent / "tiny_library"     # this session's, every worker's
+    shared = (
+        tmp_path_factory.getbasetemp().parent / "tiny_library"
+    )  # this session's, every worker's
     with open(f"{shared}.lock", "a") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not (shared / "library.json").exists():

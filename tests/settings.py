@@ -1,7 +1,16 @@
 """Small settings under which the real code paths run fast in tests."""
-TINY = ["learning.explore.trials=24", "learning.pibb.samples=2", "learning.pibb.updates=1",
-        "learning.extrinsic.updates=1", "learning.affordance.repeats=1", "learning.explore.batch=4",
-        "learning.final.candidates=1", "learning.final.repeats=1",
-        "learning.competence.refocus_limit=1", "learning.competence.runs=2"]
+
+TINY = [
+    "learning.explore.trials=24",
+    "learning.pibb.samples=2",
+    "learning.pibb.updates=1",
+    "learning.extrinsic.updates=1",
+    "learning.affordance.repeats=1",
+    "learning.explore.batch=4",
+    "learning.final.candidates=1",
+    "learning.final.repeats=1",
+    "learning.competence.refocus_limit=1",
+    "learning.competence.runs=2",
+]
 # The tiny infant the tests share: it finds both S and T within TINY's 24 exploratory actions.
 TINY_SEED, TINY_DETECTORS = 4, ["S", "T"]

@@ -1,5 +1,6 @@
 """The study's analysis on synthetic results (no simulation): curves from cells, suddenness of
 individual curves with its CI, the claims, Pearson r."""
+
 import numpy as np
 import pytest
 
@@ -19,7 +20,7 @@ def synthetic(far_by_design: dict[str, dict[int, list[float]]], close: float = 1
         for seed, curve in by_seed.items():
             for age, far in zip(AGES, curve):
                 for condition, rate in (("close", close), ("far", far)):
-                    job = LabJob(seed, ("P", "R"), d, age, condition)     # one job per point
+                    job = LabJob(seed, ("P", "R"), d, age, condition)  # one job per point
                     cells.append(Cell(d, seed, age, condition, job))
                     results[(seed, job.key())] = {"success": rate}
     return cells, results
@@ -38,37 +39,46 @@ def study_numbers(far_by_design):
     cells, results = synthetic(far_by_design)
     curves = analysis.curves(cells, results)
     cross = {d: analysis.group_means(v, AGES) for d, v in curves.items()}
-    by_infant = {d: analysis.suddenness_by_infant(v, AGES, cfg.study.min_rise) for d, v in curves.items()}
-    sudden = {d: analysis.suddenness_summary(v, 0, cfg.study.bootstrap) for d, v in by_infant.items()}
+    by_infant = {
+        d: analysis.suddenness_by_infant(v, AGES, cfg.study.min_rise) for d, v in curves.items()
+    }
+    sudden = {
+        d: analysis.suddenness_summary(v, 0, cfg.study.bootstrap) for d, v in by_infant.items()
+    }
     return cfg, curves, cross, by_infant, sudden
 
 
 def test_h2_steps_are_more_sudden_than_h1_ramps():
     h1 = {s: RAMP for s in range(10)}
-    h2 = {s: step(1 + s % 5) for s in range(10)}          # steps at different ages, as the paper's
+    h2 = {s: step(1 + s % 5) for s in range(10)}  # steps at different ages, as the paper's
     te = {s: [max(0.0, v - 0.1) for v in step(1 + s % 5)] for s in range(10)}
     cfg, curves, cross, by_infant, sudden = study_numbers(
-        {"h1-planning": h1, "h2-planning": h2, "h2-trial-and-error": te})
+        {"h1-planning": h1, "h2-planning": h2, "h2-trial-and-error": te}
+    )
     assert curves["h1-planning"][3][18]["far"] == pytest.approx(0.4)
-    assert all(v == pytest.approx(0.2) for v in by_infant["h1-planning"].values())    # 1 of 5 even steps
+    assert all(
+        v == pytest.approx(0.2) for v in by_infant["h1-planning"].values()
+    )  # 1 of 5 even steps
     assert all(v == pytest.approx(1.0) for v in by_infant["h2-planning"].values())
     assert sudden["h2-planning"]["ci_low"] > sudden["h1-planning"]["ci_high"]
     verdicts = analysis.claims(cfg, cross, sudden)
     assert verdicts["h2_more_sudden_than_h1"]["verdict"] == "holds"
-    assert verdicts["far_rises_with_age"]["verdict"] == "holds"          # 0 at 14, 1 at 24 on average
+    assert verdicts["far_rises_with_age"]["verdict"] == "holds"  # 0 at 14, 1 at 24 on average
     assert verdicts["trial_and_error_below_planning"]["verdict"] == "holds"
 
 
 def test_curves_that_hardly_rise_are_left_out_and_too_few_cannot_be_judged():
-    wavy = [0.0, 0.1, 0.0, 0.1, 0.15, 0.1]                 # gains 0.1 + 0.1 + 0.05: it counts
+    wavy = [0.0, 0.1, 0.0, 0.1, 0.15, 0.1]  # gains 0.1 + 0.1 + 0.05: it counts
     assert suddenness(wavy, 0.2) == pytest.approx(0.1 / 0.25)
-    barely = [0.0, 0.05, 0.05, 0.1, 0.1, 0.15]             # 0.15 in all: undefined
+    barely = [0.0, 0.05, 0.05, 0.1, 0.1, 0.15]  # 0.15 in all: undefined
     assert np.isnan(suddenness(barely, 0.2))
     h1 = {s: RAMP for s in range(10)}
     h2 = {s: (step(2) if s < 3 else barely) for s in range(10)}
     cfg, _, cross, by_infant, sudden = study_numbers({"h1-planning": h1, "h2-planning": h2})
     assert sum(np.isfinite(v) for v in by_infant["h2-planning"].values()) == 3
-    assert sudden["h2-planning"]["infants_rising"] == 3 and sudden["h2-planning"]["mean"] == pytest.approx(1.0)
+    assert sudden["h2-planning"]["infants_rising"] == 3 and sudden["h2-planning"][
+        "mean"
+    ] == pytest.approx(1.0)
     verdict = analysis.claims(cfg, cross, sudden)["h2_more_sudden_than_h1"]
     assert verdict["verdict"] == "cannot judge" and "3 of 10" in verdict["because"]
 
@@ -82,4 +92,4 @@ def test_pearson_r_is_numpys():
     infants = {14: 0.0, 16: 0.1, 18: 0.5, 20: 0.8, 22: 0.9}
     r = analysis.pearson_against(group, infants)
     assert r == pytest.approx(np.corrcoef(RAMP[:5], list(infants.values()))[0, 1], abs=1e-4)
-    assert np.isnan(pearson_r([0.5] * 4, [0.1, 0.2, 0.3, 0.4]))      # a constant curve
+    assert np.isnan(pearson_r([0.5] * 4, [0.1, 0.2, 0.3, 0.4]))  # a constant curve

@@ -1,4 +1,5 @@
 """The installed `tooluse` command, run as a user runs it."""
+
 import json
 import os
 import subprocess
@@ -7,10 +8,17 @@ import sys
 import cv2
 import pytest
 
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
+
 
 def tooluse(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "tooluse_cli", *args], capture_output=True,
-                          text=True, env={**os.environ, "COLUMNS": "120", **(env or {})}, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "tooluse_cli", *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "120", **(env or {})},
+        timeout=300,
+    )
 
 
 def test_help_lists_the_commands():
@@ -39,16 +47,32 @@ def test_scene_writes_pictures_and_json(tmp_path):
     assert 0.025 < gap < 0.05
 
 
-@pytest.mark.parametrize("args, message", [
-    (("scene", "--set", "camera.widht=10"), "unknown key `camera.widht`"),
-    (("scene", "--profile", "fast"), "unknown profile 'fast'"),
-    (("compare", "--infant-data", "/nonexistent/infants.csv"), "infant data /nonexistent/infants.csv: No such file"),
-    # the first `close` posture, whose blade was inside the table and the toy
-    (("explore", "--seed", "0", "--set", "conditions.close.posture_deg=[-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9]"),
-     "condition 'close' starts with the robot 15.0 mm inside the table"),
-    (("test-lab", "--seed", "0", "--set", "conditions.close.toy_xy=[0.59, -0.28]"),
-     "condition 'close' starts with the robot"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (("scene", "--set", "camera.widht=10"), "unknown key `camera.widht`"),
+        (("scene", "--profile", "fast"), "unknown profile 'fast'"),
+        (
+            ("compare", "--infant-data", "/nonexistent/infants.csv"),
+            "infant data /nonexistent/infants.csv: No such file",
+        ),
+        # the first `close` posture, whose blade was inside the table and the toy
+        (
+            (
+                "explore",
+                "--seed",
+                "0",
+                "--set",
+                "conditions.close.posture_deg=[-41.6, 30.8, 13.6, 29.2, -2.3, -5.4, 5.9]",
+            ),
+            "condition 'close' starts with the robot 15.0 mm inside the table",
+        ),
+        (
+            ("test-lab", "--seed", "0", "--set", "conditions.close.toy_xy=[0.59, -0.28]"),
+            "condition 'close' starts with the robot",
+        ),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2(args, message):
     out = tooluse(*args)
     assert out.returncode == 2

@@ -1,4 +1,5 @@
 """The typed config: profiles, files, --set overrides and the one-line errors."""
+
 import pytest
 
 from tooluse_cli.config import load_config, parse_override, profiles
@@ -18,7 +19,7 @@ def test_precedence_profile_file_then_set(tmp_path):
     f.write_text("[lab]\ntests = 7\n[physics]\ntime_step = 0.002\n")
     cfg = load_config("paper", f, ["physics.time_step=0.001"])
     assert cfg.lab.tests == 7 and cfg.physics.time_step == 0.001
-    assert cfg.learning.pibb.samples == load_config("paper").learning.pibb.samples   # the profile's
+    assert cfg.learning.pibb.samples == load_config("paper").learning.pibb.samples  # the profile's
 
 
 def test_a_partial_nested_table_keeps_its_other_fields():
@@ -30,6 +31,7 @@ def test_the_resolved_config_is_the_same_whichever_way_defaults_are_reached():
     # Merging onto the schema's defaults must not change what an empty config resolves to
     # (the run store's keys depend on it).
     from tooluse_cli.config import Config
+
     assert load_config().model_dump() == Config().model_dump()
 
 
@@ -45,15 +47,59 @@ def test_partial_condition_refines_defaults():
     assert len(cfg.conditions["close"].posture_deg) == 7
 
 
-@pytest.mark.parametrize("override, message", [
-    ("physics.time_stepp=1", r"unknown key `physics.time_stepp` \(allowed: .*time_step"),
-    ("physics.time_step=-1", r"`physics.time_step`: Input should be greater than 0 \(got -1\)"),
-    ("physics.contact_model=soft", r"`physics.contact_model`: Input should be 'point' or 'hydroelastic'"),
-    ("conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]", r"J1 = 10.0 deg is outside Table I"),
-    ("nonsense", r"expected key=value"),
-    ("physics.kd=[-5, 6, 3, 2, 0.6, 0.6, 0.6]", r"`physics.kd.0`: Input should be greater than or equal to 0"),
-    ("learning.pibb.patience=0", r"`learning.pibb.patience`: Input should be greater than or equal to 1"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("physics.time_stepp=1", r"unknown key `physics.time_stepp` \(allowed: .*time_step"),
+        ("physics.time_step=-1", r"`physics.time_step`: Input should be greater than 0 \(got -1\)"),
+        (
+            "physics.contact_model=soft",
+            r"`physics.contact_model`: Input should be 'point' or 'hydroelastic'",
+        ),
+        (
+            "conditions.close.posture_deg=[10, 30, 0, 40, 0, 0, 0]",
+            r"J1 = 10.0 deg is outside Table I",
+        ),
+        ("nonsense", r"expected key=value"),
+        (
+            "physics.kd=[-5, 6, 3, 2, 0.6, 0.6, 0.6]",
+            r"`physics.kd.0`: Input should be greater than or equal to 0",
+        ),
+        (
+            "learning.pibb.patience=0",
+            r"`learning.pibb.patience`: Input should be greater than or equal to 1",
+        ),
+        # no silent coercion
+        ("learning.pibb.samples=true", r"`learning.pibb.samples`: expected a number \(got True\)"),
+        ("learning.pibb.samples='4'", r"`learning.pibb.samples`: expected a number \(got '4'\)"),
+        (
+            "learning.practice.noise='yes'",
+            r"`learning.practice.noise`: expected true or false \(got 'yes'\)",
+        ),
+        (
+            "learning.practice.noise=1",
+            r"`learning.practice.noise`: expected true or false \(got 1\)",
+        ),
+        ("study.ages=[14, true]", r"`study.ages`: expected a number"),
+        # settings that cannot be right
+        (
+            "conditions.far_side.toy_xy=[3.0, -0.26]",
+            r"`conditions.far_side.toy_xy` \(3, -0.26\) puts the toy off the table",
+        ),
+        ("scene.toy_shift=[0, 0.8]", r"with scene.toy_shift puts the toy off the table"),
+        ("camera.eye=[0.5, -0.29, 0.0]", r"`camera.eye` sits on the point it looks at"),
+        (
+            "camera.overview_eye=[0.3, -0.25, 0.9]",
+            r"`camera.overview_eye` looks straight up or down",
+        ),
+        ("lab.beta_q=8\nlab.alpha=1", r"holds a line break"),
+        (
+            "learning.pibb_samples=4",
+            r"unknown key `learning.pibb_samples` \(since library schema 4 it is "
+            r"`learning.pibb.samples`\)",
+        ),
+    ],
+)
 def test_bad_values_name_the_key(override, message):
     with pytest.raises(ConfigError, match=message):
         load_config(overrides=[override])

@@ -1,5 +1,6 @@
 """Spawned workers build their own World and give the same outcome as this process, on
 mimalloc (the workers' allocator) as on the system's malloc (this process's)."""
+
 import hashlib
 import os
 
@@ -9,6 +10,8 @@ import pytest
 from tooluse_cli import allocator
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor, worker_world
+
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
 SWEEP = ("far_side", [-0.2, 0.9, 0.5, 0.8, 0.1, -0.8, -0.2])
 
@@ -31,11 +34,25 @@ def _trial(condition_and_trajectory):
     condition, q = condition_and_trajectory
     world = worker_world()
     out = world.run_trial(q, world.condition_state(condition), images=True)
-    pictures = hashlib.sha256(b"".join(im.tobytes() for im in (
-        out.images.before, out.images.after, out.images.change_before, out.images.change_after)))
-    return {"toy": out.end.toy.xyz.tolist(), "quat": out.end.toy.quat_wxyz.tolist(),
-            "posture": out.end.posture.tolist(), "tip_path": out.tip_path.tolist(),
-            "pictures": pictures.hexdigest(), "allocator": allocator.in_this_process()}
+    pictures = hashlib.sha256(
+        b"".join(
+            im.tobytes()
+            for im in (
+                out.images.before,
+                out.images.after,
+                out.images.change_before,
+                out.images.change_after,
+            )
+        )
+    )
+    return {
+        "toy": out.end.toy.xyz.tolist(),
+        "quat": out.end.toy.quat_wxyz.tolist(),
+        "posture": out.end.posture.tolist(),
+        "tip_path": out.tip_path.tolist(),
+        "pictures": pictures.hexdigest(),
+        "allocator": allocator.in_this_process(),
+    }
 
 
 def test_local_processes_match_serial(cfg):
@@ -44,12 +61,14 @@ def test_local_processes_match_serial(cfg):
         remote = ex.map(_trial, jobs)
     with SerialExecutor(cfg) as ex:
         local = ex.map(_trial, jobs)
-    moved = [np.linalg.norm(np.subtract(r["toy"][:2], cfg.conditions[c].toy_xy)) > 0.005
-             for r, (c, _) in zip(remote, jobs)]
+    moved = [
+        np.linalg.norm(np.subtract(r["toy"][:2], cfg.conditions[c].toy_xy)) > 0.005
+        for r, (c, _) in zip(remote, jobs)
+    ]
     assert moved[0], "the check needs a trial in which the rake moves the toy"
     expected = "mimalloc" if allocator.mimalloc_library() else "system"
     assert {r.pop("allocator") for r in remote} == {expected}
-    assert {r.pop("allocator") for r in local} == {"system"}      # pytest was not preloaded
+    assert {r.pop("allocator") for r in local} == {"system"}  # pytest was not preloaded
     assert remote == local
 
 
@@ -61,21 +80,35 @@ def test_system_malloc_on_request_and_the_environment_is_restored(cfg, monkeypat
         assert ex.map(_trial, _jobs(cfg)[1:])[0]["allocator"] == "system"
     monkeypatch.delenv(allocator.ENV)
     with LocalExecutor(cfg, workers=1) as ex:
-        assert os.environ.get("LD_PRELOAD", "").startswith(allocator.mimalloc_library() or "")
+        if allocator.mimalloc_library():  # the workers are started with it preloaded
+            assert ex.allocator == "mimalloc"
+            assert os.environ.get("LD_PRELOAD", "").startswith(allocator.mimalloc_library())
+        else:  # none to preload: glibc's, the environment untouched
+            assert ex.allocator == "system" and os.environ.get("LD_PRELOAD") == before
     assert os.environ.get("LD_PRELOAD") == before
 
 
 def test_an_unknown_allocator_is_one_clear_error(monkeypatch, tmp_path):
     monkeypatch.setenv(allocator.ENV, "jemalloc")
-    with pytest.raises(UserError, match="TOOLUSE_ALLOCATOR='jemalloc': use one of mimalloc, system"):
+    with pytest.raises(
+        UserError, match="TOOLUSE_ALLOCATOR='jemalloc': use one of mimalloc, system"
+    ):
         allocator.chosen()
     from tests.test_cli import tooluse
 
-    out = tooluse("explore", "--seed", "0", "--store", str(tmp_path / "store"), env={allocator.ENV: "jemalloc"})
+    out = tooluse(
+        "explore",
+        "--seed",
+        "0",
+        "--store",
+        str(tmp_path / "store"),
+        env={allocator.ENV: "jemalloc"},
+    )
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == [
-        "error: TOOLUSE_ALLOCATOR='jemalloc': use one of mimalloc, system"]
-    assert not list((tmp_path / "store").glob("libraries/*"))         # before any free play
+        "error: TOOLUSE_ALLOCATOR='jemalloc': use one of mimalloc, system"
+    ]
+    assert not list((tmp_path / "store").glob("libraries/*"))  # before any free play
 
 
 def test_a_command_starts_its_workers_once_and_only_when_needed(cfg):
@@ -83,7 +116,7 @@ def test_a_command_starts_its_workers_once_and_only_when_needed(cfg):
     import tooluse_cli.cli as cli
 
     with cli.OnePool(cfg, 1) as pool:
-        assert pool._pool is None                      # nothing started for a stored library
+        assert pool._pool is None  # nothing started for a stored library
     with cli.OnePool(cfg, 1) as pool:
         with pool() as first:
             pids = set(first.map(_pid, range(2)))

@@ -5,6 +5,7 @@ def test_affordance_labels_clear_each_other_where_links_converge():
     """Fig. 6: four conditions linked to one skill put their labels apart (issue: '0.99' over
     '-.--' where links crossed)."""
     from tooluse_cli.report import _label_spot
+
     placed = []
     for yc in (6.0, 4.0, 2.0, 0.0):
         placed.append(_label_spot(placed, (0.02, yc), (0.8, 3.0)))

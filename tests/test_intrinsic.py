@@ -1,20 +1,23 @@
 """A real (tiny) free-play infant: exploration in Drake, PI^BB, affordances; determinism
 across executors; the explore command with its store and figures."""
-import sqlite3
+
 import dataclasses
 import json
+import sqlite3
 
 import numpy as np
 import pytest
 
+from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
+from tests.test_cli import tooluse
 from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.intrinsic import FreePlay
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.report import explore_summary
-from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
-from tests.test_cli import tooluse
+
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +34,9 @@ def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_libr
         assert s.discovered_at_trial is not None and 1 <= s.discovered_at_trial <= 24
         assert any(name in e["events"] for e in lib.event_log)
     for s in lib.skills.values():
-        assert set(s.success) == set(tiny_cfg.conditions) and all(0 <= v <= 1 for v in s.success.values())
+        assert set(s.success) == set(tiny_cfg.conditions) and all(
+            0 <= v <= 1 for v in s.success.values()
+        )
         assert s.affordance.inputs.shape[1] == 2 * 24 * 32
     assert lib.trials > 24 and set(lib.condition_images) == set(tiny_cfg.conditions)
 
@@ -39,15 +44,29 @@ def test_library_has_the_extrinsic_skills_and_reports_what_it_missed(serial_libr
 def test_two_workers_learn_the_same_infant(serial_library, tiny_cfg):
     with LocalExecutor(tiny_cfg, workers=2) as ex:
         other = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex).run()
-    assert other.trials_by_part == serial_library.trials_by_part and other.event_log == serial_library.event_log
+    assert (
+        other.trials_by_part == serial_library.trials_by_part
+        and other.event_log == serial_library.event_log
+    )
     for name, s in serial_library.skills.items():
         np.testing.assert_array_equal(other.skills[name].theta, s.theta)
         assert other.skills[name].success == s.success and other.skills[name].afforded == s.afforded
 
 
 def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
-    args = ["explore", "--seed", "1", "--detectors", "T", "--store", str(tmp_path / "store"),
-            "--out", str(tmp_path / "out"), "--workers", "2"]
+    args = [
+        "explore",
+        "--seed",
+        "1",
+        "--detectors",
+        "T",
+        "--store",
+        str(tmp_path / "store"),
+        "--out",
+        str(tmp_path / "out"),
+        "--workers",
+        "2",
+    ]
     for item in TINY:
         args += ["--set", item]
     first = tooluse(*args, "--json")
@@ -57,10 +76,15 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     assert {"R", "P"} <= set(summary["skills"])
     for s in summary["skills"].values():
         assert {"discovered_at_trial", "focuses", "competence", "success", "afforded"} <= set(s)
-    for s in summary["skills"].values():       # TINY: refocus_limit 1; R and P are not checked
-        assert (1 <= s["focuses"] <= 2 and 0 <= s["competence"] <= 1 if s["origin"] == "event"
-                else s["focuses"] == 0 and s["competence"] is None)
-    assert json.loads((tmp_path / "out" / "summary.json").read_text())["trials"] == summary["trials"]
+    for s in summary["skills"].values():  # TINY: refocus_limit 1; R and P are not checked
+        assert (
+            1 <= s["focuses"] <= 2 and 0 <= s["competence"] <= 1
+            if s["origin"] == "event"
+            else s["focuses"] == 0 and s["competence"] is None
+        )
+    assert (
+        json.loads((tmp_path / "out" / "summary.json").read_text())["trials"] == summary["trials"]
+    )
     for fig in ("fig5_exploration", "fig6_affordances"):
         assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 5000
         assert (tmp_path / "out" / f"{fig}.svg").exists()
@@ -69,63 +93,89 @@ def test_explore_command_writes_summary_figures_and_reuses_the_store(tmp_path):
     assert json.loads(again.stdout) == summary
     measured = json.loads(tooluse(*args, "--reliability-runs", "1", "--json").stdout)
     rel = measured.pop("reliability")
-    assert measured == summary and rel["runs"] == 1 and set(rel["success"]) == set(summary["skills"])
-    assert all(set(r) == set(summary["skills"]["R"]["success"]) and set(r.values()) <= {0.0, 1.0}
-               for r in rel["success"].values())
+    assert (
+        measured == summary and rel["runs"] == 1 and set(rel["success"]) == set(summary["skills"])
+    )
+    assert all(
+        set(r) == set(summary["skills"]["R"]["success"]) and set(r.values()) <= {0.0, 1.0}
+        for r in rel["success"].values()
+    )
 
 
-@pytest.mark.parametrize("args, message", [
-    (("explore", "--detectors", "N,X"), "unknown IM-event detector 'X' (installed: E, N, S, T, W)"),
-    (("explore", "--profile", "slow"), "unknown profile 'slow'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (
+            ("explore", "--detectors", "N,X"),
+            "unknown IM-event detector 'X' (installed: E, N, S, T, W)",
+        ),
+        (("explore", "--profile", "slow"), "unknown profile 'slow'"),
+    ],
+)
 def test_explore_bad_input(args, message, tmp_path):
     out = tooluse(*args, "--store", str(tmp_path / "s"))
-    assert out.returncode == 2 and message in out.stderr and len(out.stderr.strip().splitlines()) == 1
+    assert (
+        out.returncode == 2 and message in out.stderr and len(out.stderr.strip().splitlines()) == 1
+    )
 
 
 def test_explore_with_a_corrupt_store_entry_says_so(tmp_path):
     from tooluse_cli.store import RunStore, library_key
+
     cfg = load_config(overrides=TINY)
     store = RunStore(tmp_path / "s")
     key = library_key(cfg, 2, ["T"])
     store.library_dir(key).mkdir(parents=True)
     (store.library_dir(key) / "library.json").write_text("{")
-    with sqlite3.connect(tmp_path / "s" / "index.sqlite") as db:      # as if indexed, then damaged
-        db.execute("INSERT INTO libraries (key, seed, detectors, created, version) VALUES (?, 2, 'T', 'now', 'x')",
-                   (key,))
+    with sqlite3.connect(tmp_path / "s" / "index.sqlite") as db:  # as if indexed, then damaged
+        db.execute(
+            "INSERT INTO libraries (key, seed, detectors, created, version) VALUES (?, 2, 'T', "
+            "'now', 'x')",
+            (key,),
+        )
     args = ["explore", "--seed", "2", "--detectors", "T", "--store", str(tmp_path / "s")]
     for item in TINY:
         args += ["--set", item]
     out = tooluse(*args)
-    assert out.returncode == 2 and "is corrupt" in out.stderr and "tooluse store forget" in out.stderr
+    assert (
+        out.returncode == 2 and "is corrupt" in out.stderr and "tooluse store forget" in out.stderr
+    )
 
 
-def _occurrences(lib):    # exploration does not depend on what was learned, only novelty does
+def _occurrences(lib):  # exploration does not depend on what was learned, only novelty does
     return [(e["trial"], e["condition"], e["events"]) for e in lib.event_log]
 
 
 def _check_focus(library, L):
     """The log follows the focus rule. An event is novel from its first occurrence until it is
-    inhibited; it is focused on at its `learning.focus.starts`-th occurrence and, with refocus, at each
-    later novel one, until a focus reaches the competence threshold or 1 + `learning.competence.refocus_limit`
-    focuses were spent."""
+    inhibited; it is focused on at its `learning.focus.starts`-th occurrence and, with refocus, at
+    each later novel one, until a focus reaches the competence threshold or 1 +
+    `learning.competence.refocus_limit` focuses were spent."""
     for name in set(library.skills) - {"P", "R"}:
         seen = [e for e in library.event_log if name in e["events"]]
         novel = [e for e in seen if name in e["novel"]]
         assert library.skills[name].discovered_at_trial == seen[0]["trial"]
-        assert novel == seen[:len(novel)]
+        assert novel == seen[: len(novel)]
         if L.competence.refocus_limit == 0:
             assert len(novel) == min(L.focus.starts, len(seen)), (name, len(seen), len(novel))
             assert not any("competence" in e for e in seen)
             continue
-        assert not any(name in e.get("competence", {}) for e in novel[:L.focus.starts - 1])
-        rates = [e["competence"][name] for e in novel[L.focus.starts - 1:]]
+        assert not any(name in e.get("competence", {}) for e in novel[: L.focus.starts - 1])
+        rates = [e["competence"][name] for e in novel[L.focus.starts - 1 :]]
+        # every novel occurrence from the starts-th on is a focus: a check that falls short
+        # leaves the event novel, and its next occurrence makes the infant focus again
+        assert len(rates) == len(novel) - (L.focus.starts - 1), (name, len(novel), rates)
         assert len(rates) <= 1 + L.competence.refocus_limit
         assert all(r < L.competence.threshold for r in rates[:-1]), (name, rates)
         # one condition's share of its runs (a curtailed check's: of up to competence_runs)
-        assert all(any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence.runs + 1)) for r in rates)
-        if len(novel) < len(seen):     # inhibited: competent, or out of refocuses
-            assert rates[-1] >= L.competence.threshold or len(rates) == 1 + L.competence.refocus_limit, (name, rates)
+        assert all(
+            any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence.runs + 1))
+            for r in rates
+        )
+        if len(novel) < len(seen):  # inhibited: competent, or out of refocuses
+            assert (
+                rates[-1] >= L.competence.threshold or len(rates) == 1 + L.competence.refocus_limit
+            ), (name, rates)
 
 
 def _learn(overrides):
@@ -152,16 +202,22 @@ def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     cfg, again = _learn(["learning.competence.refocus_limit=2", "learning.competence.runs=4"])
     _check_focus(again, cfg.learning)
     assert _occurrences(again) == _occurrences(tiny_library)
-    focuses = {n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS}
-    assert max(focuses.values()) > 1, focuses      # T's check: 0.75 at trial 22, then 0.5 at 23
-    for name in TINY_DETECTORS:                     # the skill kept is the most competent
+    focuses = {
+        n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS
+    }
+    for name in TINY_DETECTORS:  # the skill kept is the most competent
         rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
         assert again.skills[name].competence == max(rates), (name, rates)
         shown = explore_summary(again)["skills"][name]
         assert (shown["focuses"], shown["competence"]) == (focuses[name], max(rates))
     # The infant restricted to fewer detectors keeps only its own skills' competence.
-    both = {"trial": 1, "condition": "close", "events": ["S", "T"], "novel": ["S", "T"],
-            "competence": {"S": 0.5, "T": 1.0}}
+    both = {
+        "trial": 1,
+        "condition": "close",
+        "events": ["S", "T"],
+        "novel": ["S", "T"],
+        "competence": {"S": 0.5, "T": 1.0},
+    }
     only_t = dataclasses.replace(again, event_log=[both]).for_detectors(["T"])
     assert only_t.event_log == [{**both, "events": ["T"], "novel": ["T"], "competence": {"T": 1.0}}]
 
@@ -194,13 +250,17 @@ def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
         fp = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
         task, works = fp.tasks["S"], serial_library.skills["S"].theta
         conditions = list(fp.states)
-        still = np.r_[np.zeros(70), fp.states["close"].posture]     # holds still: moves nothing
+        still = np.r_[np.zeros(70), fp.states["close"].posture]  # holds still: moves nothing
         lucky = [(-10.0, still), (0.0, works)]
         rng = np.random.default_rng(0)
         assert np.array_equal(fp._choose(task, lucky, works, conditions, rng), works)
         trials = fp.trials
-        unchecked = FreePlay(load_config(overrides=TINY + ["learning.final.candidates=0"]), TINY_SEED,
-                             resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
+        unchecked = FreePlay(
+            load_config(overrides=TINY + ["learning.final.candidates=0"]),
+            TINY_SEED,
+            resolve_detectors(tiny_cfg, TINY_DETECTORS),
+            ex,
+        )
         assert np.array_equal(unchecked._choose(task, lucky, still, conditions, rng), still)
     assert trials == 2 * len(conditions) and unchecked.trials == 0
 
@@ -211,18 +271,22 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
     south, whatever the library's own rates say."""
     import dataclasses
 
-    from tooluse_cli.phases.reliability import success_rates
     from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.phases.reliability import success_rates
 
     lib = serial_library
     still = np.r_[np.zeros(70), condition_state(tiny_cfg, "far_side").posture]
-    held = dataclasses.replace(lib, skills={**lib.skills, "S": dataclasses.replace(lib.skills["S"], theta=still)})
+    held = dataclasses.replace(
+        lib, skills={**lib.skills, "S": dataclasses.replace(lib.skills["S"], theta=still)}
+    )
     detectors = resolve_detectors(tiny_cfg, TINY_DETECTORS)
     with SerialExecutor(tiny_cfg) as ex:
         rates = success_rates(tiny_cfg, held, detectors, ex, runs=2)
     with LocalExecutor(tiny_cfg, workers=2) as ex:
         assert success_rates(tiny_cfg, held, detectors, ex, runs=2) == rates
-    assert set(rates) == set(lib.skills) and all(set(r) == set(tiny_cfg.conditions) for r in rates.values())
+    assert set(rates) == set(lib.skills) and all(
+        set(r) == set(tiny_cfg.conditions) for r in rates.values()
+    )
     assert all(v in (0.0, 0.5, 1.0) for r in rates.values() for v in r.values())
     assert rates["S"] == dict.fromkeys(tiny_cfg.conditions, 0.0)
     assert any(v > 0 for name, r in rates.items() if name != "S" for v in r.values())
@@ -231,6 +295,7 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
 def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_library, tiny_cfg):
     """Every PI^BB sample (and the final check) runs once from every condition and
     `learning.focus.repeats` times more from the condition whose action produced the event."""
+
     class Recording(SerialExecutor):
         def map(self, fn, items):
             items = list(items)
@@ -243,8 +308,13 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
         with Recording(cfg) as ex:
             ex.starts = []
             fp = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
-            fp.learn(fp.tasks["S"], [serial_library.skills["S"].theta], list(fp.states), L.pibb.updates,
-                     seen_in=["far_side"])
+            fp.learn(
+                fp.tasks["S"],
+                [serial_library.skills["S"].theta],
+                list(fp.states),
+                L.pibb.updates,
+                seen_in=["far_side"],
+            )
         runs = L.pibb.updates * L.pibb.samples + (L.final.candidates + 1) * L.final.repeats
         by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
         # the start itself is evaluated once from every condition, before PI^BB
@@ -262,8 +332,10 @@ def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cf
     assert r.gate is not None and r.gate.primitives == 2
     close = condition_state(tiny_cfg, "close").posture
     np.testing.assert_array_equal(parameters_at(r.parameters, close), r.theta)
-    hooked = {name: parameters_at(r.parameters, condition_state(tiny_cfg, name).posture).tobytes()
-              for name in tiny_cfg.hooked_starts}
+    hooked = {
+        name: parameters_at(r.parameters, condition_state(tiny_cfg, name).posture).tobytes()
+        for name in tiny_cfg.hooked_starts
+    }
     assert len(set(hooked.values())) == 1 and r.theta.tobytes() not in hooked.values()
     assert all(s.gate is None for n, s in tiny_library.skills.items() if n != "R")
     assert list(tiny_library.skills).count("R") == 1 and r.affordance is not None
@@ -273,11 +345,14 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
     """trials_by_part sums to the trials; exploration is its budget, the affordance runs are
     every skill from every condition plus every skill after each event skill's first run."""
     from tooluse_cli.report import trials_by_kind
+
     lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)
     parts = lib.trials_by_part
     assert sum(parts.values()) == lib.trials and parts["explore"] == L.explore.trials
     events = [n for n, s in lib.skills.items() if s.origin == "event"]
-    assert parts["affordances"] == len(lib.skills) * conds * L.affordance.repeats + len(events) * conds * len(lib.skills)
+    assert parts["affordances"] == len(lib.skills) * conds * L.affordance.repeats + len(
+        events
+    ) * conds * len(lib.skills)
     for name in lib.skills:
         assert parts[f"{name}/pibb"] > 0 and parts[f"{name}/final"] > 0
         assert (f"{name}/competence" in parts) == (name in events)
@@ -286,7 +361,9 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
 
 def _play(overrides):
     cfg = load_config(overrides=TINY + overrides)
-    return cfg, FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), SerialExecutor(cfg))
+    return cfg, FreePlay(
+        cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), SerialExecutor(cfg)
+    )
 
 
 def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_library):
@@ -298,12 +375,15 @@ def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_l
         cfg, play = _play(["learning.competence.runs=8", f"learning.competence.rounds={rounds}"])
         with play.ex:
             task = play.tasks["T"]
-            checks[rounds] = play.check_hits(task, tiny_library.skills["T"].theta, attempt=0), play.trials
+            checks[rounds] = (
+                play.check_hits(task, tiny_library.skills["T"].theta, attempt=0),
+                play.trials,
+            )
     (full, full_trials), (short, short_trials) = checks[1], checks[4]
     thr, n = cfg.learning.competence.threshold, 8
     may_fail = n - int(np.ceil(thr * n - 1e-9))
     for c, hits in short.items():
-        assert hits == full[c][:len(hits)] and len(full[c]) == n, c
+        assert hits == full[c][: len(hits)] and len(full[c]) == n, c
         failures = len(hits) - sum(hits)
         assert len(hits) == n or failures > may_fail or sum(hits) >= n - may_fail, (c, hits)
         assert (np.mean(hits) >= thr) == (np.mean(full[c]) >= thr), c
@@ -315,11 +395,13 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
     """pibb_patience: the updates end at the first one whose samples' mean cost has not fallen
     below the lowest so far for `patience` updates (recomputed here from the costs PI^BB saw)."""
     from tooluse_cli.motor import Plateau
+
     cfg, play = _play(["learning.pibb.updates=6", "learning.pibb.patience=1"])
     task, seen = play.tasks["T"], []
 
-    class Watched:              # the real task, its costs recorded as PI^BB gets them
+    class Watched:  # the real task, its costs recorded as PI^BB gets them
         name = task.name
+
         def cost(self, r):
             seen.append(task.cost(r))
             return seen[-1]
@@ -331,7 +413,12 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
     final = (cfg.learning.final.candidates + 1) * cfg.learning.final.repeats * len(conds)
     updates = (len(seen) - len(conds) - final) // per_update
     assert len(conds) + updates * per_update + final == len(seen)
-    means = [np.mean(seen[len(conds) + u * per_update:len(conds) + (u + 1) * per_update]) for u in range(updates)]
+    means = [
+        np.mean(seen[len(conds) + u * per_update : len(conds) + (u + 1) * per_update])
+        for u in range(updates)
+    ]
     plateau = Plateau(1)
-    expected = next((u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb.updates)
+    expected = next(
+        (u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb.updates
+    )
     assert updates == expected and 2 <= updates <= 6

@@ -1,4 +1,5 @@
 """Kernel regressor, skill-library files and the run store."""
+
 import json
 
 import numpy as np
@@ -17,7 +18,7 @@ def test_kernel_regressor_interpolates_and_never_nans():
     Y = np.array([[0.0], [1.0], [2.0]])
     k = KernelRegressor.fit(X, Y, bandwidth=0.1)
     np.testing.assert_allclose(k.predict(X), Y, atol=1e-6)
-    far = k.predict(np.array([100.0, 0.0]))            # nearest neighbour far away
+    far = k.predict(np.array([100.0, 0.0]))  # nearest neighbour far away
     assert np.isfinite(far).all() and far[0] == pytest.approx(1.0)
     with pytest.raises(ValueError, match="matching non-empty"):
         KernelRegressor.fit(X, Y[:2], 0.1)
@@ -26,7 +27,9 @@ def test_kernel_regressor_interpolates_and_never_nans():
 def _gate(rng):
     """R's two primitives: one practised from a start at 0 rad, one from two starts near 1 rad."""
     close, hooked = rng.random(77), rng.random(77)
-    return GatedPrimitives(np.array([np.zeros(7), np.ones(7), np.full(7, 1.1)]), np.array([close, hooked, hooked]))
+    return GatedPrimitives(
+        np.array([np.zeros(7), np.ones(7), np.full(7, 1.1)]), np.array([close, hooked, hooked])
+    )
 
 
 def _library():
@@ -34,12 +37,32 @@ def _library():
     aff = KernelRegressor.fit(rng.random((3, 8)), [[1.0], [0.0], [1.0]], 0.5)
     fm = KernelRegressor.fit(rng.random((3, 8)), rng.random((3, 8)), 0.5)
     gate = _gate(rng)
-    skills = {"S": Skill("S", rng.random(77), "event", 12, {"close": 1.0}, {"close": True}, aff, fm),
-              "R": Skill("R", gate.thetas[0], "extrinsic", None, {"close": 0.5}, {"close": False}, aff, fm,
-                         gate=gate)}
-    return SkillLibrary(3, ["S"], skills, [], [{"trial": 12, "condition": "close", "events": ["S"],
-                                                "novel": ["S"]}], 40, 1.5,
-                        {"close": rng.random((2, 2, 2))}, {"close": rng.random((2, 5, 3))}, {"x": 1})
+    skills = {
+        "S": Skill("S", rng.random(77), "event", 12, {"close": 1.0}, {"close": True}, aff, fm),
+        "R": Skill(
+            "R",
+            gate.thetas[0],
+            "extrinsic",
+            None,
+            {"close": 0.5},
+            {"close": False},
+            aff,
+            fm,
+            gate=gate,
+        ),
+    }
+    return SkillLibrary(
+        3,
+        ["S"],
+        skills,
+        [],
+        [{"trial": 12, "condition": "close", "events": ["S"], "novel": ["S"]}],
+        40,
+        1.5,
+        {"close": rng.random((2, 2, 2))},
+        {"close": rng.random((2, 5, 3))},
+        {"x": 1},
+    )
 
 
 def test_library_round_trip(tmp_path):
@@ -48,12 +71,16 @@ def test_library_round_trip(tmp_path):
     back = SkillLibrary.load(tmp_path / "lib")
     assert back.skills.keys() == lib.skills.keys() and back.event_log == lib.event_log
     np.testing.assert_array_equal(back.skills["S"].theta, lib.skills["S"].theta)
-    np.testing.assert_array_equal(back.skills["R"].forward_model.targets, lib.skills["R"].forward_model.targets)
+    np.testing.assert_array_equal(
+        back.skills["R"].forward_model.targets, lib.skills["R"].forward_model.targets
+    )
     np.testing.assert_array_equal(back.exploration_tips["close"], lib.exploration_tips["close"])
     assert back.skills["R"].discovered_at_trial is None
     assert back.skills["S"].gate is None and back.skills["S"].parameters is back.skills["S"].theta
     for part in ("postures", "thetas"):
-        np.testing.assert_array_equal(getattr(back.skills["R"].gate, part), getattr(lib.skills["R"].gate, part))
+        np.testing.assert_array_equal(
+            getattr(back.skills["R"].gate, part), getattr(lib.skills["R"].gate, part)
+        )
 
 
 def test_gated_primitives_run_the_one_practised_nearest_the_start():
@@ -63,15 +90,21 @@ def test_gated_primitives_run_the_one_practised_nearest_the_start():
     np.testing.assert_array_equal(gate.at(np.full(7, 0.8)), gate.thetas[1])
     np.testing.assert_array_equal(gate.at(np.full(7, 5.0)), gate.thetas[1])
     theta = np.arange(77.0)
-    assert parameters_at(theta, np.zeros(7)) is theta       # an ungated skill: its theta
+    assert parameters_at(theta, np.zeros(7)) is theta  # an ungated skill: its theta
 
 
-@pytest.mark.parametrize("damage, message", [
-    (lambda d: (d / "library.json").write_text("{not json"), "is corrupt"),
-    (lambda d: (d / "arrays.npz").write_bytes(b"garbage"), "is corrupt"),
-    (lambda d: (d / "library.json").write_text(json.dumps({"schema": "other/9"})), "has schema 'other/9'"),
-    (lambda d: (d / "arrays.npz").unlink(), "no skill library"),
-])
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda d: (d / "library.json").write_text("{not json"), "is corrupt"),
+        (lambda d: (d / "arrays.npz").write_bytes(b"garbage"), "is corrupt"),
+        (
+            lambda d: (d / "library.json").write_text(json.dumps({"schema": "other/9"})),
+            "has schema 'other/9'",
+        ),
+        (lambda d: (d / "arrays.npz").unlink(), "no skill library"),
+    ],
+)
 def test_damaged_library_is_a_clear_error(tmp_path, damage, message):
     _library().save(tmp_path / "lib")
     damage(tmp_path / "lib")
@@ -83,7 +116,9 @@ def test_store_keys_and_reuse(tmp_path):
     cfg = load_config()
     key = library_key(cfg, 3, ["S"])
     assert key != library_key(cfg, 4, ["S"]) and key != library_key(cfg, 3, ["S", "N"])
-    assert key == library_key(load_config(overrides=["lab.tests=3"]), 3, ["S"])   # the lab is not free play
+    assert key == library_key(
+        load_config(overrides=["lab.tests=3"]), 3, ["S"]
+    )  # the lab is not free play
     assert key != library_key(load_config(overrides=["learning.pibb.updates=2"]), 3, ["S"])
     store = RunStore(tmp_path / "store")
     assert store.get_library(key) is None
@@ -93,6 +128,7 @@ def test_store_keys_and_reuse(tmp_path):
 
 def test_store_from_another_schema_or_corrupt_is_refused(tmp_path):
     import sqlite3
+
     RunStore(tmp_path / "s")
     db = sqlite3.connect(tmp_path / "s" / "index.sqlite")
     db.execute("UPDATE meta SET value='99' WHERE key='schema'")
@@ -110,8 +146,9 @@ def test_an_unset_optional_setting_leaves_library_keys_as_they_were():
     assert cfg.learning.extrinsic.samples is None
     key = library_key(cfg, 3, ["S"])
     data = cfg.model_dump(mode="json")
-    del data["learning"]["extrinsic"]["samples"]         # as if the setting did not exist
+    del data["learning"]["extrinsic"]["samples"]  # as if the setting did not exist
     from tooluse_cli.store import _library_key
+
     assert _library_key(data, 3, ["S"]) == key
     assert library_key(load_config(overrides=["learning.extrinsic.samples=16"]), 3, ["S"]) != key
 
@@ -119,6 +156,7 @@ def test_an_unset_optional_setting_leaves_library_keys_as_they_were():
 def test_a_lab_setting_key_reads_back():
     from tooluse_cli.phases.lab import parse_setting_key, setting_key
     from tooluse_cli.study.designs import LabJob
+
     key = setting_key("planning", 50, ["R", "P", "S"], "far")
     assert key == "planning|50|P,R,S|far" == LabJob(3, ("P", "R", "S"), "planning", 50, "far").key()
     assert parse_setting_key(key) == ("planning", 50, ("P", "R", "S"), "far")
@@ -145,3 +183,51 @@ def test_two_writers_of_one_key_do_not_collide(tmp_path):
             store = RunStore(root)
             assert store.check() == [] and store.get_library(key).seed == 3
             assert not list((root / "libraries" / key).glob("*.tmp.*"))
+
+
+HOLD_THE_LOCK = """
+import sys, time
+from tooluse_cli.store import RunStore
+with RunStore(sys.argv[1]).key_lock(sys.argv[2]):
+    print("held", flush=True)
+    time.sleep(600)
+"""
+
+
+def test_a_held_key_lock_makes_a_writer_wait_and_a_killed_holder_releases_it(tmp_path):
+    """One library key's lock across processes: a second writer waits while another holds it,
+    the holder's death (kill -9) releases it, and of two writers exactly the first's copy is
+    kept."""
+    import dataclasses
+    import subprocess
+    import sys
+    import threading
+    import time
+
+    root, key = tmp_path / "store", "k"
+    RunStore(root)
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD_THE_LOCK, str(root), key], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        first, second = _library(), dataclasses.replace(_library(), seed=4)
+        kept = {}
+        writer = threading.Thread(
+            target=lambda: kept.update(first=RunStore(root).put_library(key, first))
+        )
+        writer.start()
+        time.sleep(1.0)
+        assert (
+            writer.is_alive() and RunStore(root).get_library(key) is None
+        )  # waiting, nothing stored
+        holder.kill()  # -9: no unlock runs
+        writer.join(timeout=30)
+        assert not writer.is_alive() and kept["first"] is True
+    finally:
+        holder.kill()
+        holder.wait()
+    store = RunStore(root)
+    assert store.put_library(key, second) is False  # the second writer's copy is not kept
+    assert store.keep_library(key, second).seed == 3 and store.get_library(key).seed == 3
+    assert store.check() == []

@@ -1,9 +1,10 @@
 """DMP and PI^BB behaviour."""
+
 import numpy as np
 import pytest
 
-from tooluse_cli.motor import DMP, PIBB
 from tooluse_cli.bodies import kinematics as kin
+from tooluse_cli.motor import DMP, PIBB
 
 
 def test_zero_weights_converge_to_goal_from_start():
@@ -36,7 +37,9 @@ def test_batch_equals_single_rollouts():
 def test_duration_scaling_is_resampling():
     """The DMP lives in phase time: a trial of any duration plays the same path; sampling it
     twice as densely (same integration step) gives the same points."""
-    theta = np.r_[np.random.default_rng(2).normal(0, 0.3, 70), np.deg2rad([-30, 60, 10, 30, 0, -30, 0])]
+    theta = np.r_[
+        np.random.default_rng(2).normal(0, 0.3, 70), np.deg2rad([-30, 60, 10, 30, 0, -30, 0])
+    ]
     coarse = DMP(samples=51, substeps=8).rollout(theta, kin.Q_HOME)
     fine = DMP(samples=101, substeps=4).rollout(theta, kin.Q_HOME)
     np.testing.assert_allclose(fine[:, ::2], coarse, atol=1e-12)
@@ -65,6 +68,6 @@ def test_plateau_stops_once_the_cost_has_not_fallen_for_patience_updates():
         plateau = Plateau(patience)
         return next((i + 1 for i, c in enumerate(costs) if plateau.stalled(c)), None)
 
-    assert stops(1) == 3          # 4.5 is not below 4.0
-    assert stops(2) == 6          # 4.0 and 4.1 are not below 3.9
+    assert stops(1) == 3  # 4.5 is not below 4.0
+    assert stops(2) == 6  # 4.0 and 4.1 are not below 3.9
     assert stops(3) is None and stops(None) is None

@@ -1,11 +1,14 @@
 """Perception on rendered images: masks, abstraction, change distance and the event classes."""
+
 import numpy as np
 import pytest
 
+from tests.test_physics import outcomes  # noqa: F401  (shared module fixture)
 from tooluse_change_events import classify
 from tooluse_cli.perception.change import observe_change
 from tooluse_cli.perception.filters import abstraction, colour_masks
-from tests.test_physics import outcomes  # noqa: F401  (shared module fixture)
+
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
 
 def test_eye_view_masks_find_toy_tip_and_area(world, cfg):
@@ -33,11 +36,14 @@ def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
     """A toy in the retrieval area under the arm at its `close` posture: the eye sees less than
     half of it, the abstraction's toy channel all of it (perception.toy_view = "change")."""
     from tooluse_cli.bodies.state import WorldState, toy_rest_pose
+
     posture = world.condition_state("close").posture
-    under_arm = WorldState(posture, toy_rest_pose((0.46, -0.25)))   # where a drag leaves it
+    under_arm = WorldState(posture, toy_rest_pose((0.46, -0.25)))  # where a drag leaves it
     eye, change = world.cameras.eye(under_arm), world.cameras.change(under_arm)
     seen = abstraction(eye, change, cfg.perception)[0].sum()
-    as_eye = abstraction(eye, change, cfg.perception.model_copy(update={"toy_view": "eye"}))[0].sum()
+    as_eye = abstraction(eye, change, cfg.perception.model_copy(update={"toy_view": "eye"}))[
+        0
+    ].sum()
     free = abstraction(change, change, cfg.perception)[0].sum()
     assert seen == pytest.approx(free)
     assert as_eye < 0.6 * free
@@ -46,15 +52,25 @@ def test_the_arm_does_not_hide_the_toy_from_the_abstraction(world, cfg):
 @pytest.mark.parametrize("kind", ["N", "E", "W", "S", "T"])
 def test_scripted_actions_are_classified(outcomes, cfg, world, kind):  # noqa: F811
     out = outcomes[kind]
-    change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
-                            cfg.camera, world.scene.toy_height)
+    change = observe_change(
+        out.images.change_before,
+        out.images.change_after,
+        cfg.perception,
+        cfg.camera,
+        world.scene.toy_height,
+    )
     assert classify(change, cfg.perception.jerk_shift) == kind
 
 
 def test_no_change_no_event(outcomes, cfg, world):  # noqa: F811
     out = outcomes["miss"]
-    change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
-                            cfg.camera, world.scene.toy_height)
+    change = observe_change(
+        out.images.change_before,
+        out.images.change_after,
+        cfg.perception,
+        cfg.camera,
+        world.scene.toy_height,
+    )
     assert not change.changed and classify(change, cfg.perception.jerk_shift) is None
 
 
@@ -66,14 +82,15 @@ def test_change_distance_is_euclidean_on_masks(world, cfg):
     blank[colour_masks(img, cfg.perception).toy] = (200, 200, 200)
     gone = observe_change(img, blank, cfg.perception, cfg.camera, 0.05)
     assert gone.distance == pytest.approx(np.sqrt(colour_masks(img, cfg.perception).toy.sum()))
-    assert classify(gone, cfg.perception.jerk_shift) is None   # the toy left the view
+    assert classify(gone, cfg.perception.jerk_shift) is None  # the toy left the view
 
 
 def test_a_remembered_picture_is_the_rendered_one(cfg):
     """The camera cache renders a state once: what it returns again equals a fresh render, an
     other posture is a new eye picture but the same change picture (no arm in it)."""
-    from tooluse_cli.sim.camera import Cameras
     from tooluse_cli.bodies.state import WorldState, condition_state
+    from tooluse_cli.sim.camera import Cameras
+
     cams, fresh = Cameras(cfg), Cameras(cfg)
     close = condition_state(cfg, "close")
     first = cams.eye(close)

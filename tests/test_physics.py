@@ -1,11 +1,20 @@
 """Physics sanity of the real Drake scene: rest, pushes, strikes, range clipping, determinism."""
+
 import numpy as np
 import pytest
 
 from tooluse_cli.bodies import kinematics as kin
-from tooluse_cli.sim.scripted import path_around, scripted_action
 
-DIRECTIONS = {"N": (1, 0), "S": (-1, 0), "E": (0, -1), "W": (0, 1)}   # world (x, y) unit vectors
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
+
+DIRECTIONS = {"N": (1, 0), "S": (-1, 0), "E": (0, -1), "W": (0, 1)}  # world (x, y) unit vectors
+
+
+def scripted():
+    """tooluse_cli.sim.scripted (pydrake), imported by the tests that run it, not at collection."""
+    from tooluse_cli.sim import scripted as module
+
+    return module
 
 
 @pytest.fixture(scope="module")
@@ -13,8 +22,10 @@ def outcomes(world, ik, cfg):
     """One trial of every scripted action from `close` (shared by the tests below)."""
     start = world.condition_state("close")
     xy = cfg.conditions["close"].toy_xy
-    return {kind: world.run_trial(scripted_action(ik, start.posture, xy, kind), start)
-            for kind in ("N", "E", "W", "S", "T", "miss")}
+    return {
+        kind: world.run_trial(scripted().scripted_action(ik, start.posture, xy, kind), start)
+        for kind in ("N", "E", "W", "S", "T", "miss")
+    }
 
 
 def hold(state, samples=11):
@@ -50,9 +61,11 @@ def test_rake_push_moves_the_toy_that_way(outcomes, kind):
 
 def test_hit_from_above_changes_the_image_not_the_toys_place(outcomes, cfg):
     from tooluse_cli.perception.change import observe_change
+
     out = outcomes["T"]
-    change = observe_change(out.images.change_before, out.images.change_after, cfg.perception,
-                            cfg.camera, 0.05)
+    change = observe_change(
+        out.images.change_before, out.images.change_after, cfg.perception, cfg.camera, 0.05
+    )
     assert change.changed
     moved = np.linalg.norm(out.toy_displacement[:2])
     assert moved < cfg.perception.jerk_shift or out.end.toy.upright_cos() < 0.9
@@ -79,29 +92,36 @@ def test_a_non_finite_state_is_one_clear_error_and_the_world_goes_on(world, cfg)
     """What a diverging step does to the plant (a non-finite pose reaching SceneGraph), here
     from a start with a non-finite toy: a SimulationError saying so, in the process and through
     a worker; the next trial is the same as before it."""
+    from tooluse_cli.bodies.state import ToyPose, WorldState
     from tooluse_cli.errors import SimulationError
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.rollouts import run_dmp
-    from tooluse_cli.bodies.state import ToyPose, WorldState
 
     start = world.condition_state("close")
     broken = WorldState(start.posture, ToyPose(np.array([0.55, -0.28, np.nan])))
     before = world.run_trial(hold(start), start, images=False)
     for images in (False, True):
-        with pytest.raises(SimulationError, match=r"physics diverged .* toy at \[0\.55, -0\.28, nan\]"):
+        with pytest.raises(
+            SimulationError, match=r"physics diverged .* toy at \[0\.55, -0\.28, nan\]"
+        ):
             world.run_trial(hold(start), broken, images=images)
     after = world.run_trial(hold(start), start, images=False)
-    assert np.array_equal(before.toy_path, after.toy_path) and np.array_equal(before.end.posture, after.end.posture)
+    assert np.array_equal(before.toy_path, after.toy_path) and np.array_equal(
+        before.end.posture, after.end.posture
+    )
     theta = np.r_[np.zeros(70), start.posture]
-    with LocalExecutor(cfg, workers=1) as ex, pytest.raises(SimulationError, match="physics.time_step"):
+    with (
+        LocalExecutor(cfg, workers=1) as ex,
+        pytest.raises(SimulationError, match="physics.time_step"),
+    ):
         ex.map(run_dmp, [(theta, broken, None)])
 
 
 def test_same_trial_twice_is_bit_identical(world, ik, cfg):
     start = world.condition_state("close")
-    q = scripted_action(ik, start.posture, cfg.conditions["close"].toy_xy, "S")
+    q = scripted().scripted_action(ik, start.posture, cfg.conditions["close"].toy_xy, "S")
     a = world.run_trial(q, start)
-    world.run_trial(hold(start), world.condition_state("far_side"))   # something in between
+    world.run_trial(hold(start), world.condition_state("far_side"))  # something in between
     b = world.run_trial(q, start)
     assert np.array_equal(a.tip_path, b.tip_path) and np.array_equal(a.toy_path, b.toy_path)
     assert np.array_equal(a.end.posture, b.end.posture)
@@ -113,7 +133,12 @@ def test_outcome_reports_paths_and_images(outcomes, cfg):
     out = outcomes["S"]
     k = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
     assert out.tip_path.shape == (k, 3) and out.toy_path.shape == (k, 3)
-    for img in (out.images.before, out.images.after, out.images.change_before, out.images.change_after):
+    for img in (
+        out.images.before,
+        out.images.after,
+        out.images.change_before,
+        out.images.change_after,
+    ):
         assert img.shape == (cfg.camera.height, cfg.camera.width, 3) and img.dtype == np.uint8
 
 
@@ -122,38 +147,72 @@ def test_a_changed_condition_is_checked_only_for_overlap():
     from tooluse_cli.config import load_config
     from tooluse_cli.errors import UserError
     from tooluse_cli.sim.world import check_conditions
+
     check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.54, -0.28]"]))
     with pytest.raises(UserError, match="'close' starts with the robot .* inside the toy"):
         check_conditions(load_config(overrides=["conditions.close.toy_xy=[0.59, -0.28]"]))
 
 
-def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(cfg):
-    """A paper infant's free play (seed 1, host 3) met a contact the 20 ms step cannot resolve:
-    Drake stops with a non-finite pose. run_dmp then voids the action (the arm holds still,
-    nothing happens) and says so, and free play counts it and goes on."""
-    from pathlib import Path
+class RaisesOnce:
+    """A World whose `call`-th trial diverges (SimulationError), as a contact the physics step
+    cannot resolve does; every other trial, the void action's hold included, runs as usual."""
 
-    from tooluse_cli.errors import SimulationError
+    def __init__(self, world, call: int):
+        self.world, self.call, self.calls = world, call, 0
+        self.real = world.run_trial
+
+    def __call__(self, *args, **kwargs):
+        from tooluse_cli.errors import SimulationError
+
+        self.calls += 1
+        if self.calls == self.call:
+            raise SimulationError("physics diverged (a non-finite pose), as seeded by the test")
+        return self.real(*args, **kwargs)
+
+
+def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(tiny_cfg, monkeypatch):
+    """A trial whose physics diverges is void: run_dmp holds the arm still for it (nothing
+    happens) and says so, free play counts it in the library and goes on, and the lab's step
+    says `void`."""
+    from tests.settings import TINY_DETECTORS, TINY_SEED
     from tooluse_cli.executors import SerialExecutor, worker_world
     from tooluse_cli.phases.intrinsic import FreePlay
-    from tooluse_cli.phases.rollouts import dmp_of
-    from tooluse_cli.bodies.state import ToyPose, WorldState
+    from tooluse_cli.phases.lab import Lab
+    from tooluse_cli.plugins import resolve_detectors
 
-    z = np.load(Path(__file__).parent / "data" / "diverged_trial.npz")
-    theta, start = z["theta"], WorldState(z["posture"], ToyPose(z["toy_xyz"], z["toy_quat"]))
+    with SerialExecutor(tiny_cfg) as ex:
+        world = worker_world()
+        broken = RaisesOnce(world, call=5)
+        monkeypatch.setattr(world, "run_trial", broken)
+        library = FreePlay(
+            tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex
+        ).run()
+        assert broken.calls > 5 and library.diverged_trials == 1
+        assert sum(library.trials_by_part.values()) == library.trials  # the void trial is counted
+        monkeypatch.setattr(world, "run_trial", RaisesOnce(world, call=1))
+        lab = Lab(tiny_cfg, library, sorted(library.skills), ex, np.random.default_rng(0))
+        start = world.condition_state("close")
+        (step,) = lab.run_sequences("close", None, 1, learn=False)[0][:1]
+        (r,) = lab.execute([start], ["R"], "close")  # the next trial runs as usual
+    assert step.void and step.as_dict()["void"] is True and step.reward == 0.0
+    assert not r.diverged
+
+
+def test_a_void_action_holds_the_arm_and_changes_nothing(cfg, monkeypatch):
+    from tooluse_cli.executors import SerialExecutor, worker_world
+    from tooluse_cli.phases.rollouts import run_dmp
+
     with SerialExecutor(cfg) as ex:
-        try:
-            worker_world().run_trial(dmp_of(cfg).rollout(theta, start.posture), start)
-        except SimulationError:
-            pass
-        else:   # the same everywhere under the portable kernels (docs/model.md, Reproducibility)
-            pytest.skip("the trial recorded on host 3 (8 + 8 rim spheres, host kernels) does not "
-                        "diverge on today's physics; no diverging trial is known for it")
-        fp = FreePlay(cfg, 0, {}, ex)
-        (r,) = fp._map([(theta, start, None)], "explore")
-    assert r.diverged and not r.change.changed and fp.diverged == 1 and fp.trials == 1
-    np.testing.assert_allclose(r.end.toy.xyz, start.toy.xyz, atol=1e-3)
-    np.testing.assert_allclose(r.end.posture, start.posture, atol=0.02)
+        world = worker_world()
+        start = world.condition_state("far_side")
+        theta = np.r_[np.zeros(70), world.condition_state("close").posture]  # would move the arm
+        monkeypatch.setattr(world, "run_trial", RaisesOnce(world, call=1))
+        (void,) = ex.map(run_dmp, [(theta, start, None)])
+        (real,) = ex.map(run_dmp, [(theta, start, None)])
+    assert void.diverged and not void.change.changed
+    np.testing.assert_allclose(void.end.toy.xyz, start.toy.xyz, atol=1e-3)
+    np.testing.assert_allclose(void.end.posture, start.posture, atol=0.02)
+    assert not real.diverged and np.abs(real.end.posture - start.posture).max() > 0.1
 
 
 # ------------------------------------------------- the two-step far route (docs/model.md) -----
@@ -161,21 +220,28 @@ FAR = ["far_near_above", "far_above", "far_side"]
 _UP, _DOWN = 0.09, 0.017
 # Pushes of the size event skills are shaped for (the toy moved 1-5 cm), each from where a
 # skill would start it: behind the toy (S), right of it (W), left of it (E).
-PUSHES = {"S_short": [(0.04, 0, _UP), (0.037, 0, _DOWN), (0.0, 0, _DOWN)],
-          "S_long": [(0.04, 0, _UP), (0.037, 0, _DOWN), (-0.02, 0, _DOWN)],
-          "W": [(0.0, -0.08, _UP), (0.0, -0.08, _DOWN), (0.0, -0.015, _DOWN)],
-          "E": [(0.0, 0.08, _UP), (0.0, 0.08, _DOWN), (0.0, 0.015, _DOWN)]}
+PUSHES = {
+    "S_short": [(0.04, 0, _UP), (0.037, 0, _DOWN), (0.0, 0, _DOWN)],
+    "S_long": [(0.04, 0, _UP), (0.037, 0, _DOWN), (-0.02, 0, _DOWN)],
+    "W": [(0.0, -0.08, _UP), (0.0, -0.08, _DOWN), (0.0, -0.015, _DOWN)],
+    "E": [(0.0, 0.08, _UP), (0.0, 0.08, _DOWN), (0.0, 0.015, _DOWN)],
+}
 
 
 def _along(ik, world, start, waypoints, xy):
-    from tooluse_cli.sim.scripted import path_around
-    return world.run_trial(path_around(ik, start.posture, xy, waypoints), start, images=False)
+    return world.run_trial(
+        scripted().path_around(ik, start.posture, xy, waypoints), start, images=False
+    )
 
 
 def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
     """The area's nearest point is >= 6 cm from the toy's start, at least twice the push event
     skills are shaped for."""
-    (x, y), (cx, cy), half = cfg.conditions["close"].toy_xy, cfg.scene.area_centre, cfg.scene.area_size / 2
+    (x, y), (cx, cy), half = (
+        cfg.conditions["close"].toy_xy,
+        cfg.scene.area_centre,
+        cfg.scene.area_size / 2,
+    )
     gap = np.hypot(max(abs(x - cx) - half, 0.0), max(abs(y - cy) - half, 0.0))
     assert gap >= 0.06 - 1e-9 and gap >= 2 * cfg.learning.event.shaping_cap
 
@@ -184,6 +250,7 @@ def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
 def test_a_push_cannot_retrieve(world, ik, cfg, condition):
     """From every condition a push moves the toy but leaves it out of the area."""
     from tooluse_cli.mind.tasks import in_area
+
     start = world.condition_state(condition)
     xy = cfg.conditions[condition].toy_xy
     for kind, waypoints in PUSHES.items():
@@ -199,13 +266,19 @@ def test_a_hook_then_a_drag_retrieves_from_far(world, ik, cfg, condition):
     comes in from the right and shoves it ~4 cm left), then a drag from where the hook left the
     tool: the toy travels ~9.5 cm and ends in the area."""
     from tooluse_cli.mind.tasks import in_area
+
     start = world.condition_state(condition)
     xy = cfg.conditions[condition].toy_xy
     hook = _along(ik, world, start, [(0.04, 0, _UP), (0.037, 0, 0.02)], xy)
     assert not in_area(cfg, hook.end.toy.xyz)
     toy = hook.end.toy.xyz
-    drag = _along(ik, world, hook.end, [(0.035, 0, 0.018), (cfg.scene.area_centre[0] + 0.03 - toy[0], -0.005, 0.018)],
-                  toy[:2])
+    drag = _along(
+        ik,
+        world,
+        hook.end,
+        [(0.035, 0, 0.018), (cfg.scene.area_centre[0] + 0.03 - toy[0], -0.005, 0.018)],
+        toy[:2],
+    )
     assert in_area(cfg, drag.end.toy.xyz), drag.end.toy.xyz
     assert drag.toy_displacement[0] < -0.06
 
@@ -222,13 +295,18 @@ def test_default_postures_put_the_blade_where_the_scene_says(world, cfg):
 
     for name, ((dx, dy, z), _) in CONDITION_BLADE.items():
         c = cfg.conditions[name]
-        assert np.linalg.norm(blade(c.posture_deg) - [c.toy_xy[0] + dx, c.toy_xy[1] + dy, z]) < 0.004, name
+        assert (
+            np.linalg.norm(blade(c.posture_deg) - [c.toy_xy[0] + dx, c.toy_xy[1] + dy, z]) < 0.004
+        ), name
     assert set(HOOKED_BLADE) == set(cfg.hooked_starts)
     for name, (dx, dy, z) in HOOKED_BLADE.items():
         h = cfg.hooked_starts[name]
-        np.testing.assert_allclose(h.toy_xy, np.add(cfg.conditions["close"].toy_xy, HOOKED_TOY_OFFSETS[name]),
-                                   atol=1e-9)
-        assert np.linalg.norm(blade(h.posture_deg) - [h.toy_xy[0] + dx, h.toy_xy[1] + dy, z]) < 0.004, name
+        np.testing.assert_allclose(
+            h.toy_xy, np.add(cfg.conditions["close"].toy_xy, HOOKED_TOY_OFFSETS[name]), atol=1e-9
+        )
+        assert (
+            np.linalg.norm(blade(h.posture_deg) - [h.toy_xy[0] + dx, h.toy_xy[1] + dy, z]) < 0.004
+        ), name
 
 
 @pytest.mark.parametrize("name", ["south_2", "south_3_left", "south_3_right", "left_4", "raised"])
@@ -236,6 +314,7 @@ def test_hooked_starts_are_behind_the_toy_clear_and_at_rest(world, cfg, name):
     """R's hooked starts: the blade north of the toy and clear of it and the table; holding the
     posture moves nothing."""
     from tooluse_cli.bodies.state import condition_state
+
     start = condition_state(cfg, name)
     assert min(world.clearance(start).values()) > 0.001
     assert world.tip_position(start.posture)[0] > start.toy.xyz[0] + 0.03
@@ -250,8 +329,8 @@ def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
     RIGID_STIFFNESS): the blade centre stays above the top (its half-height is 1.5 cm)."""
     from pathlib import Path
 
-    from tooluse_cli.phases.rollouts import dmp_of
     from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.phases.rollouts import dmp_of
 
     z = np.load(Path(__file__).parent / "data" / "pressed_into_table.npz")
     start = condition_state(cfg, "far_side")
@@ -266,9 +345,21 @@ def test_a_hook_leaves_the_tool_at_the_toy_as_the_eye_sees_it(world, ik, cfg, co
     `learning.event.tool_margin`, as the eye sees it): the scripted hook from every far posture
     does, and a swing that leaves the tool over the table does not."""
     from tooluse_cli.phases.rollouts import rollout_of
+
     start = world.condition_state(condition)
     xy = cfg.conditions[condition].toy_xy
-    hook = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (0.037, 0, 0.02)]), start))
+    hook = rollout_of(
+        world,
+        world.run_trial(
+            scripted().path_around(ik, start.posture, xy, [(0.04, 0, _UP), (0.037, 0, 0.02)]), start
+        ),
+    )
     assert hook.change.tool_gap <= cfg.learning.event.tool_margin, hook.change.tool_gap
-    away = rollout_of(world, world.run_trial(path_around(ik, start.posture, xy, [(0.04, 0, _UP), (-0.02, -0.15, _UP)]), start))
+    away = rollout_of(
+        world,
+        world.run_trial(
+            scripted().path_around(ik, start.posture, xy, [(0.04, 0, _UP), (-0.02, -0.15, _UP)]),
+            start,
+        ),
+    )
     assert away.change.tool_gap > 3 * cfg.learning.event.tool_margin, away.change.tool_gap

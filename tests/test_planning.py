@@ -1,5 +1,6 @@
 """Planning on a hand-made library (no simulation): Q-learning on imagined transitions through
 the forward models, and the Q-learning step itself."""
+
 import numpy as np
 import pytest
 
@@ -9,6 +10,7 @@ from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.qlearning import LinearQ, features
 from tooluse_cli.phases.lab import Lab
 from tooluse_cli.plugins import lab_strategies
+
 
 def image(toy, tool):
     """A (2, 1, 4) abstraction: the toy's and the tool's mass over four cells."""
@@ -32,18 +34,29 @@ def goal(img) -> bool:
 def skill(name, rows) -> Skill:
     """A skill afforded everywhere whose forward model maps each row's start to its outcome."""
     x = [a for a, _ in rows]
-    return Skill(name, np.zeros(3), "event", 0, {}, {},
-                 affordance=KernelRegressor.fit(x, [[1.0]] * len(x), 0.5),
-                 forward_model=KernelRegressor.fit(x, [b for _, b in rows], 0.5))
+    return Skill(
+        name,
+        np.zeros(3),
+        "event",
+        0,
+        {},
+        {},
+        affordance=KernelRegressor.fit(x, [[1.0]] * len(x), 0.5),
+        forward_model=KernelRegressor.fit(x, [b for _, b in rows], 0.5),
+    )
 
 
 def library() -> SkillLibrary:
     """Two chains from FAR: S (hooks, every time) then R (retrieves from the hook, every time),
     and T, which retrieves in one of its four outcomes but in the blend of them always."""
-    skills = {"S": skill("S", [(FAR, HOOKED)] * 3),
-              "R": skill("R", [(HOOKED, RETRIEVED)] * 3 + [(FAR, FAR)] * 3),
-              "T": skill("T", [(FAR, o) for o in T_OUTCOMES])}
-    return SkillLibrary(0, ["S", "T"], skills, [], [], 0, 0.0, {"close": HOOKED, "far_side": FAR}, {})
+    skills = {
+        "S": skill("S", [(FAR, HOOKED)] * 3),
+        "R": skill("R", [(HOOKED, RETRIEVED)] * 3 + [(FAR, FAR)] * 3),
+        "T": skill("T", [(FAR, o) for o in T_OUTCOMES]),
+    }
+    return SkillLibrary(
+        0, ["S", "T"], skills, [], [], 0, 0.0, {"close": HOOKED, "far_side": FAR}, {}
+    )
 
 
 def planned(overrides, sequences=50, seed=0):
@@ -63,9 +76,9 @@ def test_the_hand_made_chains_are_what_they_say():
     lab, _ = planned([], sequences=0)
     rng = np.random.default_rng(1)
     assert lab.imagined_goal(lab.imagine(lab.imagine(FAR, "S"), "R"))
-    assert lab.imagined_goal(lab.imagine(FAR, "T"))            # the blend passes ...
+    assert lab.imagined_goal(lab.imagine(FAR, "T"))  # the blend passes ...
     sampled = [lab.imagined_goal(lab.imagine(FAR, "T", rng)) for _ in range(400)]
-    assert 0.15 < np.mean(sampled) < 0.35                      # ... one outcome in four does
+    assert 0.15 < np.mean(sampled) < 0.35  # ... one outcome in four does
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -92,16 +105,16 @@ def test_no_planning_leaves_q_at_zero():
 def test_linear_q_update_is_one_td_step_on_the_unit_features():
     q = LinearQ(["A", "B"], 8, alpha=0.5, gamma=0.9)
     x, y = np.arange(8.0).reshape(2, 1, 4), np.ones((2, 1, 4))
-    q.w["B"][:] = 1.0 / 3.0                                   # Q(y, B) = 1/3 |phi(y)|_1 ...
+    q.w["B"][:] = 1.0 / 3.0  # Q(y, B) = 1/3 |phi(y)|_1 ...
     qb = q.value(y, "B")
     delta = q.update(x, "A", 0.0, y, ["B"], done=False)
-    assert delta == pytest.approx(0.9 * qb)                   # target gamma max Q(y, .), Q(x, A) was 0
+    assert delta == pytest.approx(0.9 * qb)  # target gamma max Q(y, .), Q(x, A) was 0
     assert q.value(x, "A") == pytest.approx(0.5 * delta * float(features(x) @ features(x)))
     # done: the target is the reward alone; an explicit step size replaces alpha
     before = q.value(x, "A")
     delta = q.update(x, "A", 1.0, y, ["B"], done=True, alpha=0.1)
     assert delta == pytest.approx(1.0 - before)
-    assert q.value(x, "A") == pytest.approx(before + 0.1 * delta * 2.0)    # |phi|^2 = 2 (bias)
+    assert q.value(x, "A") == pytest.approx(before + 0.1 * delta * 2.0)  # |phi|^2 = 2 (bias)
     assert q.value(x, "B") == pytest.approx(float(q.w["B"] @ features(x)))  # other skills untouched
     # no next skills: nothing to bootstrap from
     assert q.update(y, "B", 0.0, x, [], done=False) == pytest.approx(-qb)

@@ -2,12 +2,16 @@
 module on PYTHONPATH, as an installed distribution is): each is named and skipped with one
 warning line where the command does not need it, the built-ins keep working, and a command that
 needs it fails with one line naming it."""
+
+import json
 import os
 import subprocess
 import sys
 import textwrap
 
 import pytest
+
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
 HEAD = "from tooluse_cli import hookimpl\n"
 DETECTOR = HEAD + textwrap.dedent("""
@@ -24,11 +28,15 @@ BROKEN = {
     "import_error": "import no_such_module_anywhere\n",
     "exits_on_import": "import sys\nsys.exit(3)\n",
     "wrong_argument": HEAD + "@hookimpl\ndef tooluse_event_detectors(cfg):\n    return []\n",
-    "hook_raises": HEAD + "@hookimpl\ndef tooluse_lab_strategies(config):\n    raise RuntimeError('boom')\n",
+    "hook_raises": HEAD
+    + "@hookimpl\ndef tooluse_lab_strategies(config):\n    raise RuntimeError('boom')\n",
     "not_a_list": HEAD + "@hookimpl\ndef tooluse_hypotheses(config):\n    return 42\n",
     "no_name": HEAD + "@hookimpl\ndef tooluse_lab_strategies(config):\n    return [object()]\n",
-    "no_detect": HEAD + ("class D:\n    name, description = 'Y', 'no detect'\n"
-                         "@hookimpl\ndef tooluse_event_detectors(config):\n    return [D()]\n"),
+    "no_detect": HEAD
+    + (
+        "class D:\n    name, description = 'Y', 'no detect'\n"
+        "@hookimpl\ndef tooluse_event_detectors(config):\n    return [D()]\n"
+    ),
 }
 
 
@@ -41,16 +49,25 @@ def plugin_dir(tmp_path, modules: dict[str, str], entry_names: dict[str, str] | 
     info.mkdir()
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: broken-plugins\nVersion: 1.0\n")
     (info / "entry_points.txt").write_text(
-        "[tooluse]\n" + "".join(f"{name} = {module}\n" for name, module in names.items()))
+        "[tooluse]\n" + "".join(f"{name} = {module}\n" for name, module in names.items())
+    )
     return tmp_path
 
 
 def tooluse(path, *args, timeout=120):
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(path), os.environ.get("PYTHONPATH", "")]),
-           "COLUMNS": "200"}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(path), os.environ.get("PYTHONPATH", "")]),
+        "COLUMNS": "200",
+    }
     env.pop("TOOLUSE_DEBUG", None)
-    return subprocess.run([sys.executable, "-m", "tooluse_cli", *args], capture_output=True, text=True,
-                          env=env, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "tooluse_cli", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=timeout,
+    )
 
 
 def test_each_broken_plugin_is_named_and_skipped_and_the_builtins_work(tmp_path):
@@ -70,11 +87,19 @@ def test_each_broken_plugin_is_named_and_skipped_and_the_builtins_work(tmp_path)
     out = tooluse(path, "longitudinal", "--hypothesis", "h9")
     assert out.returncode == 2
     lines = out.stderr.strip().splitlines()
-    assert lines[-1] == "error: unknown hypothesis 'h9' (installed: h1, h2; skipped as broken: " \
-                        "exits_on_import, import_error, misspelt_hook, wrong_argument)"
-    for name, problem in (("hook_raises", "raised RuntimeError: boom"), ("not_a_list", "returned int, not a list"),
-                          ("no_name", "without a name")):
-        assert any(f"'{name}' skipped" in line and problem in line for line in lines), (name, out.stderr)
+    assert (
+        lines[-1] == "error: unknown hypothesis 'h9' (installed: h1, h2; skipped as broken: "
+        "exits_on_import, import_error, misspelt_hook, wrong_argument)"
+    )
+    for name, problem in (
+        ("hook_raises", "raised RuntimeError: boom"),
+        ("not_a_list", "returned int, not a list"),
+        ("no_name", "without a name"),
+    ):
+        assert any(f"'{name}' skipped" in line and problem in line for line in lines), (
+            name,
+            out.stderr,
+        )
     assert "Traceback" not in out.stderr
 
 
@@ -83,40 +108,76 @@ def test_a_plugin_reusing_a_builtin_name_is_skipped(tmp_path):
     path = plugin_dir(tmp_path, {"impostor": source}, {"planning": "impostor"})
     out = tooluse(path, "plugins")
     assert out.returncode == 0
-    assert "warning: plugin 'planning' (broken-plugins) skipped: another plugin is already called " \
-           "'planning'" in out.stderr
-    assert "tooluse_lab_strategies" in out.stdout     # the built-in planning is the one loaded
+    assert (
+        "warning: plugin 'planning' (broken-plugins) skipped: another plugin is already called "
+        "'planning'" in out.stderr
+    )
+    assert "tooluse_lab_strategies" in out.stdout  # the built-in planning is the one loaded
 
 
 def test_a_detector_without_detect_is_skipped_and_the_others_stay(tmp_path):
     path = plugin_dir(tmp_path, {"no_detect": BROKEN["no_detect"]})
     out = tooluse(path, "explore", "--detectors", "Y")
     assert out.returncode == 2
-    assert "'no_detect' skipped: tooluse_event_detectors returned 'Y' without a detect() method" in out.stderr
-    assert out.stderr.strip().splitlines()[-1].startswith("error: unknown IM-event detector 'Y' (installed: E, N, S, T, W")
+    assert (
+        "'no_detect' skipped: tooluse_event_detectors returned 'Y' without a detect() method"
+        in out.stderr
+    )
+    assert (
+        out.stderr.strip()
+        .splitlines()[-1]
+        .startswith("error: unknown IM-event detector 'Y' (installed: E, N, S, T, W")
+    )
 
 
-@pytest.mark.parametrize("detect, message", [
-    ("raise ValueError('bad mask')", "raised in detect(): ValueError: bad mask"),
-    ("return [1, 2]", None),     # a non-bool: bool([1, 2]) is True, taken as a detection
-])
+@pytest.mark.parametrize(
+    "detect, message",
+    [
+        ("raise ValueError('bad mask')", "raised in detect(): ValueError: bad mask"),
+        ("return [1, 2]", None),  # a non-bool: bool([1, 2]) is True, taken as a detection
+    ],
+)
 def test_a_detector_whose_detect_raises_names_its_plugin(tmp_path, detect, message):
     from tests.settings import TINY
+
     path = plugin_dir(tmp_path, {"third": DETECTOR.replace("{detect}", detect)})
     sets = [a for s in TINY for a in ("--set", s)] + ["--set", "learning.explore.trials=4"]
-    out = tooluse(path, "explore", "--detectors", "Z,N", "--store", str(tmp_path / "store"),
-                  "--workers", "1", *sets, timeout=300)
-    if message is None:
+    out = tooluse(
+        path,
+        "explore",
+        "--detectors",
+        "Z,N",
+        "--store",
+        str(tmp_path / "store"),
+        "--workers",
+        "1",
+        "--json",
+        *sets,
+        timeout=300,
+    )
+    if message is None:  # truthy on every change: Z is found at the first action
         assert out.returncode == 0, out.stderr
+        assert json.loads(out.stdout)["skills"]["Z"]["discovered_at_trial"] == 1
         return
     assert out.returncode == 2
-    assert out.stderr.strip().splitlines()[-1] == \
-        f"error: IM-event detector 'Z' of plugin 'third' {message}"
+    assert (
+        out.stderr.strip().splitlines()[-1]
+        == f"error: IM-event detector 'Z' of plugin 'third' {message}"
+    )
 
 
 def test_debug_switch_reraises_with_the_traceback(tmp_path):
     path = plugin_dir(tmp_path, {"import_error": BROKEN["import_error"]})
     env_path = os.pathsep.join([str(path), os.environ.get("PYTHONPATH", "")])
-    out = subprocess.run([sys.executable, "-m", "tooluse_cli", "plugins"], capture_output=True, text=True,
-                         env={**os.environ, "PYTHONPATH": env_path, "TOOLUSE_DEBUG": "1"}, timeout=120)
-    assert out.returncode != 0 and "Traceback" in out.stderr and "no_such_module_anywhere" in out.stderr
+    out = subprocess.run(
+        [sys.executable, "-m", "tooluse_cli", "plugins"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": env_path, "TOOLUSE_DEBUG": "1"},
+        timeout=120,
+    )
+    assert (
+        out.returncode != 0
+        and "Traceback" in out.stderr
+        and "no_such_module_anywhere" in out.stderr
+    )

@@ -1,4 +1,5 @@
 """The plugin system: entry points, documentation of every hook, disabling, detectors."""
+
 import inspect
 
 import pluggy
@@ -10,8 +11,11 @@ from tooluse_cli.plugins import DISABLE_ENV, build_manager, event_detectors, plu
 
 
 def test_every_hook_is_documented():
-    specs = [f for name, f in inspect.getmembers(hookspecs, inspect.isfunction)
-             if name.startswith("tooluse_")]
+    specs = [
+        f
+        for name, f in inspect.getmembers(hookspecs, inspect.isfunction)
+        if name.startswith("tooluse_")
+    ]
     assert specs
     for f in specs:
         assert f.__doc__ and len(f.__doc__.strip()) > 40, f"{f.__name__} lacks documentation"
@@ -34,7 +38,7 @@ def test_environment_variable_disables_a_plugin(cfg, monkeypatch):
 def test_misspelt_hook_is_an_error():
     class Typo:
         @hookimpl
-        def tooluse_event_detector(self, config):   # missing "s"
+        def tooluse_event_detector(self, config):  # missing "s"
             return []
 
     pm = build_manager()
@@ -48,6 +52,7 @@ def test_duplicate_detector_names_are_refused(cfg):
         @hookimpl
         def tooluse_event_detectors(self, config):
             from tooluse_change_events import ChangeEventDetector
+
             return [ChangeEventDetector("N", 0.01)]
 
     pm = build_manager()

@@ -1,5 +1,6 @@
 """The written contracts (tooluse_cli/protocols.py) hold for everything that implements them:
 the built-in plugins, the example third-party strategy and every executor."""
+
 import importlib.util
 import inspect
 from pathlib import Path
@@ -9,23 +10,32 @@ import pytest
 from tooluse_cli import executors, protocols
 from tooluse_cli.plugins import event_detectors, hypotheses, lab_strategies
 
-EXAMPLE = Path(__file__).parents[1] / "examples" / "tooluse-lookahead" / "tooluse_lookahead" / "__init__.py"
+EXAMPLE = (
+    Path(__file__).parents[1]
+    / "examples"
+    / "tooluse-lookahead"
+    / "tooluse_lookahead"
+    / "__init__.py"
+)
 
 
 def _params(f) -> list[str]:
     return [p for p in inspect.signature(f).parameters if p != "self"]
 
 
-@pytest.mark.parametrize("collect, protocol, method", [
-    (event_detectors, protocols.EventDetector, "detect"),
-    (lab_strategies, protocols.LabStrategy, "learn"),
-    (hypotheses, protocols.Hypothesis, "at_age"),
-])
+@pytest.mark.parametrize(
+    "collect, protocol, method",
+    [
+        (event_detectors, protocols.EventDetector, "detect"),
+        (lab_strategies, protocols.LabStrategy, "learn"),
+        (hypotheses, protocols.Hypothesis, "at_age"),
+    ],
+)
 def test_builtin_plugins_meet_their_protocol(cfg, collect, protocol, method):
     items = collect(cfg)
     assert items
     for name, guarded in items.items():
-        item = guarded._item                    # what the plugin returned, not the guard
+        item = guarded._item  # what the plugin returned, not the guard
         assert isinstance(item, protocol), name
         assert item.name == name and isinstance(item.description, str) and item.description.strip()
         assert _params(getattr(item, method)) == _params(getattr(protocol, method)), (name, method)
@@ -46,7 +56,7 @@ def test_executors_meet_theirs():
             assert callable(getattr(pool, attr, None)), (pool, attr)
         assert _params(pool.map)[:2] == ["fn", "items"]
     assert issubclass(executors.InWorker, protocols.TrialMap)
-    assert not issubclass(executors.InWorker, protocols.Executor)      # the protocol can tell
+    assert not issubclass(executors.InWorker, protocols.Executor)  # the protocol can tell
 
 
 def test_the_lab_and_the_states_load_neither_drake_nor_opencv():
@@ -55,9 +65,12 @@ def test_the_lab_and_the_states_load_neither_drake_nor_opencv():
     run trials)."""
     import subprocess
     import sys
-    code = ("import sys, tooluse_cli.phases.lab, tooluse_cli.bodies.state, tooluse_cli.phases.routes, "
-            "tooluse_planning, tooluse_cli.config; "
-            "print(sorted(m for m in ('pydrake', 'cv2') if m in sys.modules))")
+
+    code = (
+        "import sys, tooluse_cli.phases.lab, tooluse_cli.bodies.state, tooluse_cli.phases.routes, "
+        "tooluse_planning, tooluse_cli.config; "
+        "print(sorted(m for m in ('pydrake', 'cv2') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"

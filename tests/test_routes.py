@@ -1,9 +1,13 @@
 """The route probe (phases/routes.py) on the tiny real infant: what it runs and that it is
 deterministic."""
+
 import numpy as np
+import pytest
 
 from tooluse_cli.executors import SerialExecutor
 from tooluse_cli.phases.routes import route_rates
+
+pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
 
 def test_routes_cover_every_skill_and_every_hook_then_r(tiny_cfg, tiny_library):

@@ -1,4 +1,5 @@
 """The study's statistics on curves whose answers are known."""
+
 import numpy as np
 import pytest
 
@@ -25,7 +26,7 @@ def test_suddenness_tells_a_step_from_a_ramp():
     assert suddenness(step) == 1.0
     assert suddenness(ramp) == pytest.approx(0.2)
     assert suddenness([0, 0.6, 0.5, 1.0, 1.0, 1.0]) == pytest.approx(0.6 / 1.1)
-    assert np.isnan(suddenness([0.9, 1.0, 0.95, 1.0]))       # no development
+    assert np.isnan(suddenness([0.9, 1.0, 0.95, 1.0]))  # no development
     assert np.isnan(suddenness([0, 0, 0, 0]))
 
 
@@ -36,5 +37,5 @@ def test_bootstrap_ci_brackets_the_mean_and_separates_groups():
     m1, lo1, hi1 = bootstrap_ci(sudden, rng)
     m2, lo2, hi2 = bootstrap_ci(gradual, rng)
     assert lo1 <= m1 <= hi1 and lo2 <= m2 <= hi2
-    assert lo1 > hi2                                        # CIs apart
-    assert all(np.isnan(bootstrap_ci([np.nan], rng)))        # nothing to bootstrap
+    assert lo1 > hi2  # CIs apart
+    assert all(np.isnan(bootstrap_ci([np.nan], rng)))  # nothing to bootstrap

@@ -1,5 +1,6 @@
 """The study on real (tiny) infants: designs, the compare and longitudinal commands, resuming
 after kill -9, Dask on a LocalCluster, and the claims' logic."""
+
 import json
 import os
 import signal
@@ -12,18 +13,27 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.settings import TINY
+from tests.test_cli import tooluse
 from tooluse_cli.config import load_config
 from tooluse_cli.plugins import hypotheses
 from tooluse_cli.study import analysis
 from tooluse_cli.study.designs import Design, cells, cross_section_seeds
-from tests.settings import TINY
-from tests.test_cli import tooluse
 
 EVENTS = ["E", "N", "S", "T", "W"]
 # Two ages, two infants (the same at both ages), short lab: every part of the study runs.
-STUDY = [*TINY, "study.ages=[14, 24]", "study.h1_sequences=[0, 3]", "study.h2_skills=[3, 5]",
-         "study.h2_sequences=3", "study.infants=2", "study.cross_section_seeds='shared'",
-         "study.bootstrap=200", "lab.tests=2", "lab.max_actions=2"]
+STUDY = [
+    *TINY,
+    "study.ages=[14, 24]",
+    "study.h1_sequences=[0, 3]",
+    "study.h2_skills=[3, 5]",
+    "study.h2_sequences=3",
+    "study.infants=2",
+    "study.cross_section_seeds='shared'",
+    "study.bootstrap=200",
+    "lab.tests=2",
+    "lab.max_actions=2",
+]
 SET = [a for item in STUDY for a in ("--set", item)]
 
 
@@ -46,8 +56,11 @@ def test_designs_share_identical_settings_and_seeds_follow_the_design():
 
 def _cross(far_young, far_old, close=1.0, te=None):
     def design(f0, f1):
-        return {14: {"close": {"mean": close}, "far": {"mean": f0}},
-                24: {"close": {"mean": close}, "far": {"mean": f1}}}
+        return {
+            14: {"close": {"mean": close}, "far": {"mean": f0}},
+            24: {"close": {"mean": close}, "far": {"mean": f1}},
+        }
+
     cross = {"h1-planning": design(far_young, far_old), "h2-planning": design(far_young, far_old)}
     if te is not None:
         cross["h2-trial-and-error"] = design(far_young - te, far_old - te)
@@ -55,22 +68,48 @@ def _cross(far_young, far_old, close=1.0, te=None):
 
 
 def test_claims_hold_and_fail_on_the_numbers():
-    cfg = load_config(overrides=["study.ages=[14, 24]", "study.h1_sequences=[0, 50]", "study.h2_skills=[3, 7]"])
-    sudden = {"h1-planning": {"mean": 0.5, "ci_low": 0.4, "ci_high": 0.6, "infants_rising": 8, "infants": 10},
-              "h2-planning": {"mean": 0.9, "ci_low": 0.8, "ci_high": 1.0, "infants_rising": 6, "infants": 10}}
+    cfg = load_config(
+        overrides=["study.ages=[14, 24]", "study.h1_sequences=[0, 50]", "study.h2_skills=[3, 7]"]
+    )
+    sudden = {
+        "h1-planning": {
+            "mean": 0.5,
+            "ci_low": 0.4,
+            "ci_high": 0.6,
+            "infants_rising": 8,
+            "infants": 10,
+        },
+        "h2-planning": {
+            "mean": 0.9,
+            "ci_low": 0.8,
+            "ci_high": 1.0,
+            "infants_rising": 6,
+            "infants": 10,
+        },
+    }
     good = analysis.claims(cfg, _cross(0.1, 0.8, te=0.1), sudden)
     assert all(c["holds"] and c["verdict"] == "holds" for c in good.values()), good
     # Suddenness from too few rising curves, or trial and error against a flat planning curve,
     # cannot be judged: not "holds", and --check fails on it.
     few = {**sudden, "h2-planning": {**sudden["h2-planning"], "infants_rising": 4}}
     judged = analysis.claims(cfg, _cross(0.1, 0.8, te=0.1), few)["h2_more_sudden_than_h1"]
-    assert judged["verdict"] == "cannot judge" and not judged["holds"] and "4 of 10" in judged["because"]
+    assert (
+        judged["verdict"] == "cannot judge"
+        and not judged["holds"]
+        and "4 of 10" in judged["because"]
+    )
     flat = analysis.claims(cfg, _cross(0.1, 0.25, te=0.0), sudden)["trial_and_error_below_planning"]
     assert flat["verdict"] == "cannot judge" and not flat["holds"]
-    assert analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["verdict"] == "fails"
+    assert (
+        analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["verdict"] == "fails"
+    )
     assert not analysis.claims(cfg, _cross(0.3, 0.8), sudden)["far_rises_with_age"]["holds"]
-    assert not analysis.claims(cfg, _cross(0.1, 0.8, close=0.85), sudden)["close_high_at_every_age"]["holds"]
-    assert not analysis.claims(cfg, _cross(0.1, 0.8, te=-0.05), sudden)["trial_and_error_below_planning"]["holds"]
+    assert not analysis.claims(cfg, _cross(0.1, 0.8, close=0.85), sudden)[
+        "close_high_at_every_age"
+    ]["holds"]
+    assert not analysis.claims(cfg, _cross(0.1, 0.8, te=-0.05), sudden)[
+        "trial_and_error_below_planning"
+    ]["holds"]
     overlap = {**sudden, "h2-planning": {"mean": 0.7, "ci_low": 0.55, "ci_high": 0.9}}
     assert not analysis.claims(cfg, _cross(0.1, 0.8), overlap)["h2_more_sudden_than_h1"]["holds"]
     undefined = {**sudden, "h2-planning": {"mean": None, "ci_low": None, "ci_high": None}}
@@ -88,11 +127,21 @@ def test_pearson_needs_infant_numbers():
 def study(tmp_path_factory):
     """An uninterrupted compare on two workers."""
     root = tmp_path_factory.mktemp("study")
-    out = tooluse("compare", "--store", str(root / "store"), "--out", str(root / "out"), "--workers", "2", *SET)
+    out = tooluse(
+        "compare",
+        "--store",
+        str(root / "store"),
+        "--out",
+        str(root / "out"),
+        "--workers",
+        "2",
+        *SET,
+    )
     assert out.returncode == 0, out.stderr
     return root, json.loads((root / "out" / "summary.json").read_text())
 
 
+@pytest.mark.sim
 def test_compare_writes_the_summary_figures_and_report(study):
     root, s = study
     assert set(s["cross_section"]) == {"h1-planning", "h2-planning", "h2-trial-and-error"}
@@ -104,13 +153,24 @@ def test_compare_writes_the_summary_figures_and_report(study):
     assert set(s["pearson_r"]) == set(s["cross_section"]) and s["pearson_r_note"]
     for d in s["suddenness"].values():
         assert {"mean", "ci_low", "ci_high"} <= set(d)
-    assert set(s["claims"]) >= {"close_high_at_every_age", "far_rises_with_age", "h2_more_sudden_than_h1",
-                                "trial_and_error_below_planning"}
+    assert set(s["claims"]) >= {
+        "close_high_at_every_age",
+        "far_rises_with_age",
+        "h2_more_sudden_than_h1",
+        "trial_and_error_below_planning",
+    }
     assert all(isinstance(v, bool) for v in s["claims"].values())
     assert s["provenance"]["config"]["study"]["infants"] == 2
-    for name in ("fig7_10_infant_data", "fig8a_h1_cross_section", "fig8b_h2_cross_section",
-                 "fig9_h2_planning_vs_te", "fig11a_h1_planning", "fig11b_h2_planning",
-                 "fig11c_h2_trial_and_error", "fig12_suddenness"):
+    for name in (
+        "fig7_10_infant_data",
+        "fig8a_h1_cross_section",
+        "fig8b_h2_cross_section",
+        "fig9_h2_planning_vs_te",
+        "fig11a_h1_planning",
+        "fig11b_h2_planning",
+        "fig11c_h2_trial_and_error",
+        "fig12_suddenness",
+    ):
         for ext in (".png", ".svg"):
             assert (root / "out" / f"{name}{ext}").stat().st_size > 1000, name
     report = (root / "out" / "report.md").read_text()
@@ -122,14 +182,27 @@ def test_compare_writes_the_summary_figures_and_report(study):
     # the shared design: cross-section means are the longitudinal group's
     lon = s["longitudinal"]["h2-planning"]
     assert s["cross_section"]["h2-planning"]["24"]["far"]["mean"] == pytest.approx(
-        np.mean([lon[k]["24"]["far"] for k in lon]), abs=1e-4)
+        np.mean([lon[k]["24"]["far"] for k in lon]), abs=1e-4
+    )
 
 
+@pytest.mark.sim
 def test_longitudinal_reuses_the_store_and_agrees_with_compare(study):
     root, s = study
     before = {t: _rows(root / "store", t) for t in ("libraries", "lab_results")}
-    out = tooluse("longitudinal", "--hypothesis", "h2", "--strategy", "trial-and-error", "--store",
-                  str(root / "store"), "--out", str(root / "long"), "--json", *SET)
+    out = tooluse(
+        "longitudinal",
+        "--hypothesis",
+        "h2",
+        "--strategy",
+        "trial-and-error",
+        "--store",
+        str(root / "store"),
+        "--out",
+        str(root / "long"),
+        "--json",
+        *SET,
+    )
     assert out.returncode == 0, out.stderr
     # nothing learned or tested again: the store is exactly as compare left it
     assert {t: _rows(root / "store", t) for t in before} == before
@@ -143,7 +216,9 @@ def _libraries_of(study_root: Path, dest: Path, forget: int = 0) -> Path:
     """A store holding the study's libraries and none of its lab results (so a test runs the
     lab jobs again, not the free play its point is not about), less `forget` of the libraries."""
     import shutil
+
     from tooluse_cli.store import RunStore
+
     shutil.copytree(study_root / "store", dest, ignore=shutil.ignore_patterns("locks"))
     with sqlite3.connect(dest / "index.sqlite") as db:
         db.execute("DELETE FROM lab_results")
@@ -177,6 +252,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
 def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_path, sig):
     """kill -9 of the parent alone, or Ctrl-C (SIGINT to the whole process group, as a terminal
@@ -185,15 +261,31 @@ def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_pa
     not at all, test_mind; here what is at stake is the lab results committed one by one.)"""
     root, s = study
     store, out = _libraries_of(root, tmp_path / "store"), tmp_path / "out"
-    cmd = [sys.executable, "-m", "tooluse_cli", "compare", "--store", str(store), "--out", str(out),
-           "--workers", "2", *SET]
+    cmd = [
+        sys.executable,
+        "-m",
+        "tooluse_cli",
+        "compare",
+        "--store",
+        str(store),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        *SET,
+    ]
     err_file = tmp_path / "stderr.txt"
     # A terminal's Ctrl-C reaches a process whose SIGINT is the default; a shell's background
     # job (`pytest ... &`) ignores it, and the child would inherit that: reset it.
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file.open("w"), start_new_session=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=err_file.open("w"),
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.time() + 240
-    while time.time() < deadline and proc.poll() is None:     # kill once some lab results exist
+    while time.time() < deadline and proc.poll() is None:  # kill once some lab results exist
         if (store / "index.sqlite").exists() and len(_rows(store, "lab_results")) >= 3:
             break
         time.sleep(0.5)
@@ -201,7 +293,7 @@ def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_pa
     workers = _children(proc.pid)
     assert workers
     if sig == signal.SIGKILL:
-        os.kill(proc.pid, signal.SIGKILL)         # the parent only: its workers must not live on
+        os.kill(proc.pid, signal.SIGKILL)  # the parent only: its workers must not live on
         proc.wait()
     else:
         os.killpg(proc.pid, signal.SIGINT)
@@ -217,28 +309,46 @@ def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_pa
     assert not orphans, "workers outlived the killed study"
     before = {t: dict(_rows(store, t)) for t in ("libraries", "lab_results")}
     assert len(before["libraries"]) == 2 and not (out / "summary.json").exists()
-    lib_files = {k: (store / "libraries" / k / "library.json").stat().st_mtime_ns for k in before["libraries"]}
+    lib_files = {
+        k: (store / "libraries" / k / "library.json").stat().st_mtime_ns
+        for k in before["libraries"]
+    }
     res = tooluse("compare", "--store", str(store), "--out", str(out), "--workers", "2", *SET)
     assert res.returncode == 0, res.stderr
     after = {t: dict(_rows(store, t)) for t in ("libraries", "lab_results")}
-    for table in before:                          # nothing finished was computed again
+    for table in before:  # nothing finished was computed again
         assert all(after[table][k] == v for k, v in before[table].items())
-    assert all((store / "libraries" / k / "library.json").stat().st_mtime_ns == m for k, m in lib_files.items())
+    assert all(
+        (store / "libraries" / k / "library.json").stat().st_mtime_ns == m
+        for k, m in lib_files.items()
+    )
     resumed = json.loads((out / "summary.json").read_text())
     for key in ("cross_section", "longitudinal", "suddenness", "claims"):
         assert resumed[key] == s[key], key
 
 
+@pytest.mark.sim
 def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
     """On Dask: one infant's free play (the other's library is stored) and every lab job."""
     distributed = pytest.importorskip("distributed")
     root, s = study
     store = _libraries_of(root, tmp_path / "store", forget=1)
     assert len(_rows(store, "libraries")) == 1
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
-        out = tooluse("compare", "--executor", "dask", "--scheduler", cluster.scheduler_address,
-                      "--store", str(store), "--out", str(tmp_path / "out"), *SET)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        out = tooluse(
+            "compare",
+            "--executor",
+            "dask",
+            "--scheduler",
+            cluster.scheduler_address,
+            "--store",
+            str(store),
+            "--out",
+            str(tmp_path / "out"),
+            *SET,
+        )
     assert len(_rows(store, "libraries")) == 2
     assert out.returncode == 0, out.stderr
     got = json.loads((tmp_path / "out" / "summary.json").read_text())
@@ -246,20 +356,28 @@ def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
         assert got[key] == s[key], key
 
 
-@pytest.mark.parametrize("args, message", [
-    (["longitudinal", "--hypothesis", "h9"], "unknown hypothesis 'h9' (installed: h1, h2)"),
-    (["longitudinal", "--strategy", "psychic"], "unknown lab strategy 'psychic'"),
-    (["compare", "--executor", "dask"], "--executor dask needs --scheduler"),
-    (["compare", "--executor", "slurm"], "unknown executor 'slurm'"),
-    (["compare", "--set", "study.designs=['h1']"], "design 'h1' is not hypothesis:strategy"),
-    (["compare", "--set", "study.cross_section_seeds='some'"], "config: `study.cross_section_seeds`"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["longitudinal", "--hypothesis", "h9"], "unknown hypothesis 'h9' (installed: h1, h2)"),
+        (["longitudinal", "--strategy", "psychic"], "unknown lab strategy 'psychic'"),
+        (["compare", "--executor", "dask"], "--executor dask needs --scheduler"),
+        (["compare", "--executor", "slurm"], "unknown executor 'slurm'"),
+        (["compare", "--set", "study.designs=['h1']"], "design 'h1' is not hypothesis:strategy"),
+        (
+            ["compare", "--set", "study.cross_section_seeds='some'"],
+            "config: `study.cross_section_seeds`",
+        ),
+    ],
+)
+@pytest.mark.sim
 def test_study_bad_input_is_one_line(args, message, tmp_path):
     out = tooluse(*args, "--store", str(tmp_path / "s"), "--out", str(tmp_path / "o"))
     assert out.returncode == 2
     assert message in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
 
 
+@pytest.mark.sim
 def test_a_corrupt_store_is_an_error_not_a_recompute(tmp_path):
     store = tmp_path / "store"
     store.mkdir()
@@ -269,32 +387,50 @@ def test_a_corrupt_store_is_an_error_not_a_recompute(tmp_path):
     assert (store / "index.sqlite").read_bytes().startswith(b"this is not a database")
 
 
+@pytest.mark.sim
 def test_compare_with_digitised_infant_data_records_and_draws_it(study, tmp_path):
     root, s = study
-    csv = tmp_path / "infants.csv"     # made-up test values, only to exercise the path
-    csv.write_text("design,age_months,condition,success,se,infant\n"
-                   "cross-section,14,far,0.0,0.0,\ncross-section,24,far,0.5,0.1,\n"
-                   "longitudinal,14,far,0.0,,A\nlongitudinal,24,far,1.0,,A\n")
-    out = tooluse("compare", "--infant-data", str(csv), "--store", str(root / "store"),
-                  "--out", str(tmp_path / "out"), "--json", *SET)
+    csv = tmp_path / "infants.csv"  # made-up test values, only to exercise the path
+    csv.write_text(
+        "design,age_months,condition,success,se,infant\n"
+        "cross-section,14,far,0.0,0.0,\ncross-section,24,far,0.5,0.1,\n"
+        "longitudinal,14,far,0.0,,A\nlongitudinal,24,far,1.0,,A\n"
+    )
+    out = tooluse(
+        "compare",
+        "--infant-data",
+        str(csv),
+        "--store",
+        str(root / "store"),
+        "--out",
+        str(tmp_path / "out"),
+        "--json",
+        *SET,
+    )
     assert out.returncode == 0, out.stderr
     got = json.loads(out.stdout)
     assert len(got["infant_data"]) == 4 and got["cross_section"] == s["cross_section"]
-    assert got["pearson_r"] == {d: None for d in s["cross_section"]}    # two common ages < three
+    assert got["pearson_r"] == {d: None for d in s["cross_section"]}  # two common ages < three
     assert (tmp_path / "out" / "fig7_10_infant_data.png").stat().st_size > 1000
 
 
+@pytest.mark.sim
 def test_compare_check_fails_when_a_claim_fails_and_verify_compares_runs(study, tmp_path):
     """The CI checks: `compare --check` exits 1 naming the claims that fail (the tiny study holds
     few); `verify` finds a rerun bit-identical (wall times aside) and a changed number not."""
     root, s = study
     failed = [k for k, v in s["claims"].items() if not v]
     assert failed, "the tiny study holds every claim: this test cannot see --check fail"
-    out = tooluse("compare", "--store", str(root / "store"), "--out", str(tmp_path / "again"), "--check", *SET)
+    out = tooluse(
+        "compare", "--store", str(root / "store"), "--out", str(tmp_path / "again"), "--check", *SET
+    )
     assert out.returncode == 1
-    assert out.stderr.strip().splitlines()[-1] == \
-        f"check: {len(failed)} of {len(s['claims'])} claims do not hold or cannot be judged: {', '.join(failed)}"
-    assert "does not hold" in out.stdout                   # the claims table is printed
+    assert (
+        out.stderr.strip().splitlines()[-1]
+        == f"check: {len(failed)} of {len(s['claims'])} claims do not hold or cannot be judged: "
+        f"{', '.join(failed)}"
+    )
+    assert "does not hold" in out.stdout  # the claims table is printed
     rerun = tmp_path / "again" / "summary.json"
     same = tooluse("verify", str(rerun), "--against", str(root / "out"))
     assert same.returncode == 0 and "agree within 0" in same.stdout, same.stdout
@@ -305,11 +441,21 @@ def test_compare_check_fails_when_a_claim_fails_and_verify_compares_runs(study, 
     (tmp_path / "changed.json").write_text(json.dumps(changed))
     diff = tooluse("verify", str(tmp_path / "changed.json"), "--against", str(rerun))
     assert diff.returncode == 1
-    assert "cross_section.h1-planning.24.far.mean" in diff.stdout and "config.lab.tests" in diff.stdout
-    assert tooluse("verify", str(tmp_path / "changed.json"), "--against", str(rerun),
-                   "--tolerance", "0.02").returncode == 0
-    other = tooluse("verify", str(tmp_path / "changed.json"), "--against", str(tmp_path / "nothing.json"))
+    assert (
+        "cross_section.h1-planning.24.far.mean" in diff.stdout and "config.lab.tests" in diff.stdout
+    )
+    assert (
+        tooluse(
+            "verify", str(tmp_path / "changed.json"), "--against", str(rerun), "--tolerance", "0.02"
+        ).returncode
+        == 0
+    )
+    other = tooluse(
+        "verify", str(tmp_path / "changed.json"), "--against", str(tmp_path / "nothing.json")
+    )
     assert other.returncode == 2 and len(other.stderr.strip().splitlines()) == 1
     code = s["provenance"]["code"]
-    assert (code["commit"] is None and code["dirty"] is None) or (len(code["commit"]) == 40 and isinstance(code["dirty"], bool))
+    assert (code["commit"] is None and code["dirty"] is None) or (
+        len(code["commit"]) == 40 and isinstance(code["dirty"], bool)
+    )
     assert len(s["provenance"]["config_hash"]) == 64

@@ -1,12 +1,13 @@
 """What the skills' outcomes and costs are, on real trials: P is a pull; an event skill's cost."""
+
 import numpy as np
 import pytest
 
+from tests.test_physics import scripted
 from tooluse_cli.config import load_config
 from tooluse_cli.mind.tasks import PullTask, detour, make_tasks
-from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.phases.rollouts import rollout_of
-from tooluse_cli.sim.scripted import blade_path, scripted_action
+from tooluse_cli.plugins import resolve_detectors
 
 
 def test_detour_is_the_farthest_sideways_from_the_straight_way():
@@ -17,6 +18,7 @@ def test_detour_is_the_farthest_sideways_from_the_straight_way():
     assert abs(detour(bowed) - 0.08) < 1e-12
 
 
+@pytest.mark.sim
 def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     """From `close` the blade is hooked behind the toy: the tip can reach the retrieval area
     without touching the toy only by going round it, which is not P (paper Fig. 6: `close`
@@ -25,9 +27,17 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     x, y = cfg.conditions["close"].toy_xy
     area = cfg.scene.area_centre
     # into the area's north strip: the blade reaches the table only north of x = 0.47
-    round_it = [(x + 0.04, y + 0.12, 0.03), (x - 0.06, y + 0.12, 0.03), (area[0] + 0.035, area[1], 0.03)]
-    r = rollout_of(world, world.run_trial(blade_path(ik, start.posture, round_it, tilt_deg=40.0,
-                                                    yaw_deg=45.0), start))
+    round_it = [
+        (x + 0.04, y + 0.12, 0.03),
+        (x - 0.06, y + 0.12, 0.03),
+        (area[0] + 0.035, area[1], 0.03),
+    ]
+    r = rollout_of(
+        world,
+        world.run_trial(
+            scripted().blade_path(ik, start.posture, round_it, tilt_deg=40.0, yaw_deg=45.0), start
+        ),
+    )
     assert np.linalg.norm(r.toy_displacement[:2]) < cfg.learning.pull.toy_tolerance
     assert detour(r.tip_path) > cfg.learning.pull.max_detour
     assert not PullTask(cfg).success(r)
@@ -36,22 +46,28 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     assert PullTask(cfg).cost(r) > PullTask(loose).cost(r)
 
 
+@pytest.mark.sim
 def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, ik, cfg):
     """N's cost (MODEL.md §3): a push north that ends with the tool at the toy earns the bonus;
-    a push the wrong way (south) costs no more than a miss, so a skill whose event comes from
-    some conditions only is not pushed to do nothing; a run that moves the toy further than
-    `learning.event.push_limit` fails its event and costs at least the bonus plus what it goes beyond
-    (an event skill is a push, not a retrieval), and one that ends with the tool away from the
-    toy produces no event."""
+    a push the wrong way (south) costs no more than a miss, so a skill whose event comes from some
+    conditions only is not pushed to do nothing; a run that moves the toy further than
+    `learning.event.push_limit` fails its event and costs at least the bonus plus what it goes
+    beyond (an event skill is a push, not a retrieval), and one that ends with the tool away from
+    the toy produces no event."""
     import dataclasses
 
     from tooluse_cli.mind.tasks import BONUS, seen_shift
+
     start = world.condition_state("close")
     xy = cfg.conditions["close"].toy_xy
-    rs = {kind: rollout_of(world, world.run_trial(scripted_action(ik, start.posture, xy, kind), start))
-          for kind in ("N", "S", "miss")}
+    rs = {
+        kind: rollout_of(
+            world, world.run_trial(scripted().scripted_action(ik, start.posture, xy, kind), start)
+        )
+        for kind in ("N", "S", "miss")
+    }
     north, south = seen_shift(rs["N"].change), seen_shift(rs["S"].change)
-    assert 0.05 < north < 0.08 and south > 0.08          # the scripted N pushes ~6 cm, S drags ~10
+    assert 0.05 < north < 0.08 and south > 0.08  # the scripted N pushes ~6 cm, S drags ~10
     assert rs["N"].change.tool_gap <= cfg.learning.event.tool_margin < rs["miss"].change.tool_gap
 
     def task(c):
@@ -65,7 +81,9 @@ def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, i
     assert not default.success(rs["N"])
     assert default.cost(rs["N"]) == pytest.approx(BONUS + north - cfg.learning.event.push_limit)
     stiff = task(load_config(overrides=["learning.event.push_penalty=10"]))
-    assert stiff.cost(rs["N"]) == pytest.approx(BONUS + 10 * (north - cfg.learning.event.push_limit))
+    assert stiff.cost(rs["N"]) == pytest.approx(
+        BONUS + 10 * (north - cfg.learning.event.push_limit)
+    )
     # the same push ending with the tool 5 cm from the toy: no event, and no bonus
     away = dataclasses.replace(rs["N"], change=dataclasses.replace(rs["N"].change, tool_gap=0.05))
     assert not roomy.success(away) and roomy.cost(away) > roomy.cost(rs["N"]) + BONUS

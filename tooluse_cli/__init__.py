@@ -1,4 +1,5 @@
 """tooluse: intrinsic motivations and planning in tool-use development (Seepanomwan et al. 2020)."""
+
 # Before anything here imports numpy: the portable kernels' environment (tooluse_cli/kernels.py).
 from tooluse_cli import kernels as _kernels
 

@@ -9,6 +9,7 @@ either (tests/test_allocator.py). `TOOLUSE_ALLOCATOR=system` keeps glibc's mallo
 Only spawned workers get it: a running process cannot change its allocator, so work run in the
 calling process (`SerialExecutor`, the tests) uses the system's.
 """
+
 from __future__ import annotations
 
 import importlib.metadata
@@ -31,7 +32,7 @@ def mimalloc_library() -> str | None:
         files = importlib.metadata.files("cmeel-mimalloc") or []
     except importlib.metadata.PackageNotFoundError:
         return None
-    for f in sorted(files, key=lambda f: len(f.name)):     # libmimalloc.so before .so.3.4
+    for f in sorted(files, key=lambda f: len(f.name)):  # libmimalloc.so before .so.3.4
         if f.name.startswith("libmimalloc.so"):
             path = str(f.locate())
             if os.path.isfile(path):

@@ -3,21 +3,24 @@
 Precedence: schema defaults < profile < config file (TOML) < --set overrides. Every section
 forbids unknown keys, so a misspelt setting is an error that names it, never silently ignored.
 """
+
 from __future__ import annotations
 
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Literal, Optional
+from types import UnionType
+from typing import Annotated, Any, Literal, Optional, Union, get_args, get_origin
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from tooluse_cli.errors import ConfigError, read_user_text
 from tooluse_cli.bodies import kinematics as kin
+from tooluse_cli.errors import ConfigError, read_user_text
 
 # Every number is finite (`allow_inf_nan=False` below) and bounded: a value far outside what
 # the model can use is refused at load time, before any work, not met as a crash or a hang later.
-Metres = Annotated[float, Field(ge=-10, le=10)]     # a position in the world frame
+Metres = Annotated[float, Field(ge=-10, le=10)]  # a position in the world frame
 Vec2 = tuple[Metres, Metres]
 # The toy's start in every condition (m): at the far edge of the blade's reach on the table.
 TOY_START = (0.555, -0.26)
@@ -25,13 +28,43 @@ Vec3 = tuple[Metres, Metres, Metres]
 Joints = tuple[float, float, float, float, float, float, float]
 Positive = Annotated[float, Field(gt=0, le=1e6)]
 NonNegative = Annotated[float, Field(ge=0, le=1e6)]
-Sigma = Annotated[float, Field(gt=0, le=10)]         # a noise or kernel width (rad or image units)
-Fraction = Annotated[float, Field(ge=0, le=1)]       # a success rate or a share
+Sigma = Annotated[float, Field(gt=0, le=10)]  # a noise or kernel width (rad or image units)
+Fraction = Annotated[float, Field(ge=0, le=1)]  # a success rate or a share
 Count = Annotated[int, Field(ge=1, le=1000)]
+
+
+def _wrong_kind(annotation, value) -> str | None:
+    """Why `value` is not of the kind `annotation` asks, where pydantic would coerce it: a
+    boolean or a string for a number, anything but true or false for a switch; None if fine."""
+    origin, args = get_origin(annotation), get_args(annotation)
+    if origin is Annotated:
+        return _wrong_kind(args[0], value)
+    if origin in (Union, UnionType):
+        if value is None and type(None) in args:
+            return None
+        reasons = [_wrong_kind(a, value) for a in args if a is not type(None)]
+        return None if None in reasons else reasons[0]
+    if annotation is bool:
+        return None if isinstance(value, bool) else "expected true or false"
+    if annotation in (int, float):
+        return "expected a number" if isinstance(value, (bool, str)) else None
+    if origin is tuple and isinstance(value, (list, tuple)):
+        kinds = [args[0]] * len(value) if len(args) == 2 and args[1] is Ellipsis else args
+        return next((r for a, v in zip(kinds, value) if (r := _wrong_kind(a, v))), None)
+    return None
 
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _kind_as_declared(cls, value, info):
+        """No silent coercion: `true` is not a count, "yes" is not a switch, "3" not a number."""
+        reason = _wrong_kind(cls.model_fields[info.field_name].annotation, value)
+        if reason is not None:
+            raise ValueError(reason)
+        return value
 
 
 class PhysicsConfig(_Section):
@@ -40,9 +73,17 @@ class PhysicsConfig(_Section):
     discrete_solver: Literal["lagged", "sap", "similar"] = "lagged"
     # Plant PD gains per joint (N m/rad, N m s/rad): ~10 Hz tracking for the inertia each moves.
     kp: tuple[Positive, Positive, Positive, Positive, Positive, Positive, Positive] = (
-        200.0, 200.0, 100.0, 60.0, 20.0, 20.0, 20.0)
-    kd: tuple[NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative,
-              NonNegative] = (6.0, 6.0, 3.0, 2.0, 0.6, 0.6, 0.6)   # Drake aborts on negative gains
+        200.0,
+        200.0,
+        100.0,
+        60.0,
+        20.0,
+        20.0,
+        20.0,
+    )
+    kd: tuple[
+        NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative
+    ] = (6.0, 6.0, 3.0, 2.0, 0.6, 0.6, 0.6)  # Drake aborts on negative gains
     # How often the tool-tip and toy paths are sampled during a trial (s).
     record_period: Annotated[float, Field(gt=0, le=1.0)] = 0.05
 
@@ -50,6 +91,7 @@ class PhysicsConfig(_Section):
 class CameraConfig(_Section):
     """The right-eye camera. iCub's simulator uses 320x240 with fx = fy = 257.34; smaller renders
     keep that field of view."""
+
     width: Annotated[int, Field(ge=16, le=1280)] = 160
     height: Annotated[int, Field(ge=12, le=960)] = 120
     fx_at_320: Annotated[float, Field(gt=0, le=10_000)] = 257.34
@@ -60,11 +102,25 @@ class CameraConfig(_Section):
     overview_eye: Vec3 = (0.95, 0.30, 0.55)
     overview_look_at: Vec3 = (0.30, -0.25, 0.05)
 
+    @model_validator(mode="after")
+    def _cameras_look_somewhere(self):
+        for eye, target, name in (
+            (self.eye, self.look_at, "eye"),
+            (self.overview_eye, self.overview_look_at, "overview_eye"),
+        ):
+            d = np.subtract(target, eye)
+            if np.linalg.norm(d) < 0.01:
+                raise ValueError(f"`camera.{name}` sits on the point it looks at")
+            if np.linalg.norm(d[:2]) < 1e-3 * np.linalg.norm(d):
+                raise ValueError(f"`camera.{name}` looks straight up or down: its image has no up")
+        return self
+
 
 class SceneConfig(_Section):
-    # South of the toy (R = pull it towards you): its north edge (x = 0.495) 6 cm short of the
-    # toy's start, so that no push an event skill is shaped for brings the toy in (docs/model.md, the two-step structure),
-    # and inside the blade's reach at table height (x >= 0.47), so P can bring the tip in.
+    # South of the toy (R = pull it towards you): its north edge (x = 0.495) 6 cm short of the toy's
+    # start, so that no push an event skill is shaped for brings the toy in (docs/model.md, the
+    # two-step structure), and inside the blade's reach at table height (x >= 0.47), so P can bring
+    # the tip in.
     area_centre: Vec2 = (0.445, -0.27)
     area_size: Annotated[float, Field(gt=0.02, le=0.4)] = 0.10
     # The toy's start moved by (dx, dy) m in every condition and hooked start, the arm's
@@ -75,6 +131,7 @@ class SceneConfig(_Section):
 
 class HsvRange(_Section):
     """OpenCV HSV bounds (H 0-179, S and V 0-255); hue may wrap (lower > upper)."""
+
     hue: tuple[Annotated[int, Field(ge=0, le=179)], Annotated[int, Field(ge=0, le=179)]]
     saturation_min: Annotated[int, Field(ge=0, le=255)] = 120
     value_min: Annotated[int, Field(ge=0, le=255)] = 40
@@ -85,7 +142,9 @@ class PerceptionConfig(_Section):
     tip: HsvRange = HsvRange(hue=(45, 75))
     area: HsvRange = HsvRange(hue=(105, 130))
     # The abstraction: each mask downsampled to this grid (rows, cols).
-    abstraction_shape: tuple[Annotated[int, Field(ge=2, le=240)], Annotated[int, Field(ge=2, le=320)]] = (24, 32)
+    abstraction_shape: tuple[
+        Annotated[int, Field(ge=2, le=240)], Annotated[int, Field(ge=2, le=320)]
+    ] = (24, 32)
     # Which view the abstraction's toy channel is filtered from: "change" (arm and rake out of
     # the scene: the toy unoccluded) or "eye" (as the eye sees it, hidden parts and all).
     toy_view: Literal["change", "eye"] = "change"
@@ -97,6 +156,7 @@ class PerceptionConfig(_Section):
 
 class ConditionConfig(_Section):
     """An initial condition: arm posture (degrees, Table I order) and toy position on the table."""
+
     posture_deg: Joints
     toy_xy: Vec2
 
@@ -129,16 +189,20 @@ def default_conditions() -> dict[str, ConditionConfig]:
 
 # R's hooked starts: how far a hooking skill has pushed the toy from its start (m): 2 cm south,
 # 3 cm south and 1.5 cm either way, 4 cm west, 2.5 cm south (with the blade raised).
-HOOKED_TOY_OFFSETS = {"south_2": (-0.02, 0.0), "south_3_left": (-0.03, 0.015),
-                      "south_3_right": (-0.03, -0.015), "left_4": (-0.005, 0.04),
-                      "raised": (-0.025, 0.0)}
+HOOKED_TOY_OFFSETS = {
+    "south_2": (-0.02, 0.0),
+    "south_3_left": (-0.03, 0.015),
+    "south_3_right": (-0.03, -0.015),
+    "left_4": (-0.005, 0.04),
+    "raised": (-0.025, 0.0),
+}
 
 
 def default_hooked_starts() -> dict[str, ConditionConfig]:
     """States like those a hooking skill leaves (the toy pushed a few cm, the blade behind it),
-    from which R practises besides `close` (docs/model.md, R's hooked starts: R retrieves whatever is at the tool,
-    wherever a hooking skill leaves it). Postures solved by inverse kinematics for the blade
-    targets `sim.scripted.HOOKED_BLADE` (relative to the toy)."""
+    from which R practises besides `close` (docs/model.md, R's hooked starts: R retrieves whatever
+    is at the tool, wherever a hooking skill leaves it). Postures solved by inverse kinematics for
+    the blade targets `sim.scripted.HOOKED_BLADE` (relative to the toy)."""
     postures = {
         "south_2": (-32.9, 43.0, 27.9, 27.0, 11.2, 0.0, -17.7),
         "south_3_left": (-26.5, 46.3, 28.3, 33.6, 10.4, 0.0, -20.0),
@@ -146,13 +210,37 @@ def default_hooked_starts() -> dict[str, ConditionConfig]:
         "left_4": (-38.3, 37.4, 28.5, 26.9, 11.5, 0.0, -11.3),
         "raised": (-30.4, 45.9, 27.2, 30.5, 10.5, 0.0, -20.0),
     }
-    return {name: ConditionConfig(posture_deg=q, toy_xy=(TOY_START[0] + HOOKED_TOY_OFFSETS[name][0],
-                                                         TOY_START[1] + HOOKED_TOY_OFFSETS[name][1]))
-            for name, q in postures.items()}
+    return {
+        name: ConditionConfig(
+            posture_deg=q,
+            toy_xy=(
+                TOY_START[0] + HOOKED_TOY_OFFSETS[name][0],
+                TOY_START[1] + HOOKED_TOY_OFFSETS[name][1],
+            ),
+        )
+        for name, q in postures.items()
+    }
+
+
+def default_moved_starts() -> dict[str, ConditionConfig]:
+    """States like those an event skill leaves from `close`: the toy pushed 2 or 4 cm north,
+    west or east with the tool at it (S's are the hooked starts), from which R practises too
+    (docs/model.md, R and P: R retrieves whatever is at the tool). Solved by
+    `sim.scripted.solve_moved_starts` (scripted pushes from `close`, the blade backed off 4 mm)."""
+    solved = {
+        "n_2": ((-11.6, 30.6, 27.6, 39.9, 16.9, -35.7, -13.6), (0.573, -0.263)),
+        "n_4": ((-19.2, 30.1, 28.1, 36.9, 16.3, -29.5, -10.3), (0.594, -0.256)),
+        "w_2": ((-28.4, 47.3, 26.7, 31.6, 9.9, -1.2, -12.9), (0.553, -0.236)),
+        "w_4": ((-27.2, 46.9, 27.2, 32.7, 9.6, -1.7, -14.7), (0.549, -0.22)),
+        "e_2": ((-15.1, 53.4, 31.1, 53.8, 7.6, -1.0, -13.9), (0.554, -0.283)),
+        "e_4": ((-15.3, 53.9, 30.8, 52.8, 7.7, -1.4, -12.9), (0.554, -0.302)),
+    }
+    return {name: ConditionConfig(posture_deg=q, toy_xy=toy) for name, (q, toy) in solved.items()}
 
 
 class DmpConfig(_Section):
     """The motor primitive (docs/model.md, Motor skills)."""
+
     # Gaussian basis functions per joint.
     n_basis: Annotated[int, Field(ge=2, le=50)] = 10
     # Samples of the desired joint path over the trial.
@@ -161,6 +249,7 @@ class DmpConfig(_Section):
 
 class ExploreConfig(_Section):
     """Exploration: random DMPs babbling around the condition's posture."""
+
     # Exploratory actions per infant (always all of them: free play stays separable).
     trials: Annotated[int, Field(ge=0, le=100_000)] = 600
     # Weights ~ N(0, weight_sigma); goal = the condition's posture + N(0, goal_sigma) rad.
@@ -172,6 +261,7 @@ class ExploreConfig(_Section):
 
 class FocusConfig(_Section):
     """Focusing on a novel IM event: where its skill's PI^BB starts and practises."""
+
     # The event's occurrences before the infant focuses on it (1: at its first, as the paper).
     starts: Count = 1
     # Each PI^BB sample runs once from every condition and this many times more from the one
@@ -183,6 +273,7 @@ class CompetenceConfig(_Section):
     """Competence-based inhibition: after a focus the skill is checked; the event stays novel
     (and refocuses at its next occurrence) until the check reaches the threshold or the
     refocuses run out (docs/model.md, Free play)."""
+
     # Further focuses at most (0: inhibited after the first, no check run).
     refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
     # Noisy check runs per condition, and the rounds they run in (a condition stops once the
@@ -203,6 +294,7 @@ class CompetenceConfig(_Section):
 class PibbConfig(_Section):
     """PI^BB (docs/model.md, Motor skills): K samples per update, each run from every practice
     start with motor noise."""
+
     samples: Annotated[int, Field(ge=2, le=256)] = 8
     updates: Annotated[int, Field(ge=0, le=500)] = 6
     # Eliteness: weights exp(-h (J - min) / (max - min)).
@@ -220,12 +312,14 @@ class FinalConfig(_Section):
     """The skill kept after PI^BB: the `candidates` cheapest evaluated parameter vectors and
     PI^BB's mean, each run `repeats` more times from every practice start; the cheapest on
     those fresh runs (0 candidates: the cheapest evaluated, on its one noisy run)."""
+
     candidates: Annotated[int, Field(ge=0, le=100)] = 1
     repeats: Annotated[int, Field(ge=1, le=100)] = 2
 
 
 class EventConfig(_Section):
     """What an event skill's cost asks (mind/tasks.py; docs/model.md, Costs)."""
+
     # The toy's shift along the event's direction counts up to this (m): a push, not a
     # retrieval (the toy must travel 6 cm to the area).
     shaping_cap: Annotated[float, Field(gt=0, le=0.2)] = 0.025
@@ -233,13 +327,23 @@ class EventConfig(_Section):
     # metre beyond it, whatever its event; a directional event beyond it fails.
     push_limit: Annotated[float, Field(gt=0, le=0.2)] = 0.05
     push_penalty: Annotated[float, Field(ge=0, le=100)] = 1.0
-    # A directional event (N, E, W, S) needs the tool within this of the toy at the end (m,
-    # as the eye sees it): it moves the toy with the tool.
+    # A directional event (N, E, W, S) needs the tool within this of the toy at the end (m):
+    # it moves the toy with the tool.
     tool_margin: Annotated[float, Field(gt=0, le=0.2)] = 0.015
+    # How that gap is measured: between the blade's footprint on the table (from the arm's
+    # posture) and the toy's ("footprint", bodies/tool.py), or between the tip's and the toy's
+    # masks as the eye sees them, back-projected at the toy's mid height ("eye").
+    gap: Literal["footprint", "eye"] = "eye"
+    # A directional skill's cost counts the gap beyond the margin (up to `gap_cap`, m) whether
+    # or not the event fired, a slope towards ending at the toy from every condition (true); or
+    # the gap only undoes a push's shaping (false).
+    gap_shaping: bool = False
+    gap_cap: Annotated[float, Field(gt=0, le=1)] = 0.1
 
 
 class ExtrinsicConfig(_Section):
     """R and P, learned after exploration on the experimenter's reward."""
+
     # PI^BB updates, and samples per update (unset: `pibb.samples`).
     updates: Annotated[int, Field(ge=0, le=500)] = 20
     samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
@@ -249,6 +353,7 @@ class ExtrinsicConfig(_Section):
 
 class RetrieveConfig(_Section):
     """Where R practises (docs/model.md, R and P)."""
+
     # From `close` and every `hooked_starts` state (false: `close` alone).
     from_hooked: bool = True
     # As gated primitives: one DMP from `close`, one from the hooked starts, an execution
@@ -256,10 +361,15 @@ class RetrieveConfig(_Section):
     gated: bool = True
     # With one DMP for every start: `close` counted this many times among them.
     close_weight: Annotated[int, Field(ge=1, le=10)] = 4
+    # With gated primitives, a third practised from the `moved_starts` (the toy moved with the
+    # tool, as an event skill leaves it from `close`), this many of them drawn each update from
+    # the infant's stream (0: none, two primitives).
+    moved_per_update: Annotated[int, Field(ge=0, le=20)] = 0
 
 
 class PracticeConfig(_Section):
     """How practice runs are made."""
+
     # Every practice run with the infant's motor noise (skills come out robust to it).
     noise: bool = True
     # A skill practised from one start runs each sample this many times.
@@ -269,12 +379,14 @@ class PracticeConfig(_Section):
 class MotorNoiseConfig(_Section):
     """The infant's motor noise: theta + N(0, sigma) on the DMP weights and on the goal (rad),
     in the executions that train affordances and forward models, in practice and in the lab."""
+
     weight: Annotated[float, Field(ge=0, le=10)] = 0.05
     goal: Annotated[float, Field(ge=0, le=10)] = 0.03
 
 
 class AffordanceConfig(_Section):
     """Affordances and forward models: one Gaussian-kernel regressor on the abstraction."""
+
     # Noisy executions of every skill from every condition that train them.
     repeats: Annotated[int, Field(ge=1, le=100)] = 3
     # A skill is afforded in an image when its affordance exceeds this.
@@ -285,6 +397,7 @@ class AffordanceConfig(_Section):
 
 class PullConfig(_Section):
     """P brings the tool tip into the area "without the object", by a pull."""
+
     # The toy moves less than this (m).
     toy_tolerance: Annotated[float, Field(gt=0, le=1)] = 0.01
     # The tip rises at most this above where it started (m).
@@ -297,6 +410,7 @@ class PullConfig(_Section):
 class LearningConfig(_Section):
     """Free play: exploration, PI^BB, affordances and forward models (docs/model.md), one
     table a part (`[learning.pibb]`, `--set learning.pibb.samples=4`)."""
+
     dmp: DmpConfig = DmpConfig()
     explore: ExploreConfig = ExploreConfig()
     focus: FocusConfig = FocusConfig()
@@ -315,30 +429,54 @@ class LearningConfig(_Section):
 # The flat keys of library schema 3 and their homes since schema 4, for the error that meets
 # an old config file or --set.
 RENAMED_LEARNING_KEYS = {
-    "n_basis": "dmp.n_basis", "dmp_samples": "dmp.samples", "explore_trials": "explore.trials",
-    "explore_weight_sigma": "explore.weight_sigma", "explore_goal_sigma": "explore.goal_sigma",
-    "explore_batch": "explore.batch", "event_starts": "focus.starts", "focus_repeats": "focus.repeats",
-    "refocus_limit": "competence.refocus_limit", "competence_runs": "competence.runs",
-    "competence_rounds": "competence.rounds", "competence_threshold": "competence.threshold",
-    "competence_over": "competence.over", "pibb_samples": "pibb.samples", "pibb_updates": "pibb.updates",
-    "pibb_h": "pibb.h", "pibb_decay": "pibb.decay", "pibb_patience": "pibb.patience",
-    "pibb_weight_sigma": "pibb.weight_sigma", "pibb_goal_sigma": "pibb.goal_sigma",
-    "final_candidates": "final.candidates", "final_repeats": "final.repeats",
-    "event_shaping_cap": "event.shaping_cap", "event_push_limit": "event.push_limit",
-    "event_push_penalty": "event.push_penalty", "event_tool_margin": "event.tool_margin",
-    "retrieve_from_hooked": "retrieve.from_hooked", "retrieve_gated": "retrieve.gated",
-    "retrieve_close_weight": "retrieve.close_weight", "extrinsic_updates": "extrinsic.updates",
-    "extrinsic_samples": "extrinsic.samples", "extrinsic_starts": "extrinsic.starts",
-    "practice_with_noise": "practice.noise", "single_condition_repeats": "practice.single_condition_repeats",
-    "motor_noise_weight": "motor_noise.weight", "motor_noise_goal": "motor_noise.goal",
-    "affordance_repeats": "affordance.repeats", "affordance_threshold": "affordance.threshold",
-    "kernel_bandwidth": "affordance.kernel_bandwidth", "pull_toy_tolerance": "pull.toy_tolerance",
-    "pull_max_lift": "pull.max_lift", "pull_max_detour": "pull.max_detour",
+    "n_basis": "dmp.n_basis",
+    "dmp_samples": "dmp.samples",
+    "explore_trials": "explore.trials",
+    "explore_weight_sigma": "explore.weight_sigma",
+    "explore_goal_sigma": "explore.goal_sigma",
+    "explore_batch": "explore.batch",
+    "event_starts": "focus.starts",
+    "focus_repeats": "focus.repeats",
+    "refocus_limit": "competence.refocus_limit",
+    "competence_runs": "competence.runs",
+    "competence_rounds": "competence.rounds",
+    "competence_threshold": "competence.threshold",
+    "competence_over": "competence.over",
+    "pibb_samples": "pibb.samples",
+    "pibb_updates": "pibb.updates",
+    "pibb_h": "pibb.h",
+    "pibb_decay": "pibb.decay",
+    "pibb_patience": "pibb.patience",
+    "pibb_weight_sigma": "pibb.weight_sigma",
+    "pibb_goal_sigma": "pibb.goal_sigma",
+    "final_candidates": "final.candidates",
+    "final_repeats": "final.repeats",
+    "event_shaping_cap": "event.shaping_cap",
+    "event_push_limit": "event.push_limit",
+    "event_push_penalty": "event.push_penalty",
+    "event_tool_margin": "event.tool_margin",
+    "retrieve_from_hooked": "retrieve.from_hooked",
+    "retrieve_gated": "retrieve.gated",
+    "retrieve_close_weight": "retrieve.close_weight",
+    "extrinsic_updates": "extrinsic.updates",
+    "extrinsic_samples": "extrinsic.samples",
+    "extrinsic_starts": "extrinsic.starts",
+    "practice_with_noise": "practice.noise",
+    "single_condition_repeats": "practice.single_condition_repeats",
+    "motor_noise_weight": "motor_noise.weight",
+    "motor_noise_goal": "motor_noise.goal",
+    "affordance_repeats": "affordance.repeats",
+    "affordance_threshold": "affordance.threshold",
+    "kernel_bandwidth": "affordance.kernel_bandwidth",
+    "pull_toy_tolerance": "pull.toy_tolerance",
+    "pull_max_lift": "pull.max_lift",
+    "pull_max_detour": "pull.max_detour",
 }
 
 
 class PlanningConfig(_Section):
     """Planning in imagination (plugins/tooluse_planning; docs/model.md, The lab)."""
+
     # What a forward model imagines: one of the outcomes it was trained on, drawn by its kernel
     # weight ("sample", Dyna's sample model), or their kernel-weighted blend ("blend").
     model: Literal["sample", "blend"] = "blend"
@@ -352,6 +490,7 @@ class PlanningConfig(_Section):
 
 class LabConfig(_Section):
     """The lab test (docs/model.md): sequences, action selection, Q-learning."""
+
     max_actions: Annotated[int, Field(ge=1, le=20)] = 5
     tests: Count = 10
     # Softmax preferences: beta_affordance * affordance + beta_q * Q over the afforded skills.
@@ -373,8 +512,10 @@ class LabConfig(_Section):
 
 class StudyConfig(_Section):
     """Ages and how each hypothesis maps them (docs/model.md)."""
-    ages: Annotated[tuple[Annotated[int, Field(ge=0, le=1200)], ...], Field(min_length=2, max_length=50)] = (
-        14, 16, 18, 20, 22, 24)
+
+    ages: Annotated[
+        tuple[Annotated[int, Field(ge=0, le=1200)], ...], Field(min_length=2, max_length=50)
+    ] = (14, 16, 18, 20, 22, 24)
     # H1: planning sequences per age (paper: 0 to 50 in steps of 10).
     h1_sequences: tuple[Annotated[int, Field(ge=0, le=10_000)], ...] = (0, 10, 20, 30, 40, 50)
     # H2: skills per age, P and R included (paper: 3 to 7; five levels over six ages, so the
@@ -425,6 +566,7 @@ class StudyConfig(_Section):
 class ClaimsConfig(_Section):
     """The thresholds of the paper's claims and of the lab's targets, held once: `compare` (its
     verdicts and `--check`) and benchmarks/lab.py read them from here."""
+
     # Close success at every age, both hypotheses (and planning 50 in the lab).
     close_min: Fraction = 0.9
     # Far success at the youngest age (planning 0) at most, at the oldest (planning 50) at least.
@@ -451,6 +593,10 @@ class ClaimsConfig(_Section):
     route_pair_infants: Fraction = 0.7
     route_close_R_min: Fraction = 0.9
     route_close_R_infants: Fraction = 0.9
+    # ... and from close every other skill close affords then R in route_close_pair_min, in
+    # route_close_pair_infants (what affordances alone do at close keeps the toy retrievable).
+    route_close_pair_min: Fraction = 0.8
+    route_close_pair_infants: Fraction = 0.8
     route_afford_infants: Fraction = 0.8
 
 
@@ -469,8 +615,11 @@ class Config(_Section):
     study: StudyConfig = StudyConfig()
     claims: ClaimsConfig = ClaimsConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
-    # The states besides `close` that R practises from (learning.retrieve.from_hooked).
+    # The states besides `close` that R practises from (learning.retrieve.from_hooked) ...
     hooked_starts: dict[str, ConditionConfig] = Field(default_factory=default_hooked_starts)
+    # ... and those where an event skill left the toy from `close`
+    # (learning.retrieve.moved_per_update).
+    moved_starts: dict[str, ConditionConfig] = Field(default_factory=default_moved_starts)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"
 
@@ -492,17 +641,39 @@ class Config(_Section):
     @model_validator(mode="after")
     def _a_trial_fits_its_steps(self):
         """Settings valid one by one that contradict each other."""
+        from tooluse_cli.bodies.modelgen import TABLE_CENTRE_XY, TABLE_SIZE, TOY_RADIUS
+
+        half = np.array(TABLE_SIZE[:2]) / 2 - TOY_RADIUS
+        shift = np.array(self.scene.toy_shift or (0.0, 0.0))
+        for group, states in (
+            ("conditions", self.conditions),
+            ("hooked_starts", self.hooked_starts),
+        ):
+            for name, c in states.items():
+                if np.any(np.abs(np.add(c.toy_xy, shift) - TABLE_CENTRE_XY) > half):
+                    raise ConfigError(
+                        f"config: `{group}.{name}.toy_xy` ({c.toy_xy[0]:g}, {c.toy_xy[1]:g})"
+                        f"{' with scene.toy_shift' if self.scene.toy_shift else ''} puts the toy "
+                        f"off the table (x {TABLE_CENTRE_XY[0] - half[0]:.3f} to "
+                        f"{TABLE_CENTRE_XY[0] + half[0]:.3f}, y {TABLE_CENTRE_XY[1] - half[1]:.3f} "
+                        f"to {TABLE_CENTRE_XY[1] + half[1]:.3f})"
+                    )
         duration = self.trial.duration
         if duration < self.physics.time_step:
-            raise ConfigError(f"config: `trial.duration` ({duration:g} s) is shorter than one physics "
-                              f"step (`physics.time_step` {self.physics.time_step:g} s)")
+            raise ConfigError(
+                f"config: `trial.duration` ({duration:g} s) is shorter than one physics "
+                f"step (`physics.time_step` {self.physics.time_step:g} s)"
+            )
         if self.physics.record_period > duration:
-            raise ConfigError(f"config: `physics.record_period` ({self.physics.record_period:g} s) is "
-                              f"longer than the trial (`trial.duration` {duration:g} s)")
+            raise ConfigError(
+                f"config: `physics.record_period` ({self.physics.record_period:g} s) is "
+                f"longer than the trial (`trial.duration` {duration:g} s)"
+            )
         return self
 
 
 # ------------------------------------------------------------------ loading --
+
 
 def profiles() -> dict[str, dict[str, Any]]:
     """The named profiles shipped with the package (`profiles.toml`)."""
@@ -515,6 +686,10 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     key, sep, raw = item.partition("=")
     if not sep or not key.strip():
         raise ConfigError(f"--set {item!r}: expected key=value")
+    if any(ch in item for ch in "\n\r\x00"):
+        raise ConfigError(
+            f"--set {key.strip()!r}: the value holds a line break or NUL; give one line"
+        )
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
@@ -546,15 +721,21 @@ def _describe(err: ValidationError) -> str:
         for part in e["loc"][:-1]:
             field = section.model_fields.get(str(part)) if isinstance(section, type) else None
             section = field.annotation if field is not None else None
-        allowed = sorted(section.model_fields) if isinstance(section, type) and issubclass(
-            section, BaseModel) else []
+        allowed = (
+            sorted(section.model_fields)
+            if isinstance(section, type) and issubclass(section, BaseModel)
+            else []
+        )
         hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
         old = e["loc"][-1]
         if list(e["loc"][:-1]) == ["learning"] and old in RENAMED_LEARNING_KEYS:
             hint = f" (since library schema 4 it is `learning.{RENAMED_LEARNING_KEYS[old]}`)"
         return f"config: unknown key `{loc}`{hint}"
     msg = e["msg"].removeprefix("Value error, ")
-    return f"config: `{loc}`: {msg} (got {e.get('input')!r})"
+    got = e.get("input")
+    if isinstance(got, dict):  # a section's own check names what it found
+        return f"config: {msg}"
+    return f"config: `{loc}`: {msg} (got {got!r})"
 
 
 def _read_config_file(path: Path) -> dict[str, Any]:
@@ -567,8 +748,11 @@ def _read_config_file(path: Path) -> dict[str, Any]:
         raise ConfigError(f"config file {path}: nested too deeply to read") from None
 
 
-def load_config(profile: str | None = None, config_file: Path | None = None,
-                overrides: list[str] | tuple[str, ...] = ()) -> Config:
+def load_config(
+    profile: str | None = None,
+    config_file: Path | None = None,
+    overrides: list[str] | tuple[str, ...] = (),
+) -> Config:
     """Resolve defaults < profile < file < overrides into a validated `Config`. Every layer
     refines the defaults (a partial table keeps the other fields of its section)."""
     data: dict[str, Any] = Config().model_dump()

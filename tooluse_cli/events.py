@@ -4,6 +4,7 @@ Free play (`phases/intrinsic.FreePlay`) and the study runner (`study/runner.run_
 `Progress` callable with these; the command line draws them (`progress.py`: rich bars on a
 terminal, a line now and then elsewhere), tests and benchmarks may collect them. No work
 depends on what a callback does with them."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,16 +15,18 @@ from typing import Callable, Union
 @dataclass(frozen=True)
 class Explored:
     """An exploratory action finished."""
+
     explored: int
     budget: int
-    found: tuple[str, ...]      # the events whose skills are learned so far
-    trials: int                 # every trial of free play so far
+    found: tuple[str, ...]  # the events whose skills are learned so far
+    trials: int  # every trial of free play so far
 
 
 @dataclass(frozen=True)
 class Focus:
     """The infant focuses on a skill: a novel event's (found at exploratory trial `trial`), or R
     or P after exploration."""
+
     skill: str
     trial: int
     trials: int
@@ -32,6 +35,7 @@ class Focus:
 @dataclass(frozen=True)
 class PibbUpdate:
     """A PI^BB update of a skill starts."""
+
     skill: str
     update: int
     updates: int
@@ -41,6 +45,7 @@ class PibbUpdate:
 @dataclass(frozen=True)
 class Affordances:
     """The executions that train affordances and forward models are done."""
+
     trials: int
 
 
@@ -48,10 +53,11 @@ class Affordances:
 @dataclass(frozen=True)
 class StudyStarted:
     """What a study (or a batch of libraries) has left to do, weighed by expected trials."""
-    units: int                  # libraries to learn and lab jobs to run
+
+    units: int  # libraries to learn and lab jobs to run
     infants: int
-    infants_done: int           # infants with nothing left to do
-    weight: int                 # their expected trials (runner.free_play_trials, lab_job_trials)
+    infants_done: int  # infants with nothing left to do
+    weight: int  # their expected trials (runner.free_play_trials, lab_job_trials)
 
 
 @dataclass(frozen=True)
@@ -64,22 +70,25 @@ class LibraryLearned:
 @dataclass(frozen=True)
 class JobDone:
     seed: int
-    job: str                    # the lab setting (phases/lab.setting_key)
+    job: str  # the lab setting (phases/lab.setting_key)
     wall_s: float
-    infant_done: bool           # the infant's last job
+    infant_done: bool  # the infant's last job
     weight: int
 
 
 @dataclass(frozen=True)
 class PointDone:
     """A sweep's point is measured (or was kept from before: `resumed`)."""
+
     done: int
     points: int
     label: str
     resumed: bool
 
 
-Event = Union[Explored, Focus, PibbUpdate, Affordances, StudyStarted, LibraryLearned, JobDone, PointDone]
+Event = Union[
+    Explored, Focus, PibbUpdate, Affordances, StudyStarted, LibraryLearned, JobDone, PointDone
+]
 Progress = Callable[[Event], None]
 
 

@@ -5,6 +5,7 @@ Workers start with `spawn`, never `fork`: a forked child of a process that has r
 Every executor has `map` (ordered; the trials of one infant) and `imap_unordered` (results as
 they finish; whole infants of a study).
 """
+
 from __future__ import annotations
 
 import multiprocessing as mp
@@ -26,8 +27,9 @@ def _die_with_parent() -> None:
     if sys.platform.startswith("linux"):
         import ctypes
         import signal
+
         try:
-            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
         except OSError:
             pass
 
@@ -95,8 +97,11 @@ class LocalExecutor:
         self.allocator = self._env.enter_context(allocator.for_spawned_workers())
         try:
             self._pool = ProcessPoolExecutor(
-                max_workers=self.workers, mp_context=mp.get_context("spawn"),
-                initializer=_pool_worker, initargs=(cfg.model_dump(mode="json"),))
+                max_workers=self.workers,
+                mp_context=mp.get_context("spawn"),
+                initializer=_pool_worker,
+                initargs=(cfg.model_dump(mode="json"),),
+            )
         except BaseException:
             self._env.close()
             raise
@@ -126,6 +131,7 @@ class LocalExecutor:
 class InWorker:
     """The executor a task running inside a worker hands to free play and the lab: the trials
     run in this process, on its World."""
+
     workers = 1
 
     def map(self, fn: Callable, items: Iterable) -> list:
@@ -138,10 +144,13 @@ class DaskExecutor:
 
     def __init__(self, cfg: Config, scheduler: str):
         from tooluse_cli.errors import UserError
+
         try:
             from distributed import Client
         except ImportError:
-            raise UserError("--executor dask needs the dask extra: pip install 'tooluse[dask]'") from None
+            raise UserError(
+                "--executor dask needs the dask extra: pip install 'tooluse[dask]'"
+            ) from None
         try:
             self._client = Client(scheduler, timeout="20s")
         except (OSError, TimeoutError, ValueError) as exc:
@@ -153,6 +162,7 @@ class DaskExecutor:
 
     def imap_unordered(self, fn: Callable, items: Iterable) -> Iterator:
         from distributed import as_completed as dask_completed
+
         futures = self._client.map(fn, list(items), pure=False)
         for future in dask_completed(futures):
             yield future.result()

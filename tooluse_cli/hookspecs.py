@@ -3,6 +3,7 @@
 Plugins implement hooks with the public marker `tooluse_cli.hookimpl`, are found through the
 `tooluse` entry-point group, and are called with keyword arguments only. See docs/plugins.md.
 """
+
 from __future__ import annotations
 
 import pluggy

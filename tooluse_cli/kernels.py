@@ -19,6 +19,7 @@ imports numpy or Drake, and the spawned workers inherit the environment.
 `TOOLUSE_KERNELS=host` leaves the environment as it is (the host's fastest kernels; numbers then
 hold on machines with the same CPU features only).
 """
+
 from __future__ import annotations
 
 import os
@@ -28,15 +29,19 @@ ENV = "TOOLUSE_KERNELS"
 CHOICES = ("portable", "host")
 
 # numpy 2.x's x86 dispatch targets, and numpy 1.26's; names a version does not know are ignored.
-_NUMPY_DISPATCHED = ("X86_V3 X86_V4 AVX512_ICL AVX512_SPR "
-                     "SSSE3 SSE41 POPCNT SSE42 AVX F16C FMA3 AVX2 AVX512F AVX512CD AVX512_KNL "
-                     "AVX512_KNM AVX512_SKX AVX512_CLX AVX512_CNL AVX512FP16")
-PINS = {"NPY_DISABLE_CPU_FEATURES": _NUMPY_DISPATCHED,
-        "DRAKE_DISABLE_CPU_FEATURES": "AVX2 FMA3 AVX512F",
-        "NPY_ENABLE_CPU_FEATURES": None,          # would re-enable targets: removed
-        "OPENBLAS_CORETYPE": "Nehalem",
-        "OPENBLAS_NUM_THREADS": "1",
-        "LP_NATIVE_VECTOR_WIDTH": "128"}
+_NUMPY_DISPATCHED = (
+    "X86_V3 X86_V4 AVX512_ICL AVX512_SPR "
+    "SSSE3 SSE41 POPCNT SSE42 AVX F16C FMA3 AVX2 AVX512F AVX512CD AVX512_KNL "
+    "AVX512_KNM AVX512_SKX AVX512_CLX AVX512_CNL AVX512FP16"
+)
+PINS = {
+    "NPY_DISABLE_CPU_FEATURES": _NUMPY_DISPATCHED,
+    "DRAKE_DISABLE_CPU_FEATURES": "AVX2 FMA3 AVX512F",
+    "NPY_ENABLE_CPU_FEATURES": None,  # would re-enable targets: removed
+    "OPENBLAS_CORETYPE": "Nehalem",
+    "OPENBLAS_NUM_THREADS": "1",
+    "LP_NATIVE_VECTOR_WIDTH": "128",
+}
 # The settings provenance records, pinned or not.
 RECORDED = tuple(PINS)
 
@@ -53,6 +58,7 @@ def check() -> None:
     """UserError for an unknown TOOLUSE_KERNELS (the CLI calls it before any work)."""
     if mode() == "invalid":
         from tooluse_cli.errors import UserError
+
         raise UserError(f"{ENV}={os.environ[ENV]!r}: use one of {', '.join(CHOICES)}")
 
 
@@ -75,11 +81,15 @@ def record() -> dict:
     """What provenance keeps: the mode, the settings in this process's environment, and whether
     numpy here runs pinned (it cannot be when something imported numpy before tooluse_cli)."""
     pinned_here = mode() == "portable" and not _state.get("numpy_loaded_first", False)
-    return {"mode": mode(), "this_process_pinned": pinned_here,
-            "settings": {k: os.environ.get(k) for k in RECORDED},
-            "numpy_simd": numpy_simd(), "openblas_core": openblas_core(),
-            # glibc's libm picks its FMA variants by CPU (not pinned: docs/model.md)
-            "libm_fma": cpu_has_fma()}
+    return {
+        "mode": mode(),
+        "this_process_pinned": pinned_here,
+        "settings": {k: os.environ.get(k) for k in RECORDED},
+        "numpy_simd": numpy_simd(),
+        "openblas_core": openblas_core(),
+        # glibc's libm picks its FMA variants by CPU (not pinned: docs/model.md)
+        "libm_fma": cpu_has_fma(),
+    }
 
 
 def cpu_has_fma() -> bool | None:
@@ -107,13 +117,20 @@ def openblas_core() -> str | None:
     import glob
 
     import numpy
-    for path in sorted(glob.glob(os.path.join(os.path.dirname(numpy.__file__) + ".libs", "*openblas*"))):
+
+    for path in sorted(
+        glob.glob(os.path.join(os.path.dirname(numpy.__file__) + ".libs", "*openblas*"))
+    ):
         try:
             lib = ctypes.CDLL(path)
         except OSError:
             continue
-        for name in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename",
-                     "openblas_get_corename64_", "openblas_get_corename"):
+        for name in (
+            "scipy_openblas_get_corename64_",
+            "scipy_openblas_get_corename",
+            "openblas_get_corename64_",
+            "openblas_get_corename",
+        ):
             fn = getattr(lib, name, None)
             if fn is not None:
                 fn.restype = ctypes.c_char_p

@@ -7,6 +7,7 @@ not exist or with wrong argument names, or whose hook raises or returns the wron
 skipped with one warning line naming it. A command that needs what it would have provided
 fails with an error that names it; the built-ins keep working. `TOOLUSE_DEBUG=1` re-raises
 instead, with the traceback."""
+
 from __future__ import annotations
 
 import os
@@ -23,9 +24,11 @@ from tooluse_cli.errors import UserError
 DISABLE_ENV = "TOOLUSE_DISABLE_PLUGINS"
 DEBUG_ENV = "TOOLUSE_DEBUG"
 # What each hook's items must have: a name, and these callables.
-HOOK_ITEMS = {"tooluse_event_detectors": ("IM-event detector", ("detect",)),
-              "tooluse_lab_strategies": ("lab strategy", ("learn",)),
-              "tooluse_hypotheses": ("hypothesis", ("at_age",))}
+HOOK_ITEMS = {
+    "tooluse_event_detectors": ("IM-event detector", ("detect",)),
+    "tooluse_lab_strategies": ("lab strategy", ("learn",)),
+    "tooluse_hypotheses": ("hypothesis", ("at_age",)),
+}
 
 
 class PluginError(UserError):
@@ -38,7 +41,7 @@ class PluginInfo:
     distribution: str
     version: str
     hooks: tuple[str, ...]
-    problem: str = ""          # why it was skipped ("" when it works)
+    problem: str = ""  # why it was skipped ("" when it works)
 
 
 def debug() -> bool:
@@ -68,7 +71,7 @@ class PluginManager(pluggy.PluginManager):
         self.broken: dict[str, PluginInfo] = {}
 
     def skip(self, name: str, dist: tuple[str, str], problem: str) -> None:
-        if debug():     # re-raises the exception being handled, if any, with its traceback
+        if debug():  # re-raises the exception being handled, if any, with its traceback
             raise PluginError(f"plugin {name!r} ({dist[0]}): {problem}")
         self.broken[name] = PluginInfo(name, *dist, (), problem)
         _warn(f"plugin {name!r} ({dist[0]}) skipped: {problem}")
@@ -83,7 +86,9 @@ def _entry_points():
             if ep.group == hookspecs.PROJECT and (ep.name, ep.value) not in seen:
                 seen.add((ep.name, ep.value))
                 meta = dist.metadata
-                found.append((meta["Name"] != "tooluse", ep, (meta["Name"] or "-", dist.version or "-")))
+                found.append(
+                    (meta["Name"] != "tooluse", ep, (meta["Name"] or "-", dist.version or "-"))
+                )
     return [(ep, d) for _, ep, d in sorted(found, key=lambda f: (f[0], f[1].name))]
 
 
@@ -98,7 +103,7 @@ def build_manager() -> PluginManager:
             continue
         try:
             plugin = ep.load()
-        except BaseException as exc:   # an import error, or a module that calls sys.exit
+        except BaseException as exc:  # an import error, or a module that calls sys.exit
             pm.skip(ep.name, dist, f"cannot be imported ({_reason(exc)})")
             continue
         try:
@@ -155,8 +160,11 @@ class Guarded:
             except Exception as exc:
                 if debug():
                     raise
-                raise PluginError(f"{self._kind} {self._item.name!r} of plugin {self._plugin!r} "
-                                  f"raised in {attr}(): {_reason(exc)}") from None
+                raise PluginError(
+                    f"{self._kind} {self._item.name!r} of plugin {self._plugin!r} "
+                    f"raised in {attr}(): {_reason(exc)}"
+                ) from None
+
         return call
 
     def __getstate__(self):
@@ -190,7 +198,7 @@ def _collect(pm: pluggy.PluginManager, hook: str, config) -> dict:
     what, methods = HOOK_ITEMS[hook]
     found: dict = {}
     owner: dict[str, str] = {}
-    for impl in getattr(pm.hook, hook).get_hookimpls():   # in registration order
+    for impl in getattr(pm.hook, hook).get_hookimpls():  # in registration order
         plugin = impl.plugin_name
         try:
             items = impl.function(config=config)
@@ -207,8 +215,10 @@ def _collect(pm: pluggy.PluginManager, hook: str, config) -> dict:
             continue
         for item in items:
             if item.name in found:
-                raise PluginError(f"two plugins provide the {what} {item.name!r}: "
-                                  f"{owner[item.name]!r} and {plugin!r}")
+                raise PluginError(
+                    f"two plugins provide the {what} {item.name!r}: "
+                    f"{owner[item.name]!r} and {plugin!r}"
+                )
             found[item.name], owner[item.name] = Guarded(item, plugin, what, methods), plugin
     return found
 
@@ -238,8 +248,10 @@ def pick(items: dict, name: str, what: str):
     """The installed item called `name`: the one error message for an unknown name, whatever
     the kind (detector, strategy, hypothesis)."""
     if name not in items:
-        raise UserError(f"unknown {what} {name!r} (installed: {', '.join(sorted(items)) or 'none'}"
-                        f"{skipped_note()})")
+        raise UserError(
+            f"unknown {what} {name!r} (installed: {', '.join(sorted(items)) or 'none'}"
+            f"{skipped_note()})"
+        )
     return items[name]
 
 

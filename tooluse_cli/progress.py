@@ -1,17 +1,24 @@
 """Drawing long work's progress (`events`): a rich bar on a terminal; elsewhere (a script, CI,
 a log file) a short line now and then, so that a log shows the work moving."""
+
 from __future__ import annotations
 
 import time
 from contextlib import contextmanager
 
 from rich.console import Console
-from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
-                           TimeRemainingColumn)
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 
 from tooluse_cli import events
 
-LINE_EVERY_S = 30.0      # without a terminal: at most one line this often, besides milestones
+LINE_EVERY_S = 30.0  # without a terminal: at most one line this often, besides milestones
 
 
 class _Lines:
@@ -26,8 +33,9 @@ class _Lines:
         now = time.monotonic()
         if milestone or now - self.last >= LINE_EVERY_S:
             self.last = now
-            self.console.print(f"{self.label} [{_clock(now - self.t0)}] {text}", highlight=False,
-                               soft_wrap=True)
+            self.console.print(
+                f"{self.label} [{_clock(now - self.t0)}] {text}", highlight=False, soft_wrap=True
+            )
 
 
 def _clock(seconds: float) -> str:
@@ -39,8 +47,13 @@ def _clock(seconds: float) -> str:
 def free_play_progress(console: Console, budget: int, label: str = "free play"):
     """Yields a Progress for FreePlay: the bar counts exploratory actions against the budget;
     the text says what the infant does now and how many trials it has used."""
-    columns = (TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("{task.fields[status]}"), TimeElapsedColumn())
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[status]}"),
+        TimeElapsedColumn(),
+    )
     lines = None if console.is_terminal else _Lines(console, label)
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(label, total=budget, status="")
@@ -74,9 +87,15 @@ def study_progress(console: Console, label: str):
     then lab jobs; what the store already holds is not counted), the infants finished, and the
     time left estimated from the work done, each unit weighed by the trials it is expected to
     take (`runner.free_play_trials`: an infant's free play is hundreds of lab jobs' worth)."""
-    columns = (TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-               TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-               TextColumn("{task.fields[status]}"))
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        TextColumn("{task.fields[status]}"),
+    )
     lines = None if console.is_terminal else _Lines(console, label)
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(label, total=None, status="")
@@ -87,23 +106,35 @@ def study_progress(console: Console, label: str):
                 case events.StudyStarted(infants=n, infants_done=done, weight=weight):
                     count.update(infants=done, of=n, weight=weight, done=0)
                     bar.update(task, total=weight, completed=0, status=f"infants done {done}/{n}")
-                    text, milestone = f"to do: {weight} expected trials for {n - done} of {n} infants", True
+                    text, milestone = (
+                        f"to do: {weight} expected trials for {n - done} of {n} infants",
+                        True,
+                    )
                 case events.LibraryLearned(seed=seed, wall_s=wall, weight=w):
                     count["libraries"] += 1
                     count["done"] += w
-                    status = f"infants done {count['infants']}/{count['of']} | infant {seed} learned in {wall:.0f} s"
+                    status = (
+                        f"infants done {count['infants']}/{count['of']} | "
+                        f"infant {seed} learned in {wall:.0f} s"
+                    )
                     bar.update(task, advance=w, status=status)
                     text, milestone = f"infant {seed} learned in {wall:.0f} s", True
                 case events.JobDone(seed=seed, job=job, infant_done=finished, weight=w):
                     count["infants"] += finished
                     count["jobs"] += 1
                     count["done"] += w
-                    bar.update(task, advance=w, status=f"infants done {count['infants']}/{count['of']} | "
-                                                       f"infant {seed}: {job}")
+                    bar.update(
+                        task,
+                        advance=w,
+                        status=f"infants done {count['infants']}/{count['of']} | "
+                        f"infant {seed}: {job}",
+                    )
                     text, milestone = f"lab job {count['jobs']} done (infant {seed}: {job})", False
                 case events.PointDone(done=done, points=n, label=point, resumed=resumed):
                     bar.update(task, description=f"{label} (point {done}/{n} done)")
-                    text = f"point {done}/{n} {'kept from before' if resumed else 'measured'}: {point}"
+                    text = (
+                        f"point {done}/{n} {'kept from before' if resumed else 'measured'}: {point}"
+                    )
                     if lines is not None:
                         lines.say(text, milestone=True)
                     return
@@ -111,8 +142,12 @@ def study_progress(console: Console, label: str):
                     return
             if lines is not None:
                 left = _time_left(lines, count["done"], count["weight"])
-                lines.say(f"{text}; libraries learned {count['libraries']}, lab jobs done {count['jobs']}, "
-                          f"infants done {count['infants']}/{count['of']}{left}", milestone)
+                lines.say(
+                    f"{text}; libraries learned {count['libraries']}, lab jobs done "
+                    f"{count['jobs']}, "
+                    f"infants done {count['infants']}/{count['of']}{left}",
+                    milestone,
+                )
 
         yield update
 

@@ -5,6 +5,7 @@ The hooks (`tooluse_cli.hookspecs`) return lists of these; the core calls nothin
 satisfy them. Positions are metres in the world frame (x forward from the robot, y left, z
 up); images are the abstraction: float arrays (2, rows, cols) in [0, 1] (toy channel, tool
 channel; `perception.abstraction_shape`)."""
+
 from __future__ import annotations
 
 from typing import Callable, Iterable, Iterator, Protocol, runtime_checkable
@@ -23,6 +24,7 @@ class EventDetector(Protocol):
         their distance, the toy's centroid shift on the table (m) and the residual.
     score(change), optional: -> float, higher is better; the shaping PI^BB maximises while
         it learns the skill (without it, the change distance is used)."""
+
     name: str
     description: str
 
@@ -37,6 +39,7 @@ class LabStrategy(Protocol):
     learn(lab, condition, sequences, q): fill the Q-values `q` (`mind.qlearning.LinearQ`)
         with `sequences` learning sequences, imagined (`lab.imagine`) or real
         (`lab.run_sequences`); return nothing. `lab` is a `phases.lab.Lab`."""
+
     name: str
     description: str
 
@@ -51,6 +54,7 @@ class Hypothesis(Protocol):
     at_age(age, infant_seed, events) -> `study.hypotheses.AgeSettings`: the IM-event detectors
         the infant has at `age` (months; a superset of those of every younger age) among
         `events` (the installed names, in a fixed order), and its lab sequences."""
+
     name: str
     description: str
 
@@ -78,4 +82,4 @@ class Executor(TrialMap, Protocol):
     def __exit__(self, *exc): ...
 
 
-Image = np.ndarray     # the abstraction (2, rows, cols), floats in [0, 1]
+Image = np.ndarray  # the abstraction (2, rows, cols), floats in [0, 1]

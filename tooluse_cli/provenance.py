@@ -4,6 +4,7 @@ resolved config.
 The kernels matter: numpy, OpenBLAS and llvmpipe pick their arithmetic by the CPU unless they are
 pinned (tooluse_cli/kernels.py, on by default), and the contact physics amplifies a last-bit
 difference into a different trial (docs/model.md, Reproducibility)."""
+
 from __future__ import annotations
 
 import hashlib
@@ -17,7 +18,15 @@ from typing import Any
 
 from tooluse_cli.config import Config, config_to_dict
 
-PACKAGES = ("tooluse", "drake", "numpy", "opencv-python-headless", "pluggy", "pydantic", "cmeel-mimalloc")
+PACKAGES = (
+    "tooluse",
+    "drake",
+    "numpy",
+    "opencv-python-headless",
+    "pluggy",
+    "pydantic",
+    "cmeel-mimalloc",
+)
 
 
 def versions() -> dict[str, str]:
@@ -41,8 +50,9 @@ def machine() -> dict[str, Any]:
         pass
     try:
         from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
         simd = [k for k in __cpu_dispatch__ if __cpu_features__.get(k)]
-    except ImportError:      # numpy's private names moved: record that it is unknown
+    except ImportError:  # numpy's private names moved: record that it is unknown
         simd = None
     return {"arch": platform.machine(), "cpu": cpu, "numpy_simd": simd}
 
@@ -52,8 +62,12 @@ def code() -> dict[str, Any]:
     """The git commit of the code when it runs from a checkout, and whether the tree had
     uncommitted changes (None for both when it is not a checkout, e.g. a wheel install)."""
     root = Path(__file__).resolve().parent.parent
+
     def git(*args):
-        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, timeout=10)
+        return subprocess.run(
+            ["git", "-C", str(root), *args], capture_output=True, text=True, timeout=10
+        )
+
     try:
         head = git("rev-parse", "HEAD")
         if head.returncode != 0:
@@ -73,6 +87,7 @@ def worker_allocator() -> str:
     """The allocator spawned workers run on: their timings depend on it, results do not."""
     from tooluse_cli import allocator
     from tooluse_cli.errors import UserError
+
     try:
         return allocator.chosen()
     except UserError:
@@ -83,10 +98,17 @@ def kernels() -> dict[str, Any]:
     """The kernels' mode and settings (tooluse_cli/kernels.py): results made under the portable
     kernels are the same on any x86-64 CPU; under `host` only on CPUs with the same features."""
     from tooluse_cli import kernels as k
+
     return k.record()
 
 
 def provenance(cfg: Config) -> dict[str, Any]:
-    return {"versions": versions(), "machine": machine(), "code": code(),
-            "worker_allocator": worker_allocator(), "kernels": kernels(),
-            "config_hash": config_hash(cfg), "config": config_to_dict(cfg)}
+    return {
+        "versions": versions(),
+        "machine": machine(),
+        "code": code(),
+        "worker_allocator": worker_allocator(),
+        "kernels": kernels(),
+        "config_hash": config_hash(cfg),
+        "config": config_to_dict(cfg),
+    }

@@ -4,6 +4,7 @@ camera view (an animated GIF with the outcome written on it).
 
 The execution is the real one: the trial runs in the physics like any other, keeping its state
 at every record period; the 3-D replay then poses the same scene at those states."""
+
 from __future__ import annotations
 
 import logging
@@ -12,22 +13,22 @@ from pathlib import Path
 
 import numpy as np
 
+from tooluse_cli.bodies.state import WorldState, condition_state
 from tooluse_cli.config import Config
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import parameters_at
 from tooluse_cli.phases.rollouts import name_code, run_job, with_motor_noise
-from tooluse_cli.bodies.state import WorldState, condition_state
 
 
 @dataclass(frozen=True)
 class Replay:
-    label: str                     # what ran: a skill, or a lab sequence's skills in order
+    label: str  # what ran: a skill, or a lab sequence's skills in order
     condition: str
-    times: np.ndarray              # (K,) s, over the whole replay
-    states: list[WorldState]       # the state at each time
-    frames: list[np.ndarray]       # the eye's view at each time (H x W x 3, uint8)
-    events: list[str]              # IM events the (last) action's change produced
-    success: bool                  # the skill's own success test, or the lab's reward
+    times: np.ndarray  # (K,) s, over the whole replay
+    states: list[WorldState]  # the state at each time
+    frames: list[np.ndarray]  # the eye's view at each time (H x W x 3, uint8)
+    events: list[str]  # IM events the (last) action's change produced
+    success: bool  # the skill's own success test, or the lab's reward
 
     @property
     def outcome(self) -> str:
@@ -41,7 +42,7 @@ class Filming:
     trials are the ones any executor would run (phases.rollouts.run_job)."""
 
     def __init__(self, world):
-        self.world, self.calls = world, []      # calls: per map call, each trial's states
+        self.world, self.calls = world, []  # calls: per map call, each trial's states
 
     def map(self, fn, items) -> list:
         done = [run_job(self.world, job, frames=True) for job in items]
@@ -51,12 +52,20 @@ class Filming:
 
 def _replay(cfg, world, label, condition, states, events, success) -> Replay:
     times = np.arange(len(states)) * cfg.physics.record_period
-    return Replay(label, condition, times, states, [world.cameras.film_frame(s) for s in states],
-                  events, success)
+    return Replay(
+        label,
+        condition,
+        times,
+        states,
+        [world.cameras.film_frame(s) for s in states],
+        events,
+        success,
+    )
 
 
-def record_skill(cfg: Config, library, skill: str, condition: str, detectors: dict,
-                 noise_run: int | None = None) -> Replay:
+def record_skill(
+    cfg: Config, library, skill: str, condition: str, detectors: dict, noise_run: int | None = None
+) -> Replay:
     """Run `skill` of `library` once from `condition` (its own parameters, or with the infant's
     motor noise from stream `noise_run`) and keep what a replay shows."""
     from tooluse_cli.sim.world import World
@@ -64,18 +73,30 @@ def record_skill(cfg: Config, library, skill: str, condition: str, detectors: di
     start = condition_state(cfg, condition)
     theta = parameters_at(library.skills[skill].parameters, start.posture)
     if noise_run is not None:
-        rng = np.random.default_rng([library.seed, 0x5E7A, name_code(skill), name_code(condition), noise_run])
+        rng = np.random.default_rng(
+            [library.seed, 0x5E7A, name_code(skill), name_code(condition), noise_run]
+        )
         theta = with_motor_noise(theta, rng, cfg.learning)
     world = World(cfg)
-    rollout, states = run_job(world, (theta, start, start.posture if skill in EXTRINSIC else None), frames=True)
+    rollout, states = run_job(
+        world, (theta, start, start.posture if skill in EXTRINSIC else None), frames=True
+    )
     tasks = make_tasks(cfg, {n: d for n, d in detectors.items() if n in library.skills})
     events = [n for n, d in detectors.items() if d.detect(rollout.change)]
-    return _replay(cfg, world, skill, condition, states, events,
-                   bool(tasks[skill].success(rollout)) if skill in tasks else False)
+    return _replay(
+        cfg,
+        world,
+        skill,
+        condition,
+        states,
+        events,
+        bool(tasks[skill].success(rollout)) if skill in tasks else False,
+    )
 
 
-def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str,
-               sequences: int) -> tuple[Replay, list[dict]]:
+def record_lab(
+    cfg: Config, library, skills: list[str], strategy, condition: str, sequences: int
+) -> tuple[Replay, list[dict]]:
     """The lab's first test sequence in one setting, as `tooluse test-lab` runs it (the same
     function and random stream, so the same sequence as its example trace), with one batch of
     test sequences, all run here. -> (its replay, its steps)"""
@@ -84,13 +105,14 @@ def record_lab(cfg: Config, library, skills: list[str], strategy, condition: str
 
     world = World(cfg)
     filming = Filming(world)
-    traces = run_infant_lab(cfg, library, skills, strategy, condition, sequences,
-                            cfg.lab.batch_sequences, filming)["traces"]
+    traces = run_infant_lab(
+        cfg, library, skills, strategy, condition, sequences, cfg.lab.batch_sequences, filming
+    )["traces"]
     # The test batch is the last map calls, one per step until its longest sequence ends; while
     # it runs, the first sequence is the first trial of each (phases.lab.Lab.run_sequences).
     steps = traces[0]
-    batch = filming.calls[-max(len(t) for t in traces):]
-    states = [s for call in batch[:len(steps)] for s in call[0]]
+    batch = filming.calls[-max(len(t) for t in traces) :]
+    states = [s for call in batch[: len(steps)] for s in call[0]]
     label = " then ".join(step["chosen"] for step in steps)
     return _replay(cfg, world, label, condition, states, [], steps[-1]["reward"] > 0), steps
 
@@ -105,22 +127,29 @@ class Scene3D:
 
         from tooluse_cli.sim.scene import add_scene
 
-        logging.getLogger("drake").setLevel(logging.WARNING)     # not "Meshcat listening at ..."
+        logging.getLogger("drake").setLevel(logging.WARNING)  # not "Meshcat listening at ..."
         self.meshcat = Meshcat()
         builder = DiagramBuilder()
         self.scene = add_scene(builder, cfg, robot=True)
         self.visualizer = MeshcatVisualizer.AddToBuilder(
-            builder, self.scene.scene_graph, self.meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+            builder,
+            self.scene.scene_graph,
+            self.meshcat,
+            MeshcatVisualizerParams(role=Role.kIllustration),
+        )
         self.context = builder.Build().CreateDefaultContext()
         self._plant = self.scene.plant.GetMyMutableContextFromRoot(self.context)
         self._vis = self.visualizer.GetMyContextFromRoot(self.context)
         for item in ("/Background", "/Grid", "/Axes"):
             self.meshcat.SetProperty(item, "visible", False)
-        self.meshcat.SetCameraPose(np.asarray(cfg.camera.overview_eye, float),
-                                   np.asarray(cfg.camera.overview_look_at, float))
+        self.meshcat.SetCameraPose(
+            np.asarray(cfg.camera.overview_eye, float),
+            np.asarray(cfg.camera.overview_look_at, float),
+        )
 
     def pose(self, t: float, state: WorldState) -> None:
         from tooluse_cli.bodies import kinematics as kin
+
         self.context.SetTime(float(t))
         self.scene.plant.SetPositions(self._plant, self.scene.arm, kin.clip_to_range(state.posture))
         self.scene.plant.SetFreeBodyPose(self._plant, self.scene.toy, state.toy.as_transform())
@@ -145,6 +174,7 @@ class Watching(Filming):
 
     def __init__(self, cfg: Config, speed: float = 4.0):
         from tooluse_cli.sim.world import World
+
         super().__init__(World(cfg))
         self.view, self.period, self.speed = Scene3D(cfg), cfg.physics.record_period, speed
 
@@ -154,6 +184,7 @@ class Watching(Filming):
 
     def map(self, fn, items) -> list:
         import time
+
         rollouts = super().map(fn, items)
         for states in self.calls.pop():
             for k, state in enumerate(states):
@@ -180,7 +211,17 @@ def write_gif(replay: Replay, path: Path, period_s: float, scale: int = 3) -> No
     for t, frame in zip(replay.times, replay.frames):
         big = cv2.resize(frame, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
         band = np.full((28, big.shape[1], 3), 255, np.uint8)
-        cv2.putText(band, f"t={t:.2f}s  {replay.outcome}", (6, 19), cv2.FONT_HERSHEY_SIMPLEX,
-                    0.45, (0, 0, 0), 1, cv2.LINE_AA)
+        cv2.putText(
+            band,
+            f"t={t:.2f}s  {replay.outcome}",
+            (6, 19),
+            cv2.FONT_HERSHEY_SIMPLEX,
+            0.45,
+            (0, 0, 0),
+            1,
+            cv2.LINE_AA,
+        )
         frames.append(Image.fromarray(np.vstack([big, band])))
-    frames[0].save(path, save_all=True, append_images=frames[1:], duration=int(period_s * 1000), loop=0)
+    frames[0].save(
+        path, save_all=True, append_images=frames[1:], duration=int(period_s * 1000), loop=0
+    )

@@ -1,5 +1,6 @@
 """What the commands show: summaries (the JSON they write), the tables they print (rich) and
 the figures people would rather look at than tables (matplotlib, Agg; PNG and SVG)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -43,7 +44,9 @@ def exploration_figure(cfg: Config, tips: dict[str, np.ndarray], path: Path) -> 
             ax.plot(-path_xyz[0, 1], path_xyz[0, 0], "k.", ms=4)
         tx, ty = toy_start(cfg, name)
         ax.add_patch(Circle((-ty, tx), TOY_RADIUS, color="red"))
-        ax.add_patch(Rectangle((-cy - half, cx - half), 2 * half, 2 * half, color="blue", alpha=0.5))
+        ax.add_patch(
+            Rectangle((-cy - half, cx - half), 2 * half, 2 * half, color="blue", alpha=0.5)
+        )
         ax.set_title(f"{name} ({len(tips.get(name, []))} actions)", fontsize=9)
         ax.set_xlabel("East (m)")
         ax.set_aspect("equal")
@@ -66,10 +69,16 @@ def affordance_figure(library, path: Path) -> list[Path]:
     affordance probability on the link, each label placed along its link where it clears the
     labels already placed; beside it, every condition x skill affordance as a heat map."""
     conditions = list(library.condition_images)
-    skills = [s for s in SKILL_ORDER if s in library.skills] + \
-        [s for s in library.skills if s not in SKILL_ORDER]
-    value = {(c, s): float(library.skills[s].affordance.predict(library.condition_images[c].ravel())[0])
-             if library.skills[s].affordance else 0.0 for c in conditions for s in skills}
+    skills = [s for s in SKILL_ORDER if s in library.skills] + [
+        s for s in library.skills if s not in SKILL_ORDER
+    ]
+    value = {
+        (c, s): float(library.skills[s].affordance.predict(library.condition_images[c].ravel())[0])
+        if library.skills[s].affordance
+        else 0.0
+        for c in conditions
+        for s in skills
+    }
     fig = plt.figure(figsize=(11, 1.6 * len(conditions)))
     ax = fig.add_axes([0.18, 0.02, 0.45, 0.9])
     ax.set_xlim(0, 1)
@@ -89,8 +98,16 @@ def affordance_figure(library, path: Path) -> list[Path]:
             ax.plot([0.02, 0.8], [yc, ys], color="0.3", lw=0.8)
             x, y = _label_spot(placed, (0.02, yc), (0.8, ys))
             placed.append((x, y))
-            ax.text(x, y, f"{value[(c, s)]:.2f}", fontsize=6, color="0.2", ha="center", va="center",
-                    bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5})
+            ax.text(
+                x,
+                y,
+                f"{value[(c, s)]:.2f}",
+                fontsize=6,
+                color="0.2",
+                ha="center",
+                va="center",
+                bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5},
+            )
     ax.scatter([0.82] * len(skills), ys_s, s=160, color="tab:orange", zorder=3)
     for s, ys in zip(skills, ys_s):
         ax.text(0.87, ys, s, va="center", fontsize=11)
@@ -101,21 +118,35 @@ def affordance_figure(library, path: Path) -> list[Path]:
     heat.set_yticks(range(len(conditions)), conditions, fontsize=8)
     for i, c in enumerate(conditions):
         for j, s in enumerate(skills):
-            heat.text(j, i, f"{grid[i, j]:.2f}", ha="center", va="center", fontsize=7,
-                      color="white" if grid[i, j] > 0.5 else "black",
-                      fontweight="bold" if library.skills[s].afforded.get(c) else "normal")
+            heat.text(
+                j,
+                i,
+                f"{grid[i, j]:.2f}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if grid[i, j] > 0.5 else "black",
+                fontweight="bold" if library.skills[s].afforded.get(c) else "normal",
+            )
     heat.set_title("affordance (bold: afforded)", fontsize=9)
     fig.suptitle("Affordances learned in free play (links: afforded)", fontsize=10)
     return save_figure(fig, path)
 
 
-def _label_spot(placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47, 0.78), clear=(0.09, 0.3)):
+def _label_spot(
+    placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47, 0.78), clear=(0.09, 0.3)
+):
     """A point along the link a -> b whose label box clears every label already placed (in
     axis units: x and y apart by at least `clear`); the first fraction that does, else the
     one farthest from the others."""
     points = [(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])) for f in fractions]
+
     def gap(p):
-        return min((max(abs(p[0] - q[0]) / clear[0], abs(p[1] - q[1]) / clear[1]) for q in placed), default=np.inf)
+        return min(
+            (max(abs(p[0] - q[0]) / clear[0], abs(p[1] - q[1]) / clear[1]) for q in placed),
+            default=np.inf,
+        )
+
     for p in points:
         if gap(p) >= 1.0:
             return p
@@ -124,13 +155,20 @@ def _label_spot(placed, a, b, fractions=(0.7, 0.55, 0.85, 0.4, 0.25, 0.62, 0.47,
 
 def focuses(library, name: str) -> int:
     """How many times exploration focused on an event skill with a competence check (0 for R
-    and P, when no check was run, `learning.competence.refocus_limit` = 0, and for an event seen fewer than
-    `learning.focus.starts` times, learned after exploration)."""
+    and P, when no check was run, `learning.competence.refocus_limit` = 0, and for an event seen
+    fewer than `learning.focus.starts` times, learned after exploration)."""
     return sum(name in e.get("competence", {}) for e in library.event_log)
 
 
-TRIAL_KINDS = {"explore": "exploration", "pibb": "event skills' PI^BB", "final": "their final candidates",
-               "competence": "their competence checks", "R": "R", "P": "P", "affordances": "affordance runs"}
+TRIAL_KINDS = {
+    "explore": "exploration",
+    "pibb": "event skills' PI^BB",
+    "final": "their final candidates",
+    "competence": "their competence checks",
+    "R": "R",
+    "P": "P",
+    "affordances": "affordance runs",
+}
 
 
 def trials_by_kind(library) -> dict[str, int]:
@@ -149,17 +187,24 @@ def explore_summary(library) -> dict:
     return {
         "seed": library.seed,
         "detectors": library.detectors,
-        "skills": {name: {"origin": s.origin, "discovered_at_trial": s.discovered_at_trial,
-                          "focuses": focuses(library, name), "competence": s.competence,
-                          "success": s.success, "afforded": s.afforded}
-                   for name, s in library.skills.items()},
+        "skills": {
+            name: {
+                "origin": s.origin,
+                "discovered_at_trial": s.discovered_at_trial,
+                "focuses": focuses(library, name),
+                "competence": s.competence,
+                "success": s.success,
+                "afforded": s.afforded,
+            }
+            for name, s in library.skills.items()
+        },
         "missing": library.missing,
         "trials": library.trials,
         "diverged_trials": library.diverged_trials,
         "trials_by_part": library.trials_by_part,
         "wall_s": library.wall_s,
         "events": len(library.event_log),
-        "provenance": library.provenance,     # how the library was made (free play's config)
+        "provenance": library.provenance,  # how the library was made (free play's config)
     }
 
 
@@ -169,27 +214,45 @@ def number(x) -> str:
     return "-" if x is None else f"{x:.2f}"
 
 
-def explore_tables(library, summary: dict, conditions: list[str], reused: bool,
-                   reliability_runs: int) -> list:
+def explore_tables(
+    library, summary: dict, conditions: list[str], reused: bool, reliability_runs: int
+) -> list:
     """What `explore` prints: the skills (discovery, competence, success per condition,
     afforded) and the notes under them."""
     void = f", {library.diverged_trials} void (physics diverged)" if library.diverged_trials else ""
-    table = Table(title=f"Infant {library.seed}: skills ({library.trials} trials{void}, {library.wall_s:.0f} s"
-                        f"{', from the store' if reused else ''})")
+    table = Table(
+        title=f"Infant {library.seed}: skills ({library.trials} trials{void}, "
+        f"{library.wall_s:.0f} s"
+        f"{', from the store' if reused else ''})"
+    )
     for col in ("skill", "discovered at", "competence (focuses)", *conditions):
         table.add_column(col)
     measured = summary.get("reliability", {}).get("success", {})
     for name, s in library.skills.items():
         fresh = measured.get(name)
-        cells = [f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}{' *' if s.afforded[c] else ''}"
-                 for c in conditions]
-        competence = "-" if s.competence is None else f"{s.competence:.2f} ({summary['skills'][name]['focuses']})"
-        table.add_row(name, "-" if s.discovered_at_trial is None else str(s.discovered_at_trial),
-                      competence, *cells)
-    out = [table, "competence: the kept skill's best rate on its check after a focus; success under motor "
-                  "noise per condition"
-                  f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
-                  "; * = afforded there"]
+        cells = [
+            f"{s.success[c]:.2f}{f' ({fresh[c]:.2f})' if fresh else ''}"
+            f"{' *' if s.afforded[c] else ''}"
+            for c in conditions
+        ]
+        competence = (
+            "-"
+            if s.competence is None
+            else f"{s.competence:.2f} ({summary['skills'][name]['focuses']})"
+        )
+        table.add_row(
+            name,
+            "-" if s.discovered_at_trial is None else str(s.discovered_at_trial),
+            competence,
+            *cells,
+        )
+    out = [
+        table,
+        "competence: the kept skill's best rate on its check after a focus; success under motor "
+        "noise per condition"
+        f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
+        "; * = afforded there",
+    ]
     spent = trials_by_kind(library)
     if spent:
         out.append("trials: " + ", ".join(f"{k} {v}" for k, v in spent.items()))
@@ -198,27 +261,49 @@ def explore_tables(library, summary: dict, conditions: list[str], reused: bool,
     return out
 
 
-def lab_summary(library, strategy: str, sequences: int, tests: int, skills: list[str],
-                results: dict, conditions: dict, provenance: dict) -> dict:
+def lab_summary(
+    library,
+    strategy: str,
+    sequences: int,
+    tests: int,
+    skills: list[str],
+    results: dict,
+    conditions: dict,
+    provenance: dict,
+) -> dict:
     """The test-lab command's summary.json content: {close|far: result} of `run_infant_lab`."""
-    return {"seed": library.seed, "strategy": strategy, "sequences": sequences, "tests": tests,
-            "skills": skills,
-            "success": {label: r["success"] for label, r in results.items()},
-            "mean_actions_to_success": {label: r["mean_actions_to_success"] for label, r in results.items()},
-            "traces": {label: r["traces"] for label, r in results.items()},
-            "conditions": conditions, "provenance": provenance}
+    return {
+        "seed": library.seed,
+        "strategy": strategy,
+        "sequences": sequences,
+        "tests": tests,
+        "skills": skills,
+        "success": {label: r["success"] for label, r in results.items()},
+        "mean_actions_to_success": {
+            label: r["mean_actions_to_success"] for label, r in results.items()
+        },
+        "traces": {label: r["traces"] for label, r in results.items()},
+        "conditions": conditions,
+        "provenance": provenance,
+    }
 
 
 def lab_tables(summary: dict) -> list:
     """What `test-lab` prints: success per condition, then each condition's first test sequence
     step by step (afforded, selection probabilities, chosen, reward: the paper's Tables II-V)."""
-    table = Table(title=f"Lab: infant {summary['seed']}, {summary['strategy']}, {summary['sequences']} "
-                        f"sequences, skills {','.join(summary['skills'])}")
+    table = Table(
+        title=f"Lab: infant {summary['seed']}, {summary['strategy']}, {summary['sequences']} "
+        f"sequences, skills {','.join(summary['skills'])}"
+    )
     for col in ("condition", "success", "mean actions to success"):
         table.add_column(col)
     for label, rate in summary["success"].items():
         m = summary["mean_actions_to_success"][label]
-        table.add_row(f"{label} ({summary['conditions'][label]})", f"{rate:.2f}", "-" if m is None else f"{m:.1f}")
+        table.add_row(
+            f"{label} ({summary['conditions'][label]})",
+            f"{rate:.2f}",
+            "-" if m is None else f"{m:.1f}",
+        )
     out = [table]
     for label, traces in summary["traces"].items():
         trace = Table(title=f"Example test sequence, {label}")
@@ -226,7 +311,9 @@ def lab_tables(summary: dict) -> list:
             trace.add_column(col)
         for k, step in enumerate(traces[0], 1):
             probs = " ".join(f"{a}:{p:.2f}" for a, p in step["probabilities"].items())
-            trace.add_row(str(k), ",".join(step["afforded"]), probs, step["chosen"], f"{step['reward']:g}")
+            trace.add_row(
+                str(k), ",".join(step["afforded"]), probs, step["chosen"], f"{step['reward']:g}"
+            )
         out.append(trace)
     return out
 
@@ -238,10 +325,18 @@ def longitudinal_table(summary: dict, out_dir: Path) -> list:
     for col in ("infant", *map(str, ages), "suddenness"):
         table.add_column(col)
     for seed, curve in summary["curves"].items():
-        table.add_row(seed, *(f"{curve[str(a)]['far']:.1f}" for a in ages), number(summary["suddenness"][seed]))
+        table.add_row(
+            seed,
+            *(f"{curve[str(a)]['far']:.1f}" for a in ages),
+            number(summary["suddenness"][seed]),
+        )
     s = summary["suddenness_summary"]
-    return [table, f"suddenness: mean {number(s['mean'])}, 95% CI [{number(s['ci_low'])}, {number(s['ci_high'])}], "
-                   f"{s['infants_rising']} of {s['infants']} infants rising"]
+    return [
+        table,
+        f"suddenness: mean {number(s['mean'])}, 95% CI [{number(s['ci_low'])}, "
+        f"{number(s['ci_high'])}], "
+        f"{s['infants_rising']} of {s['infants']} infants rising",
+    ]
 
 
 def compare_tables(summary: dict, out_dir: Path) -> list:
@@ -253,9 +348,12 @@ def compare_tables(summary: dict, out_dir: Path) -> list:
         table.add_column(col)
     for d, g in summary["cross_section"].items():
         s = summary["suddenness"][d]
-        table.add_row(d, *(number(g[str(a)]["far"]["mean"]) for a in ages),
-                      f"{number(s['mean'])} [{number(s['ci_low'])}, {number(s['ci_high'])}]",
-                      number(summary["pearson_r"][d]))
+        table.add_row(
+            d,
+            *(number(g[str(a)]["far"]["mean"]) for a in ages),
+            f"{number(s['mean'])} [{number(s['ci_low'])}, {number(s['ci_high'])}]",
+            number(summary["pearson_r"][d]),
+        )
     out = [table]
     for name, c in summary["claims_detail"].items():
         out.append(f"{VERDICT_MARK[c['verdict']]}[/]: {name}: {c['because']}")
@@ -263,18 +361,28 @@ def compare_tables(summary: dict, out_dir: Path) -> list:
     return out
 
 
-VERDICT_MARK = {"holds": "[green]holds", "fails": "[red]does not hold",
-                "cannot judge": "[yellow]cannot judge"}
+VERDICT_MARK = {
+    "holds": "[green]holds",
+    "fails": "[red]does not hold",
+    "cannot judge": "[yellow]cannot judge",
+}
 
 
 def sweep_table(summary: dict, out_dir: Path) -> list:
     """What `sweep` prints: one row a point, each claim ✔/✗, then which claims flip."""
     from tooluse_cli.study.sweep import point_label
 
-    table = Table(title=f"Sweep: {summary['measure']}, infants per point: {summary['infants']} ({out_dir / 'sweep.md'})")
+    table = Table(
+        title=f"Sweep: {summary['measure']}, infants per point: {summary['infants']} "
+        f"({out_dir / 'sweep.md'})"
+    )
     claims = sorted({c for r in summary["points"] for c in r["claims"]})
     for col in ("point", *claims):
         table.add_column(col, overflow="fold")
     for r in summary["points"]:
-        table.add_row(point_label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims))
-    return [table] + [f"flips: {c} (does not hold at {'; '.join(where)})" for c, where in summary["flips"].items()]
+        table.add_row(
+            point_label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims)
+        )
+    return [table] + [
+        f"flips: {c} (does not hold at {'; '.join(where)})" for c, where in summary["flips"].items()
+    ]

@@ -1,5 +1,6 @@
 """`tooluse scene`: the camera and filtered views of the four initial conditions (paper Fig. 3),
 an overview of the set-up, and scene.json with positions and mask pixel counts."""
+
 from __future__ import annotations
 
 import json
@@ -40,10 +41,15 @@ def render_scene(cfg: Config, out: Path) -> dict[str, Any]:
             "mask_pixels": masks.counts(),
         }
     grid = np.vstack(rows)
-    _write_png(out / "conditions.png", cv2.resize(grid, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST))
+    _write_png(
+        out / "conditions.png", cv2.resize(grid, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+    )
     _write_png(out / "overview.png", world.cameras.overview(world.condition_state("close")))
-    summary = {"image_size": [cfg.camera.width, cfg.camera.height],
-               "retrieval_area": {"centre": list(cfg.scene.area_centre), "size": cfg.scene.area_size},
-               "conditions": conditions, **provenance(cfg)}
+    summary = {
+        "image_size": [cfg.camera.width, cfg.camera.height],
+        "retrieval_area": {"centre": list(cfg.scene.area_centre), "size": cfg.scene.area_size},
+        "conditions": conditions,
+        **provenance(cfg),
+    }
     (out / "scene.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

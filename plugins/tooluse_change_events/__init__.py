@@ -6,6 +6,7 @@ the image changed but not by a translation, either because the shift is tiny or 
 tipped or wobbled. Registered
 through the `tooluse` entry-point group like any third-party plugin.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -37,15 +38,20 @@ def classify(change: ChangeObservation, jerk_shift: float) -> str | None:
 @dataclass(frozen=True)
 class ChangeEventDetector:
     """Detects one event class; the skill it drives carries the same name."""
+
     name: str
     jerk_shift: float
-    shaping_cap: float = 0.025   # m: see `score`
+    shaping_cap: float = 0.025  # m: see `score`
 
     @property
     def description(self) -> str:
-        return {"N": "toy moved away from the robot", "S": "toy moved towards the robot",
-                "E": "toy moved to the robot's right", "W": "toy moved to the robot's left",
-                "T": "toy jerked on the spot (hit from the top)"}[self.name]
+        return {
+            "N": "toy moved away from the robot",
+            "S": "toy moved towards the robot",
+            "E": "toy moved to the robot's right",
+            "W": "toy moved to the robot's left",
+            "T": "toy jerked on the spot (hit from the top)",
+        }[self.name]
 
     @property
     def moves_toy(self) -> bool:
@@ -65,14 +71,22 @@ class ChangeEventDetector:
             return 0.0
         east, north = change.shift_m
         if self.name == "T":
-            return 0.03 * min(change.distance / 12.0, 1.0) - max(0.0, change.shift_distance - self.jerk_shift)
-        along, across = {"N": (north, east), "S": (-north, east), "E": (east, north),
-                         "W": (-east, north)}[self.name]
+            return 0.03 * min(change.distance / 12.0, 1.0) - max(
+                0.0, change.shift_distance - self.jerk_shift
+            )
+        along, across = {
+            "N": (north, east),
+            "S": (-north, east),
+            "E": (east, north),
+            "W": (-east, north),
+        }[self.name]
         cap = self.shaping_cap
         return float(np.clip(along, -cap, cap) - 0.5 * min(abs(across), cap))
 
 
 @hookimpl
 def tooluse_event_detectors(config):
-    return [ChangeEventDetector(name, config.perception.jerk_shift, config.learning.event.shaping_cap)
-            for name in EVENT_CLASSES]
+    return [
+        ChangeEventDetector(name, config.perception.jerk_shift, config.learning.event.shaping_cap)
+        for name in EVENT_CLASSES
+    ]

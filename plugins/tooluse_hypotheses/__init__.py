@@ -6,6 +6,7 @@ h2: planning is fully developed (`study.h2_sequences` = 50, or as many trial-and
     sequences); the IM system grows: `study.h2_skills` skills (P and R always, then the
     events in an order drawn once per infant, so an older infant keeps what it had).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -46,7 +47,7 @@ class IMEventHypothesis:
         return tuple(np.asarray(events)[rng.permutation(len(events))].tolist())
 
     def at_age(self, age, infant_seed, events):
-        n_events = max(0, self.study.h2_skills[_age_index(self.study, age)] - 2)   # P, R always
+        n_events = max(0, self.study.h2_skills[_age_index(self.study, age)] - 2)  # P, R always
         return AgeSettings(self.order(infant_seed, events)[:n_events], self.study.h2_sequences)
 
 

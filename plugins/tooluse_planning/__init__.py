@@ -5,6 +5,7 @@ chooses a skill by the lab's softmax rule on the imagined image, imagines its ou
 skill's forward model, gets reward 1 when the imagined image matches the goal (the toy in the
 area) and updates Q on the imagined transition. No simulation: imagination is free of motor
 noise, which is why it learns faster than trial and error (paper Section III-B)."""
+
 from __future__ import annotations
 
 from tooluse_cli import hookimpl

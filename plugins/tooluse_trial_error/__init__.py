@@ -2,6 +2,7 @@
 
 No forward models: `sequences` learning sequences are performed for real (the same protocol
 as the test), and Q learns from the real rewards."""
+
 from __future__ import annotations
 
 from tooluse_cli import hookimpl

@@ -8,6 +8,7 @@ Frames: iCub's root frame has x backwards, y right, z up. The world frame W used
 has x forward (North, away from the robot), y left, z up, and its origin on the table top below
 the root (see `root_in_world`).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -15,8 +16,13 @@ import numpy as np
 DEG = np.pi / 180.0
 
 JOINT_NAMES = (
-    "shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow",
-    "wrist_prosup", "wrist_pitch", "wrist_yaw",
+    "shoulder_pitch",
+    "shoulder_roll",
+    "shoulder_yaw",
+    "elbow",
+    "wrist_prosup",
+    "wrist_pitch",
+    "wrist_yaw",
 )
 # Paper Table I (degrees): J1..J7 ranges and home posture.
 TABLE_I_MIN_DEG = np.array([-60.0, 30.0, -20.0, 0.0, -30.0, -60.0, -20.0])
@@ -35,13 +41,13 @@ TORSO_DH = (
     (-0.0233647, -0.1433, np.pi / 2, -105 * DEG),
 )
 ARM_DH = (
-    (0.0, -0.10774, np.pi / 2, -np.pi / 2),     # shoulder pitch
-    (0.0, 0.0, -np.pi / 2, -np.pi / 2),         # shoulder roll
+    (0.0, -0.10774, np.pi / 2, -np.pi / 2),  # shoulder pitch
+    (0.0, 0.0, -np.pi / 2, -np.pi / 2),  # shoulder roll
     (-0.015, -0.15228, -np.pi / 2, -105 * DEG),  # shoulder yaw
-    (0.015, 0.0, np.pi / 2, 0.0),               # elbow
-    (0.0, -0.1413, np.pi / 2, -np.pi / 2),      # wrist pro-supination
-    (0.0, 0.0, np.pi / 2, np.pi / 2),           # wrist pitch
-    (0.0625, 0.02598, 0.0, np.pi),              # wrist yaw
+    (0.015, 0.0, np.pi / 2, 0.0),  # elbow
+    (0.0, -0.1413, np.pi / 2, -np.pi / 2),  # wrist pro-supination
+    (0.0, 0.0, np.pi / 2, np.pi / 2),  # wrist pitch
+    (0.0625, 0.02598, 0.0, np.pi),  # wrist yaw
 )
 # iCub simulator link masses (kg) of the bodies each arm joint moves.
 LINK_MASSES = (0.10, 0.10, 1.16, 0.05, 0.49, 0.05, 0.19)  # upper arm, forearm, hand
@@ -57,12 +63,14 @@ ROOT_HEIGHT_ABOVE_TABLE = 0.13
 def dh(a: float, d: float, alpha: float, theta: float) -> np.ndarray:
     """Homogeneous transform of one standard-DH row."""
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    return np.array([
-        [ct, -st * ca, st * sa, a * ct],
-        [st, ct * ca, -ct * sa, a * st],
-        [0.0, sa, ca, d],
-        [0.0, 0.0, 0.0, 1.0],
-    ])
+    return np.array(
+        [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0.0, sa, ca, d],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def root_in_world() -> np.ndarray:

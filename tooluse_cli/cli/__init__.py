@@ -3,6 +3,7 @@
 The app and its error handling live here; the commands, in one module per group (`run`,
 `study`, `inspect`), import only the shared options (`options`) and helpers (`common`), and are
 registered below in the order --help lists them."""
+
 from __future__ import annotations
 
 import sys
@@ -16,9 +17,13 @@ from tooluse_cli.errors import UserError
 
 __all__ = ["OnePool", "app", "main"]
 
-app = typer.Typer(no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
-                  rich_markup_mode="markdown",   # docstrings: one paragraph per blank line
-                  help="Intrinsic motivations and planning in tool-use development, simulated.")
+app = typer.Typer(
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="markdown",  # docstrings: one paragraph per blank line
+    help="Intrinsic motivations and planning in tool-use development, simulated.",
+)
 for command in (run.scene, run.plugins, run.explore):
     app.command()(command)
 app.command("test-lab")(run.test_lab)
@@ -38,8 +43,10 @@ def _usage_line(exc: typer.TyperException) -> str:
 
 
 def _interrupted() -> None:
-    print("error: interrupted; what was finished is in the store, rerun the same command to "
-          "resume", file=sys.stderr)
+    print(
+        "error: interrupted; what was finished is in the store, rerun the same command to resume",
+        file=sys.stderr,
+    )
     sys.exit(130)
 
 
@@ -62,11 +69,13 @@ def main() -> None:
         sys.exit(2)
     try:
         from tooluse_cli import kernels
+
         kernels.check()
         rv = app(standalone_mode=False)
     except UserError as exc:
         from tooluse_cli.plugins import debug
-        if debug():     # TOOLUSE_DEBUG=1: the traceback, for whoever writes the plugin
+
+        if debug():  # TOOLUSE_DEBUG=1: the traceback, for whoever writes the plugin
             raise
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(2)
@@ -76,8 +85,8 @@ def main() -> None:
         sys.exit(exc.exit_code)
     except (typer.Abort, KeyboardInterrupt):
         _interrupted()
-    except typer.TyperException as exc:   # Typer's (vendored click's) usage errors
-        if type(exc).__name__ == "NoArgsIsHelpError":    # a bare group: its help is shown
+    except typer.TyperException as exc:  # Typer's (vendored click's) usage errors
+        if type(exc).__name__ == "NoArgsIsHelpError":  # a bare group: its help is shown
             sys.exit(0)
         print(_usage_line(exc), file=sys.stderr)
         sys.exit(getattr(exc, "exit_code", 2))

@@ -1,5 +1,6 @@
 """What the commands share besides their options: the console, output directories, the run
 config, worker pools, and reading names and libraries from the command line."""
+
 from __future__ import annotations
 
 import contextlib
@@ -26,16 +27,19 @@ def output_dir(path: Path) -> Path:
     return path
 
 
-
 def executor_factory(cfg, workers, meshcat: bool = False):
     if meshcat:
+
         def watching():
             from tooluse_cli.replay import Watching
+
             live = Watching(cfg)
             Console(stderr=True).print(f"watching live at {live.url}", soft_wrap=True)
             return live
+
         return watching
     from tooluse_cli.executors import LocalExecutor
+
     return lambda: LocalExecutor(cfg, workers)
 
 
@@ -117,12 +121,18 @@ def load_library(cfg, library: Optional[str], seed: Optional[int], store: Path, 
     if library is not None:
         if Path(library).exists():
             return SkillLibrary.load(Path(library))
-        found = RunStore(store).get_library(library)     # a key: checked as the store reads it
+        found = RunStore(store).get_library(library)  # a key: checked as the store reads it
         if found is None:
-            raise UserError(f"no skill library at {library}, nor under that key in the run store {store}")
+            raise UserError(
+                f"no skill library at {library}, nor under that key in the run store {store}"
+            )
         return found
-    with free_play_progress(err, cfg.learning.explore.trials, f"infant {seed} (free play)") as progress:
-        lib, _ = ensure_library(cfg, seed, resolve_detectors(cfg, None), RunStore(store), make_executor, progress)
+    with free_play_progress(
+        err, cfg.learning.explore.trials, f"infant {seed} (free play)"
+    ) as progress:
+        lib, _ = ensure_library(
+            cfg, seed, resolve_detectors(cfg, None), RunStore(store), make_executor, progress
+        )
     return lib
 
 
@@ -133,6 +143,7 @@ def study_executor(cfg, executor: str, scheduler: Optional[str], workers):
         if not scheduler:
             raise UserError("--executor dask needs --scheduler ADDR (e.g. tcp://127.0.0.1:8786)")
         from tooluse_cli.executors import DaskExecutor
+
         return lambda: DaskExecutor(cfg, scheduler)
     raise UserError(f"unknown executor {executor!r} (choose local or dask)")
 
@@ -151,7 +162,9 @@ def check_study_config(cfg):
 
     there = 2 + len(event_detectors(cfg))
     if max(cfg.study.h2_skills) > there:
-        raise UserError(f"config: `study.h2_skills` asks for {max(cfg.study.h2_skills)} skills, but there "
-                        f"are {there} (P, R and the installed IM-event detectors)")
+        raise UserError(
+            f"config: `study.h2_skills` asks for {max(cfg.study.h2_skills)} skills, but there "
+            f"are {there} (P, R and the installed IM-event detectors)"
+        )
     check_conditions(cfg)
     return cfg

@@ -4,6 +4,7 @@ One piece of code serves both learners of the paper's Fig. 2 that map an image t
 affordances (image -> probability that a skill achieves its outcome) and forward models
 (image -> the image expected after the skill). Far from all training images it answers like
 its nearest neighbour (the softmax below is computed stably), never with NaN."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -13,8 +14,8 @@ import numpy as np
 
 @dataclass
 class KernelRegressor:
-    inputs: np.ndarray      # (n, D) training images, flattened
-    targets: np.ndarray     # (n, m)
+    inputs: np.ndarray  # (n, D) training images, flattened
+    targets: np.ndarray  # (n, m)
     bandwidth: float
 
     def _weights(self, x: np.ndarray) -> np.ndarray:
@@ -41,5 +42,7 @@ class KernelRegressor:
         X = np.asarray(inputs, np.float64).reshape(len(inputs), -1)
         Y = np.asarray(targets, np.float64).reshape(len(targets), -1)
         if len(X) == 0 or len(X) != len(Y):
-            raise ValueError(f"need matching non-empty inputs and targets, got {len(X)} and {len(Y)}")
+            raise ValueError(
+                f"need matching non-empty inputs and targets, got {len(X)} and {len(Y)}"
+            )
         return cls(X, Y, float(bandwidth))

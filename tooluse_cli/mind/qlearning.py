@@ -1,4 +1,5 @@
 """Q-values linear in the abstraction (the paper's "Q-learning connections")."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -32,8 +33,16 @@ class LinearQ:
         phi = self.features(image)
         return {a: float(w @ phi) for a, w in self.w.items()}
 
-    def update(self, image, skill: str, reward: float, next_image, next_skills, done: bool,
-               alpha: float | None = None) -> float:
+    def update(
+        self,
+        image,
+        skill: str,
+        reward: float,
+        next_image,
+        next_skills,
+        done: bool,
+        alpha: float | None = None,
+    ) -> float:
         """One Q-learning step, with step size `alpha` (default: the constant one); returns the
         TD error. The target is the reward, plus, unless `done`, gamma times the best Q among
         `next_skills` in the next image."""

@@ -4,6 +4,7 @@ Event skills (N, E, W, S, T, or a plugin's) succeed when their detector fires; t
 detector's `score` (shaping) if it has one. R and P are extrinsic: the experimenter's reward
 for the toy (R) or the tool tip without the toy (P) inside the retrieval area.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -41,51 +42,61 @@ def seen_shift(change) -> float:
     return change.shift_distance if change.changed else 0.0
 
 
-BONUS = 0.2        # an event skill's success bonus (against shaping of ~cm)
+BONUS = 0.2  # an event skill's success bonus (against shaping of ~cm)
 
 
 @dataclass(frozen=True)
 class EventTask:
     """An IM event's skill. With `holds` (a detector whose `moves_toy` is true: N, E, W, S) the
-    skill moves the toy with the tool (MODEL.md §3): a run produces its event only when it ends
-    with the tool within `tool_margin` of the toy and the toy moved at most `push_limit`."""
+    skill moves the toy with the tool (docs/model.md, Costs): a run produces its event only
+    when it ends with the tool within `tool_margin` of the toy (`Rollout.tool_gap`) and the toy
+    moved at most `push_limit`."""
+
     name: str
     detector: EventDetector
-    push_limit: float = np.inf      # learning.event.push_limit (m)
-    push_penalty: float = 1.0       # learning.event.push_penalty (per m beyond the limit)
+    push_limit: float = np.inf  # learning.event.push_limit (m)
+    push_penalty: float = 1.0  # learning.event.push_penalty (per m beyond the limit)
     holds: bool = False
-    tool_margin: float = 0.015      # learning.event.tool_margin (m)
-    shaping_cap: float = 0.025      # learning.event.shaping_cap (m)
+    tool_margin: float = 0.015  # learning.event.tool_margin (m)
+    shaping_cap: float = 0.025  # learning.event.shaping_cap (m)
+    gap_shaping: bool = False  # learning.event.gap_shaping
+    gap_cap: float = 0.1  # learning.event.gap_cap (m)
 
     def success(self, r) -> bool:
         if not self.detector.detect(r.change):
             return False
-        return not self.holds or (r.change.tool_gap <= self.tool_margin
-                                  and seen_shift(r.change) <= self.push_limit)
+        return not self.holds or (
+            r.tool_gap <= self.tool_margin and seen_shift(r.change) <= self.push_limit
+        )
 
     def cost(self, r) -> float:
         score = getattr(self.detector, "score", None)
         shaping = float(score(r.change)) if score is not None else 0.01 * r.change.distance
+        gap = 0.0  # what ending away from the toy costs
         if self.holds:
             shift = seen_shift(r.change)
-            if shift > self.push_limit:     # a drag, not a push: the event fails, costing at
-                return BONUS + self.push_penalty * min(shift - self.push_limit, 0.1)   # least the bonus
-            # Ending away from the toy undoes the shaping, up to all of it.
-            shaping -= min(max(0.0, r.change.tool_gap - self.tool_margin), self.shaping_cap)
+            if shift > self.push_limit:  # a drag, not a push: the event fails, costing at least
+                return BONUS + self.push_penalty * min(shift - self.push_limit, 0.1)  # the bonus
+            beyond = max(0.0, r.tool_gap - self.tool_margin)
+            if self.gap_shaping:  # whatever happened: a slope towards ending at the toy
+                gap = min(beyond, self.gap_cap)
+            else:  # only a push's shaping is undone, up to all of it
+                shaping -= min(beyond, self.shaping_cap)
         # The success bonus outweighs extra shaping, so PI^BB prefers working from one more
-        # condition over pushing further from one. No outcome costs more than nothing happening:
-        # the cost is a mean over conditions, and punishing a wrong move from a condition the
-        # event does not come from made touching nothing anywhere PI^BB's best (docs/model.md).
-        # The exception: moving the toy further than a push, whatever the event (docs/model.md, the two-step structure:
-        # an event skill is a push, not a retrieval), costs in proportion to what it goes
-        # beyond the limit.
+        # condition over pushing further from one. No push or touch costs more than nothing
+        # happening: the cost is a mean over conditions, and punishing a wrong move from a
+        # condition the event does not come from made touching nothing anywhere PI^BB's best
+        # (docs/model.md). The exceptions: the tool's gap to the toy, with gap shaping, and
+        # moving the toy further than a push, whatever the event (an event skill is a push, not
+        # a retrieval), which costs in proportion to what it goes beyond the limit.
         overshoot = max(0.0, min(seen_shift(r.change) - self.push_limit, 0.1))
-        return min(0.0, -(shaping + BONUS * self.success(r))) + self.push_penalty * overshoot
+        return min(0.0, -(shaping + BONUS * self.success(r))) + gap + self.push_penalty * overshoot
 
 
 @dataclass(frozen=True)
 class RetrieveTask:
     """R: the toy's centre brought into the retrieval area."""
+
     cfg: Config
     name: str = "R"
 
@@ -99,9 +110,10 @@ class RetrieveTask:
 @dataclass(frozen=True)
 class PullTask:
     """P: the tool tip brought into the retrieval area "without the object" (paper Fig. 4):
-    the toy stays where it was (moved less than `learning.pull.toy_tolerance`), and by a pull:
-    the tool dragged in, not carried over (`learning.pull.max_lift`) or around (`learning.pull.max_detour`)
-    things on its way."""
+    the toy stays where it was (moved less than `learning.pull.toy_tolerance`), and by a pull: the
+    tool dragged in, not carried over (`learning.pull.max_lift`) or around
+    (`learning.pull.max_detour`) things on its way."""
+
     cfg: Config
     name: str = "P"
 
@@ -117,22 +129,37 @@ class PullTask:
         """How far the tip strayed beyond a pull: above its start (lift) and sideways of the
         straight way in (detour); 0 for a pull."""
         L = self.cfg.learning
-        return (max(0.0, self._lift(r) - L.pull.max_lift)
-                + max(0.0, detour(r.tip_path) - L.pull.max_detour))
+        return max(0.0, self._lift(r) - L.pull.max_lift) + max(
+            0.0, detour(r.tip_path) - L.pull.max_detour
+        )
 
     def success(self, r) -> bool:
         return in_area(self.cfg, r.tip_end) and not self._toy_moved(r) and self._excess(r) == 0.0
 
     def cost(self, r) -> float:
-        return (_area_distance(self.cfg, r.tip_end) - 0.1 * self.success(r) + 0.2 * self._toy_moved(r)
-                + self._excess(r))
+        return (
+            _area_distance(self.cfg, r.tip_end)
+            - 0.1 * self.success(r)
+            + 0.2 * self._toy_moved(r)
+            + self._excess(r)
+        )
 
 
 def make_tasks(cfg: Config, detectors: dict) -> dict:
     L = cfg.learning
-    tasks = {name: EventTask(name, det, L.event.push_limit, L.event.push_penalty,
-                             holds=bool(getattr(det, "moves_toy", False)), tool_margin=L.event.tool_margin,
-                             shaping_cap=L.event.shaping_cap)
-             for name, det in detectors.items()}
+    tasks = {
+        name: EventTask(
+            name,
+            det,
+            L.event.push_limit,
+            L.event.push_penalty,
+            holds=bool(getattr(det, "moves_toy", False)),
+            tool_margin=L.event.tool_margin,
+            shaping_cap=L.event.shaping_cap,
+            gap_shaping=L.event.gap_shaping,
+            gap_cap=L.event.gap_cap,
+        )
+        for name, det in detectors.items()
+    }
     tasks["R"], tasks["P"] = RetrieveTask(cfg), PullTask(cfg)
     return tasks

@@ -9,6 +9,7 @@ Notation (Ijspeert et al. 2013), per joint, in phase time s = t / tau (tau = the
     dz/ds = alpha_z * (beta_z * (g - y) - z) + f,   dy/ds = z.
 Parameters theta = [w (7 x n_basis, joint-major), g (7)] as one flat vector.
 """
+
 from tooluse_cli.motor.dmp import DMP
 from tooluse_cli.motor.gated import GatedPrimitives, parameters_at
 from tooluse_cli.motor.pibb import PIBB, Plateau

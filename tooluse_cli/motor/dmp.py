@@ -1,4 +1,5 @@
 """Discrete DMP for the 7 joints; a whole batch of rollouts is integrated at once."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -12,14 +13,14 @@ from tooluse_cli.bodies import kinematics as kin
 @dataclass(frozen=True)
 class DMP:
     n_basis: int = 10
-    samples: int = 101          # trajectory samples over the duration (incl. both ends)
-    substeps: int = 4           # Euler steps per sample
+    samples: int = 101  # trajectory samples over the duration (incl. both ends)
+    substeps: int = 4  # Euler steps per sample
     alpha_z: float = 25.0
-    alpha_x: float = 4.6        # x(end) = exp(-4.6) ~ 0.01
+    alpha_x: float = 4.6  # x(end) = exp(-4.6) ~ 0.01
 
     @property
     def beta_z(self) -> float:
-        return self.alpha_z / 4.0      # critically damped
+        return self.alpha_z / 4.0  # critically damped
 
     @property
     def n_params(self) -> int:
@@ -29,7 +30,7 @@ class DMP:
         """theta (..., n_params) -> weights (..., 7, n_basis), goal (..., 7)."""
         theta = np.asarray(theta, float)
         w = theta[..., : 7 * self.n_basis].reshape(*theta.shape[:-1], 7, self.n_basis)
-        return w, theta[..., 7 * self.n_basis:]
+        return w, theta[..., 7 * self.n_basis :]
 
     def join(self, weights: np.ndarray, goal: np.ndarray) -> np.ndarray:
         return np.concatenate([np.reshape(weights, (*np.shape(goal)[:-1], -1)), goal], axis=-1)

@@ -4,6 +4,7 @@ R practises from two kinds of start, `close` and the hooked starts a hooking ski
 DMP for both only traded one for the other (docs/model.md, R). So R keeps one DMP per kind of
 start, and an execution runs the one whose practice start posture is nearest the arm's current
 posture. The lab, the store and the plugins still see one skill R."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ import numpy as np
 class GatedPrimitives:
     """postures (m, 7): the practice starts; thetas (m, P): the DMP each start practised (a row
     per start: starts that practised one DMP repeat it)."""
+
     postures: np.ndarray
     thetas: np.ndarray
 

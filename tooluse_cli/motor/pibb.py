@@ -2,6 +2,7 @@
 
 Generic: it knows parameter vectors and costs, nothing about what a rollout does (the *task*
 turns outcomes into costs; the caller performs the rollouts)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -11,8 +12,16 @@ class PIBB:
     """Sample K perturbations theta_k = theta + eps_k, eps_k ~ N(0, diag(sigma^2)); weight them
     by P_k ~ exp(-h (J_k - min J) / (max J - min J)); theta <- sum_k P_k theta_k; sigma decays."""
 
-    def __init__(self, theta: np.ndarray, sigma: np.ndarray | float, rng: np.random.Generator, *,
-                 n_samples: int = 8, h: float = 10.0, decay: float = 0.9):
+    def __init__(
+        self,
+        theta: np.ndarray,
+        sigma: np.ndarray | float,
+        rng: np.random.Generator,
+        *,
+        n_samples: int = 8,
+        h: float = 10.0,
+        decay: float = 0.9,
+    ):
         self.theta = np.asarray(theta, float).copy()
         self.sigma = np.broadcast_to(np.asarray(sigma, float), self.theta.shape).copy()
         self.rng, self.n_samples, self.h, self.decay = rng, n_samples, h, decay

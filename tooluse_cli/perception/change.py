@@ -1,5 +1,6 @@
 """Change between two change images (arm and rake out of the scene): the pixel distance of the
 toy masks, whether the world changed, and how the toy's image moved."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -25,6 +26,7 @@ class ChangeObservation:
         `geometry.mask_gap`; inf when either is out of view or not measured): a directional
         event skill must end with the tool at the toy (mind/tasks.py).
     """
+
     before: np.ndarray
     after: np.ndarray
     distance: float
@@ -55,15 +57,23 @@ def _shifted(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:
     return out
 
 
-def observe_change(change_before: np.ndarray, change_after: np.ndarray, cfg: PerceptionConfig,
-                   camera: CameraConfig, toy_height: float, eye_after: np.ndarray | None = None
-                   ) -> ChangeObservation:
+def observe_change(
+    change_before: np.ndarray,
+    change_after: np.ndarray,
+    cfg: PerceptionConfig,
+    camera: CameraConfig,
+    toy_height: float,
+    eye_after: np.ndarray | None = None,
+) -> ChangeObservation:
     """Compare two change images (RGB) through the toy filter; with the eye's image after the
     action, also measure how far the tool tip ended from the toy (`tool_gap`)."""
     before = colour_masks(change_before, cfg).toy
     after = colour_masks(change_after, cfg).toy
-    gap = float("inf") if eye_after is None else mask_gap(
-        camera, colour_masks(eye_after, cfg).tip, after, toy_height / 2)
+    gap = (
+        float("inf")
+        if eye_after is None
+        else mask_gap(camera, colour_masks(eye_after, cfg).tip, after, toy_height / 2)
+    )
     distance = float(np.sqrt(np.count_nonzero(before ^ after)))
     c0, c1 = _centroid(before), _centroid(after)
     d = c1 - c0
@@ -72,8 +82,16 @@ def observe_change(change_before: np.ndarray, change_after: np.ndarray, cfg: Per
         residual = float(np.sqrt(np.count_nonzero(before ^ undone)))
         # The mask centroid sees roughly the toy's middle: back-project at half its height.
         xy = pixel_to_table(camera, c1, toy_height / 2) - pixel_to_table(camera, c0, toy_height / 2)
-        shift_m = np.array([-xy[1], xy[0]])      # world -y is East, +x is North
+        shift_m = np.array([-xy[1], xy[0]])  # world -y is East, +x is North
     else:
         residual, shift_m = distance, np.array([np.nan, np.nan])
-    return ChangeObservation(before, after, distance, d, shift_m, residual,
-                             changed=distance > cfg.change_threshold, tool_gap=gap)
+    return ChangeObservation(
+        before,
+        after,
+        distance,
+        d,
+        shift_m,
+        residual,
+        changed=distance > cfg.change_threshold,
+        tool_gap=gap,
+    )

@@ -1,5 +1,6 @@
 """Colour filtering of camera images (OpenCV) into toy / tool-tip / area masks, the abstraction
 (small downsampled tool-toy image) and the filtered view of the paper's Fig. 3."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -13,12 +14,17 @@ from tooluse_cli.config import HsvRange, PerceptionConfig
 @dataclass(frozen=True)
 class Masks:
     """Boolean H x W masks of the three colours the robot filters for."""
+
     toy: np.ndarray
     tip: np.ndarray
     area: np.ndarray
 
     def counts(self) -> dict[str, int]:
-        return {"toy": int(self.toy.sum()), "tip": int(self.tip.sum()), "area": int(self.area.sum())}
+        return {
+            "toy": int(self.toy.sum()),
+            "tip": int(self.tip.sum()),
+            "area": int(self.area.sum()),
+        }
 
 
 def hsv_mask(hsv: np.ndarray, band: HsvRange) -> np.ndarray:
@@ -27,7 +33,9 @@ def hsv_mask(hsv: np.ndarray, band: HsvRange) -> np.ndarray:
     if lo_h <= hi_h:
         m = cv2.inRange(hsv, (lo_h, *lo), (hi_h, 255, 255))
     else:  # the hue band wraps through 0 (red)
-        m = cv2.inRange(hsv, (lo_h, *lo), (179, 255, 255)) | cv2.inRange(hsv, (0, *lo), (hi_h, 255, 255))
+        m = cv2.inRange(hsv, (lo_h, *lo), (179, 255, 255)) | cv2.inRange(
+            hsv, (0, *lo), (hi_h, 255, 255)
+        )
     return m > 0
 
 
@@ -50,7 +58,9 @@ def abstraction(eye_rgb: np.ndarray, change_rgb: np.ndarray, cfg: PerceptionConf
     retrieval area and the hidden part biases where the toy seems to be (docs/model.md)."""
     tip = colour_masks(eye_rgb, cfg).tip
     toy = colour_masks(change_rgb if cfg.toy_view == "change" else eye_rgb, cfg).toy
-    return np.stack([downsample(toy, cfg.abstraction_shape), downsample(tip, cfg.abstraction_shape)])
+    return np.stack(
+        [downsample(toy, cfg.abstraction_shape), downsample(tip, cfg.abstraction_shape)]
+    )
 
 
 def filtered_view(masks: Masks) -> np.ndarray:

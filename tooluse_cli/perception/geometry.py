@@ -1,5 +1,6 @@
 """Pinhole geometry of the robot's eye (numpy): its pose, and pixels back-projected onto the
 table, so that image shifts can be read as the robot's North / East / West / South."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,9 @@ def pixel_to_table(cam: CameraConfig, uv: np.ndarray, height: float) -> np.ndarr
     """World (x, y) where the pixel ray (u right, v down; pixel centres) meets z = height."""
     f = (cam.height / 2.0) / np.tan(eye_fov_y(cam) / 2.0)
     cx, cy = cam.width / 2.0 - 0.5, cam.height / 2.0 - 0.5
-    ray = look_at_rotation(cam.eye, cam.look_at) @ np.array([(uv[0] - cx) / f, (uv[1] - cy) / f, 1.0])
+    ray = look_at_rotation(cam.eye, cam.look_at) @ np.array(
+        [(uv[0] - cx) / f, (uv[1] - cy) / f, 1.0]
+    )
     t = (height - cam.eye[2]) / ray[2]
     return (np.asarray(cam.eye) + t * ray)[:2]
 
@@ -37,7 +40,9 @@ def grid_cells_to_table(cam: CameraConfig, shape: tuple[int, int], height: float
     ys, xs = np.mgrid[0:rows, 0:cols]
     u = (xs + 0.5) * cam.width / cols - 0.5
     v = (ys + 0.5) * cam.height / rows - 0.5
-    return pixels_to_table(cam, np.column_stack([u.ravel(), v.ravel()]), height).reshape(rows, cols, 2)
+    return pixels_to_table(cam, np.column_stack([u.ravel(), v.ravel()]), height).reshape(
+        rows, cols, 2
+    )
 
 
 def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.ndarray | None:
@@ -45,7 +50,7 @@ def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.nda
     the toy: its centroid back-projected; None when the image holds no toy."""
     toy = np.asarray(image)[0]
     total = toy.sum()
-    if total < 0.5:                      # less than half a cell of toy: nothing to see
+    if total < 0.5:  # less than half a cell of toy: nothing to see
         return None
     rows, cols = toy.shape
     ys, xs = np.mgrid[0:rows, 0:cols]
@@ -70,12 +75,15 @@ def mask_gap(cam: CameraConfig, a: np.ndarray, b: np.ndarray, height: float) -> 
     """The smallest table-plane distance (m) between the pixels of two boolean masks, both
     back-projected at `height`; inf when either is empty. Only each mask's outline counts (the
     nearest points of two regions lie on their outlines)."""
+
     def outline(mask):
         inner = np.zeros_like(mask)
-        inner[1:-1, 1:-1] = (mask[1:-1, 1:-1] & mask[:-2, 1:-1] & mask[2:, 1:-1]
-                             & mask[1:-1, :-2] & mask[1:-1, 2:])
+        inner[1:-1, 1:-1] = (
+            mask[1:-1, 1:-1] & mask[:-2, 1:-1] & mask[2:, 1:-1] & mask[1:-1, :-2] & mask[1:-1, 2:]
+        )
         ys, xs = np.nonzero(mask & ~inner)
         return np.column_stack([xs, ys])
+
     pa, pb = outline(np.asarray(a, bool)), outline(np.asarray(b, bool))
     if not len(pa) or not len(pb):
         return float("inf")

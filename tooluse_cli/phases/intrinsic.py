@@ -11,6 +11,7 @@ random actions; every execution that trains affordances and forward models has i
 stream and records which skill (if any) led to its start. So an infant with fewer detectors has
 exactly a subset of a fuller infant's skills and data (`SkillLibrary.restricted`), which is how
 the study grows an infant under hypothesis 2 without relearning what it had."""
+
 from __future__ import annotations
 
 import time
@@ -18,22 +19,34 @@ import time
 import numpy as np
 
 from tooluse_cli import events
+from tooluse_cli.bodies.state import condition_state
 from tooluse_cli.config import Config
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
 from tooluse_cli.motor import PIBB, GatedPrimitives, Plateau
-from tooluse_cli.phases.rollouts import (name_code, param_sigma, repeated_jobs, run_dmp, skill_job,
-                                         with_motor_noise)
+from tooluse_cli.phases.rollouts import (
+    name_code,
+    param_sigma,
+    repeated_jobs,
+    run_dmp,
+    skill_job,
+    with_motor_noise,
+)
 from tooluse_cli.provenance import provenance
-from tooluse_cli.bodies.state import condition_state
 
 TIPS_PER_CONDITION = 25
 
 
 class FreePlay:
-    def __init__(self, cfg: Config, seed: int, detectors: dict, executor,
-                 progress: events.Progress | None = None):
+    def __init__(
+        self,
+        cfg: Config,
+        seed: int,
+        detectors: dict,
+        executor,
+        progress: events.Progress | None = None,
+    ):
         self.cfg, self.L, self.seed = cfg, cfg.learning, seed
         self.detectors = dict(sorted(detectors.items()))
         self.tasks = make_tasks(cfg, self.detectors)
@@ -42,7 +55,10 @@ class FreePlay:
         self.explore_rng = np.random.default_rng([seed, 0x1AB])
         self.states = {c: condition_state(cfg, c) for c in cfg.conditions}
         # Where skills may practise: the conditions, and R's hooked starts.
-        self.practice_states = {**self.states, **{h: condition_state(cfg, h) for h in cfg.hooked_starts}}
+        self.practice_states = {
+            **self.states,
+            **{h: condition_state(cfg, h) for h in [*cfg.hooked_starts, *cfg.moved_starts]},
+        }
         self.diverged = 0
         # Where the trials go, by part of free play ("explore", "affordances", and for each
         # skill "<skill>/<part>": "pibb" (its starts and updates), "final" (the candidates'
@@ -69,7 +85,9 @@ class FreePlay:
     def _run(self, thetas_and_states, part: str, return_arm=False) -> list:
         """Run (theta, start) pairs; with return_arm (P, R) the arm goes back to the start of
         the chain, which here is always a condition's posture."""
-        return self._map([(th, st, st.posture if return_arm else None) for th, st in thetas_and_states], part)
+        return self._map(
+            [(th, st, st.posture if return_arm else None) for th, st in thetas_and_states], part
+        )
 
     def _random_action(self, rng: np.random.Generator | None = None) -> tuple[np.ndarray, str]:
         rng = rng or self.explore_rng
@@ -79,24 +97,48 @@ class FreePlay:
         w = rng.normal(0.0, self.L.explore.weight_sigma, 7 * self.L.dmp.n_basis)
         return np.r_[w, goal], c
 
-    def _evaluate(self, task, thetas: np.ndarray, conditions: list[str],
-                  rng: np.random.Generator, part: str = "pibb") -> np.ndarray:
+    def _evaluate(
+        self,
+        task,
+        thetas: np.ndarray,
+        conditions: list[str],
+        rng: np.random.Generator,
+        part: str = "pibb",
+    ) -> np.ndarray:
         """Mean cost of each theta over the conditions, a list that may name one several times
         (practised with motor noise)."""
         if len(conditions) == 1:
             conditions = conditions * self.L.practice.single_condition_repeats
-        noisy = (lambda th: with_motor_noise(th, rng, self.L)) if self.L.practice.noise else (lambda th: th)
-        rs = self._run([(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
-                       f"{task.name}/{part}", return_arm=task.name in EXTRINSIC)
+        noisy = (
+            (lambda th: with_motor_noise(th, rng, self.L))
+            if self.L.practice.noise
+            else (lambda th: th)
+        )
+        rs = self._run(
+            [(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
+            f"{task.name}/{part}",
+            return_arm=task.name in EXTRINSIC,
+        )
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
 
-    def learn(self, task, starts: list[np.ndarray], conditions: list[str], updates: int,
-              seen_in: list[str] | None = None, attempt: int = 0, samples: int | None = None) -> np.ndarray:
+    def learn(
+        self,
+        task,
+        starts: list[np.ndarray],
+        conditions: list[str],
+        updates: int,
+        seen_in: list[str] | None = None,
+        attempt: int = 0,
+        samples: int | None = None,
+        draw: int | None = None,
+    ) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
         random stream (one per attempt: a refocus is a new one) makes it independent of which
         other skills the infant learns.
         seen_in: the condition each start was run from when it produced the event; PI^BB then
-        practises the chosen start's condition `learning.focus.repeats` more times per sample."""
+        practises the chosen start's condition `learning.focus.repeats` more times per sample.
+        draw: each update practises this many of `conditions`, drawn from the skill's stream
+        (the start and the final choice are judged on all of them)."""
         # The first attempt keeps the stream a skill always had (so refocus_limit 0 learns the
         # libraries learned before refocusing existed).
         rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
@@ -105,31 +147,52 @@ class FreePlay:
         if seen_in is not None:
             conditions = [seen_in[k]] * self.L.focus.repeats + list(conditions)
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
-        opt = PIBB(evaluated[0][1], param_sigma(self.L, self.L.pibb.weight_sigma, self.L.pibb.goal_sigma), rng,
-                   n_samples=samples or self.L.pibb.samples, h=self.L.pibb.h, decay=self.L.pibb.decay)
+        opt = PIBB(
+            evaluated[0][1],
+            param_sigma(self.L, self.L.pibb.weight_sigma, self.L.pibb.goal_sigma),
+            rng,
+            n_samples=samples or self.L.pibb.samples,
+            h=self.L.pibb.h,
+            decay=self.L.pibb.decay,
+        )
         plateau = Plateau(self.L.pibb.patience)
         for u in range(updates):
             self.progress(events.PibbUpdate(task.name, u + 1, updates, self.trials))
             thetas = opt.ask()
-            costs = self._evaluate(task, thetas, conditions, rng)
+            practised = (
+                conditions
+                if draw is None
+                else [
+                    conditions[i] for i in sorted(rng.choice(len(conditions), draw, replace=False))
+                ]
+            )
+            costs = self._evaluate(task, thetas, practised, rng)
             opt.tell(costs)
             evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
-            if plateau.stalled(float(costs.mean())):     # the samples' mean cost stopped falling
+            if plateau.stalled(float(costs.mean())):  # the samples' mean cost stopped falling
                 break
         return self._choose(task, evaluated, opt.theta, conditions, rng)
 
-    def _choose(self, task, evaluated: list[tuple[float, np.ndarray]], mean: np.ndarray,
-                conditions: list[str], rng: np.random.Generator) -> np.ndarray:
+    def _choose(
+        self,
+        task,
+        evaluated: list[tuple[float, np.ndarray]],
+        mean: np.ndarray,
+        conditions: list[str],
+        rng: np.random.Generator,
+    ) -> np.ndarray:
         """The skill kept. Each evaluated theta was run once per condition with motor noise, so
-        the cheapest of them is partly the luckiest; the `learning.final.candidates` cheapest and PI^BB's
-        mean are run again `learning.final.repeats` times and the cheapest on these fresh runs is kept
-        (0 candidates: the cheapest evaluated, unchecked)."""
+        the cheapest of them is partly the luckiest; the `learning.final.candidates` cheapest and
+        PI^BB's mean are run again `learning.final.repeats` times and the cheapest on these fresh
+        runs is kept (0 candidates: the cheapest evaluated, unchecked)."""
         ranked = [theta for _, theta in sorted(evaluated, key=lambda item: item[0])]
         if self.L.final.candidates == 0:
             return ranked[0]
-        candidates = ranked[:self.L.final.candidates] + [mean]
+        candidates = ranked[: self.L.final.candidates] + [mean]
         # Every repeat of every candidate in one batch on the executor.
-        costs = self._evaluate(task, np.array(candidates * self.L.final.repeats), conditions, rng, "final")
+        costs = self._evaluate(
+            task, np.array(candidates * self.L.final.repeats), conditions, rng, "final"
+        )
         return candidates[int(np.argmin(costs.reshape(self.L.final.repeats, -1).mean(0)))].copy()
 
     def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
@@ -148,12 +211,19 @@ class FreePlay:
         rounds = L.competence.check_rounds
         for r in range(rounds):
             upto = n * (r + 1) // rounds
-            which = {c: range(len(h), upto) for c, h in hits.items()
-                     if not check_settled(h, n, L.competence.threshold)}
+            which = {
+                c: range(len(h), upto)
+                for c, h in hits.items()
+                if not check_settled(h, n, L.competence.threshold)
+            }
             if not which:
                 break
-            rollouts = iter(self._map(repeated_jobs(task.name, theta, self.states, n, key, L, which),
-                                      f"{task.name}/competence"))
+            rollouts = iter(
+                self._map(
+                    repeated_jobs(task.name, theta, self.states, n, key, L, which),
+                    f"{task.name}/competence",
+                )
+            )
             for c, runs in which.items():
                 hits[c] += [bool(task.success(next(rollouts))) for _ in runs]
         return hits
@@ -176,19 +246,37 @@ class FreePlay:
         return ["close"] * self.L.retrieve.close_weight + list(self.cfg.hooked_starts)
 
     def learn_retrieve(self, starts: list[np.ndarray]):
-        """R's parameters: with `learning.retrieve.gated`, one DMP practised from `close` and one from
-        the hooked starts, gated by the start (motor/gated.py; the second on its own stream);
-        else one DMP for all its starts."""
+        """R's parameters: with `learning.retrieve.gated`, one DMP practised from `close`, one
+        from the hooked starts and, with `learning.retrieve.moved_per_update`, one from the moved
+        starts (that many of them each update), gated by the start (motor/gated.py; each on its
+        own stream); else one DMP for `close` and the hooked starts."""
         task, L = self.tasks["R"], self.L
         if not (L.retrieve.gated and L.retrieve.from_hooked):
-            return self.learn(task, starts, self.retrieve_conditions(), L.extrinsic.updates,
-                              samples=L.extrinsic.samples)
-        hooked = list(self.cfg.hooked_starts)
-        close = self.learn(task, starts, ["close"], L.extrinsic.updates, samples=L.extrinsic.samples)
-        from_hooked = self.learn(task, starts, hooked, L.extrinsic.updates, attempt=1,
-                                 samples=L.extrinsic.samples)
-        return GatedPrimitives(np.array([self.practice_states[c].posture for c in ["close", *hooked]]),
-                               np.array([close] + [from_hooked] * len(hooked)))
+            return self.learn(
+                task,
+                starts,
+                self.retrieve_conditions(),
+                L.extrinsic.updates,
+                samples=L.extrinsic.samples,
+            )
+        hooked, moved = list(self.cfg.hooked_starts), list(self.cfg.moved_starts)
+        kinds = [["close"], hooked] + ([moved] if L.retrieve.moved_per_update else [])
+        primitives = [
+            self.learn(
+                task,
+                starts,
+                where,
+                L.extrinsic.updates,
+                attempt=k,
+                samples=L.extrinsic.samples,
+                draw=L.retrieve.moved_per_update if where is moved else None,
+            )
+            for k, where in enumerate(kinds)
+        ]
+        return GatedPrimitives(
+            np.array([self.practice_states[c].posture for where in kinds for c in where]),
+            np.array([theta for theta, where in zip(primitives, kinds) for _ in where]),
+        )
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
@@ -196,8 +284,9 @@ class FreePlay:
         -> (data by skill: [(source skill or "", rollout)], successes by skill and condition,
         each condition's image)"""
         conds = list(self.states)
-        first = [(name, c, k) for name in thetas for c in conds
-                 for k in range(self.L.affordance.repeats)]
+        first = [
+            (name, c, k) for name in thetas for c in conds for k in range(self.L.affordance.repeats)
+        ]
         rs = self._run_skills([(n, "", self.states[c], c, k) for n, c, k in first], thetas)
         data = {name: [] for name in thetas}
         successes = {name: {c: [] for c in conds} for name in thetas}
@@ -223,25 +312,35 @@ class FreePlay:
             jobs.append(skill_job(name, thetas[name], start, self.states[c].posture, rng, self.L))
         return self._map(jobs, "affordances")
 
+    def learn_extrinsic(self, explored: "Exploration", name: str):
+        """R's or P's parameters, after exploration. R is rewarded with the toy at the tool
+        tip: from `close` and from where other skills leave the tool (the hooked and moved
+        starts: R retrieves what is at the tool, wherever it is); P, pulling the tool in, when
+        the tool is away from the toy (the far conditions), as the paper's young infants do.
+        Each starts from the most robust of the best random actions of exploration (not from
+        event skills, so that R and P are the same whichever IM events an infant has)."""
+        starts = [theta for *_, theta in explored.extrinsic_start[name]]
+        if not starts:
+            starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
+        self.progress(events.Focus(name, explored.explored, self.trials))
+        if name == "R":
+            return self.learn_retrieve(starts)
+        far = [c for c in self.states if c != "close"]
+        return self.learn(
+            self.tasks[name],
+            starts,
+            far,
+            self.L.extrinsic.updates,
+            samples=self.L.extrinsic.samples,
+        )
+
     def run(self) -> SkillLibrary:
         t0 = time.perf_counter()
         explored = self.explore()
         learned = explored.learned
         thetas = {n: th for n, (th, *_) in learned.items()}
-        # R is rewarded with the toy at the tool tip: from `close` and, where hooking skills
-        # leave the tool, the hooked starts (docs/model.md, R's hooked starts: R retrieves what
-        # is at the tool, wherever it is); P, pulling the tool in, when the tool is away from
-        # the toy (the far conditions), as the paper's young infants do. Each starts from the
-        # most robust of the best random actions of exploration (not from event skills, so that
-        # R and P are the same whichever IM events an infant has).
-        far = [c for c in self.states if c != "close"]
-        for name, conditions in (("R", self.retrieve_conditions()), ("P", far)):
-            starts = [theta for *_, theta in explored.extrinsic_start[name]]
-            if not starts:
-                starts = [self._random_action(self._stream(0xE57, name_code(name)))[0]]
-            self.progress(events.Focus(name, explored.explored, self.trials))
-            thetas[name] = self.learn_retrieve(starts) if name == "R" else self.learn(
-                self.tasks[name], starts, conditions, self.L.extrinsic.updates, samples=self.L.extrinsic.samples)
+        for name in EXTRINSIC[::-1]:  # R, then P
+            thetas[name] = self.learn_extrinsic(explored, name)
         thetas = dict(sorted(thetas.items()))
         data, successes, images = self.affordance_data(thetas)
         skills = {}
@@ -250,25 +349,45 @@ class FreePlay:
             found = learned.get(name)
             gate = theta if isinstance(theta, GatedPrimitives) else None
             skills[name] = Skill(
-                name=name, theta=gate.thetas[0] if gate else theta, gate=gate,
+                name=name,
+                theta=gate.thetas[0] if gate else theta,
+                gate=gate,
                 origin="extrinsic" if name in EXTRINSIC else "event",
                 discovered_at_trial=found[1] if found else None,
-                success={c: float(np.mean(v)) for c, v in successes[name].items()}, afforded={},
-                affordance=KernelRegressor.fit([r.image_before for r in rs],
-                                               [[self.tasks[name].success(r)] for r in rs],
-                                               self.L.affordance.kernel_bandwidth),
-                forward_model=KernelRegressor.fit([r.image_before for r in rs], [r.image_after for r in rs],
-                                                  self.L.affordance.kernel_bandwidth),
-                sources=[src for src, _ in data[name]], competence=found[2] if found else None)
+                success={c: float(np.mean(v)) for c, v in successes[name].items()},
+                afforded={},
+                affordance=KernelRegressor.fit(
+                    [r.image_before for r in rs],
+                    [[self.tasks[name].success(r)] for r in rs],
+                    self.L.affordance.kernel_bandwidth,
+                ),
+                forward_model=KernelRegressor.fit(
+                    [r.image_before for r in rs],
+                    [r.image_after for r in rs],
+                    self.L.affordance.kernel_bandwidth,
+                ),
+                sources=[src for src, _ in data[name]],
+                competence=found[2] if found else None,
+            )
         samples = int(round(self.cfg.trial.duration / self.cfg.physics.record_period)) + 1
-        shape = (0, samples, 3)      # a condition no exploratory action started from
+        shape = (0, samples, 3)  # a condition no exploratory action started from
         library = SkillLibrary(
-            seed=self.seed, detectors=list(self.detectors), skills=skills,
-            missing=sorted(set(self.detectors) - set(learned)), event_log=explored.log,
-            trials=self.trials, wall_s=round(time.perf_counter() - t0, 2), condition_images=images,
-            exploration_tips={c: np.array(v) if v else np.zeros(shape) for c, v in explored.tips.items()},
-            provenance=provenance(self.cfg), affordance_threshold=self.L.affordance.threshold,
-            diverged_trials=self.diverged, trials_by_part=dict(sorted(self.spent.items())))
+            seed=self.seed,
+            detectors=list(self.detectors),
+            skills=skills,
+            missing=sorted(set(self.detectors) - set(learned)),
+            event_log=explored.log,
+            trials=self.trials,
+            wall_s=round(time.perf_counter() - t0, 2),
+            condition_images=images,
+            exploration_tips={
+                c: np.array(v) if v else np.zeros(shape) for c, v in explored.tips.items()
+            },
+            provenance=provenance(self.cfg),
+            affordance_threshold=self.L.affordance.threshold,
+            diverged_trials=self.diverged,
+            trials_by_part=dict(sorted(self.spent.items())),
+        )
         library.update_afforded()
         return library
 
@@ -276,13 +395,13 @@ class FreePlay:
 class Exploration:
     """Free play's exploration phase, stepped trial by trial: random actions for the whole
     budget. A detected event that is still novel makes the infant focus once it has occurred
-    `learning.focus.starts` times (1: at its first occurrence): PI^BB learns its skill from the best of
-    the actions that produced it, from every condition and most from the one where that action
+    `learning.focus.starts` times (1: at its first occurrence): PI^BB learns its skill from the best
+    of the actions that produced it, from every condition and most from the one where that action
     produced it. Then the event is inhibited, once the skill produces it reliably (competence:
-    `learning.competence.threshold` from some condition) or after `learning.competence.refocus_limit` further focuses: until
-    then each new occurrence makes the infant focus again, from the better of its skill and the
-    new action. Events seen fewer than `learning.focus.starts` times are learned after exploration from
-    what there is.
+    `learning.competence.threshold` from some condition) or after
+    `learning.competence.refocus_limit` further focuses: until then each new occurrence makes the
+    infant focus again, from the better of its skill and the new action. Events seen fewer than
+    `learning.focus.starts` times are learned after exploration from what there is.
 
     What it leaves (after `run`): `learned` {event: (theta, trial first seen, competence or
     None)}, `log` (one entry per trial with events), `tips` {condition: tool-tip paths of the
@@ -292,9 +411,11 @@ class Exploration:
     def __init__(self, play: FreePlay):
         self.play, self.L = play, play.L
         self.learned: dict[str, tuple[np.ndarray, int, float | None]] = {}
-        self.producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}   # (trial, theta, condition)
+        self.producers: dict[
+            str, list[tuple[int, np.ndarray, str]]
+        ] = {}  # (trial, theta, condition)
         self.inhibited: set[str] = set()
-        self.focuses: dict[str, list[dict[str, float]]] = {}    # each focus's competence by condition
+        self.focuses: dict[str, list[dict[str, float]]] = {}  # each focus's competence by condition
         self.log: list[dict] = []
         self.tips: dict[str, list] = {c: [] for c in play.states}
         self.extrinsic_start: dict[str, list] = {"R": [], "P": []}
@@ -303,14 +424,50 @@ class Exploration:
     def run(self) -> "Exploration":
         play = self.play
         while self.explored < self.L.explore.trials:
-            batch = [play._random_action() for _ in range(min(self.L.explore.batch,
-                                                              self.L.explore.trials - self.explored))]
+            batch = [
+                play._random_action()
+                for _ in range(min(self.L.explore.batch, self.L.explore.trials - self.explored))
+            ]
             rollouts = play._run([(th, play.states[c]) for th, c in batch], "explore")
             for (theta, c), r in zip(batch, rollouts):
                 self.explored += 1
                 self.observe(theta, c, r)
-                play.progress(events.Explored(self.explored, self.L.explore.trials,
-                                              tuple(sorted(self.learned)), play.trials))
+                play.progress(
+                    events.Explored(
+                        self.explored,
+                        self.L.explore.trials,
+                        tuple(sorted(self.learned)),
+                        play.trials,
+                    )
+                )
+        for name in self.producers:
+            if name not in self.learned:
+                self.first_focus(name)
+        return self
+
+    def replay(self, event_log: list[dict]) -> "Exploration":
+        """The focuses `run` would make, from another infant's logged exploration of the same
+        seed and exploration settings instead of running it: the exploratory actions are drawn
+        from the same stream (they do not depend on what was learned), the events this infant's
+        detectors signalled are read from the log (detection does not depend on costs), and each
+        focus, check and refocus runs as in `run`. So a change to a skill's cost or success is
+        measured on that skill alone, for its focuses' trials only."""
+        play, actions = self.play, {}
+        for trial in range(1, self.L.explore.trials + 1):
+            actions[trial] = play._random_action()
+        for entry in event_log:
+            fired = [n for n in entry["events"] if n in play.detectors]
+            if not fired:
+                continue
+            theta, c = actions[entry["trial"]]
+            if c != entry["condition"]:
+                raise ValueError(
+                    f"the log's trial {entry['trial']} was run from {entry['condition']}, "
+                    f"this infant's stream draws {c}: another seed or exploration config"
+                )
+            self.explored = entry["trial"]
+            self.occurred(fired, theta, c)
+        self.explored = self.L.explore.trials
         for name in self.producers:
             if name not in self.learned:
                 self.first_focus(name)
@@ -327,23 +484,29 @@ class Exploration:
             best = self.extrinsic_start[name]
             best.append((self.play.tasks[name].cost(r), self.explored, theta))
             best.sort(key=lambda item: item[:2])
-            del best[self.L.extrinsic.starts:]
+            del best[self.L.extrinsic.starts :]
         fired = [n for n, det in self.play.detectors.items() if det.detect(r.change)]
         if fired:
             self.occurred(fired, theta, c)
 
     def occurred(self, fired: list[str], theta: np.ndarray, c: str) -> None:
         """Events seen at trial `explored`: log them, focus on the ones still novel."""
-        entry = {"trial": self.explored, "condition": c, "events": fired,
-                 "novel": [n for n in fired if n not in self.inhibited]}
+        entry = {
+            "trial": self.explored,
+            "condition": c,
+            "events": fired,
+            "novel": [n for n in fired if n not in self.inhibited],
+        }
         self.log.append(entry)
         for name in entry["novel"]:
             if name not in self.producers:
                 self.play.progress(events.Focus(name, self.explored, self.play.trials))
             self.producers.setdefault(name, []).append((self.explored, theta, c))
-            if name in self.learned:     # not yet competent: practise again, from the better of
-                rates = self.kept_rates(name)       # the kept skill and this new action
-                competence = self.focus(name, [self.learned[name][0], theta], [max(rates, key=rates.get), c])
+            if name in self.learned:  # not yet competent: practise again, from the better of
+                rates = self.kept_rates(name)  # the kept skill and this new action
+                competence = self.focus(
+                    name, [self.learned[name][0], theta], [max(rates, key=rates.get), c]
+                )
             elif len(self.producers[name]) == self.L.focus.starts:
                 competence = self.first_focus(name)
             else:
@@ -356,16 +519,19 @@ class Exploration:
         return max(self.focuses[name], key=self.play.competence_score)
 
     def first_focus(self, name: str) -> float | None:
-        return self.focus(name, [th for _, th, _ in self.producers[name]],
-                          [c for *_, c in self.producers[name]])
+        return self.focus(
+            name, [th for _, th, _ in self.producers[name]], [c for *_, c in self.producers[name]]
+        )
 
     def focus(self, name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
         """Learn `name`'s skill; -> its competence (None when not measured). The skill kept is
         the most competent of its focuses."""
         play = self.play
         attempt = len(self.focuses.setdefault(name, []))
-        theta = play.learn(play.tasks[name], starts, list(play.states), self.L.pibb.updates, seen_in, attempt)
-        if self.L.competence.refocus_limit == 0:       # nothing to decide: no runs spent on it
+        theta = play.learn(
+            play.tasks[name], starts, list(play.states), self.L.pibb.updates, seen_in, attempt
+        )
+        if self.L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             self.learned[name] = (theta, self.producers[name][0][0], None)
             self.inhibited.add(name)
             return None

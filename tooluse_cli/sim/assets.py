@@ -1,4 +1,5 @@
 """Where the SDF models live: the `tooluse_models` package data, loaded as package://tooluse/."""
+
 from __future__ import annotations
 
 from importlib import resources

@@ -4,12 +4,19 @@ images, as the paper takes them with the arm out of the scene) and an overview c
 Each view is its own small diagram; a picture copies a `WorldState` in and renders (VTK, works
 headless). Nothing here steps physics.
 """
+
 from __future__ import annotations
 
 from collections import OrderedDict
 
 import numpy as np
-from pydrake.geometry import ClippingRange, ColorRenderCamera, DepthRange, DepthRenderCamera, RenderCameraCore
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    RenderCameraCore,
+)
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
@@ -20,19 +27,27 @@ from tooluse_cli.sim.scene import RENDERER, add_renderer, add_scene, look_at
 
 
 class _View:
-    def __init__(self, cfg: Config, *, robot: bool, size: tuple[int, int], fov_y: float,
-                 eye, target):
+    def __init__(
+        self, cfg: Config, *, robot: bool, size: tuple[int, int], fov_y: float, eye, target
+    ):
         builder = DiagramBuilder()
         self.scene = add_scene(builder, cfg, robot=robot, time_step=0.0)
         add_renderer(self.scene.scene_graph)
         w, h = size
-        core = RenderCameraCore(RENDERER, CameraInfo(w, h, fov_y), ClippingRange(0.02, 5.0),
-                                RigidTransform())
-        sensor = builder.AddSystem(RgbdSensor(
-            self.scene.scene_graph.world_frame_id(), look_at(eye, target),
-            ColorRenderCamera(core, False), DepthRenderCamera(core, DepthRange(0.03, 4.0))))
-        builder.Connect(self.scene.scene_graph.get_query_output_port(),
-                        sensor.query_object_input_port())
+        core = RenderCameraCore(
+            RENDERER, CameraInfo(w, h, fov_y), ClippingRange(0.02, 5.0), RigidTransform()
+        )
+        sensor = builder.AddSystem(
+            RgbdSensor(
+                self.scene.scene_graph.world_frame_id(),
+                look_at(eye, target),
+                ColorRenderCamera(core, False),
+                DepthRenderCamera(core, DepthRange(0.03, 4.0)),
+            )
+        )
+        builder.Connect(
+            self.scene.scene_graph.get_query_output_port(), sensor.query_object_input_port()
+        )
         self.diagram = builder.Build()
         self.context = self.diagram.CreateDefaultContext()
         self._plant_context = self.scene.plant.GetMyMutableContextFromRoot(self.context)
@@ -63,20 +78,26 @@ class Cameras:
         self.cfg = cfg
         self._views: dict[str, _View] = {}
         self._cache: OrderedDict[tuple, np.ndarray] = OrderedDict()
-        self.renders = 0            # pictures actually rendered (the rest came from the cache)
+        self.renders = 0  # pictures actually rendered (the rest came from the cache)
 
     def _view(self, name: str) -> _View:
         if name not in self._views:
             c = self.cfg.camera
             fov = eye_fov_y(c)
             specs = {
-                "eye": dict(robot=True, size=(c.width, c.height), fov_y=fov, eye=c.eye,
-                            target=c.look_at),
-                "change": dict(robot=False, size=(c.width, c.height), fov_y=fov, eye=c.eye,
-                               target=c.look_at),
-                "overview": dict(robot=True, size=(c.overview_width, c.overview_height),
-                                 fov_y=np.deg2rad(50), eye=c.overview_eye,
-                                 target=c.overview_look_at),
+                "eye": dict(
+                    robot=True, size=(c.width, c.height), fov_y=fov, eye=c.eye, target=c.look_at
+                ),
+                "change": dict(
+                    robot=False, size=(c.width, c.height), fov_y=fov, eye=c.eye, target=c.look_at
+                ),
+                "overview": dict(
+                    robot=True,
+                    size=(c.overview_width, c.overview_height),
+                    fov_y=np.deg2rad(50),
+                    eye=c.overview_eye,
+                    target=c.overview_look_at,
+                ),
             }
             self._views[name] = _View(self.cfg, **specs[name])
         return self._views[name]
@@ -84,9 +105,12 @@ class Cameras:
     def _remembered(self, name: str, state) -> np.ndarray:
         view = self._view(name)
         # A view without the arm (change) shows the same picture whatever the posture.
-        key = (name, np.asarray(state.toy.xyz, float).tobytes(),
-               np.asarray(state.toy.quat_wxyz, float).tobytes(),
-               np.asarray(state.posture, float).tobytes() if view.scene.arm is not None else b"")
+        key = (
+            name,
+            np.asarray(state.toy.xyz, float).tobytes(),
+            np.asarray(state.toy.quat_wxyz, float).tobytes(),
+            np.asarray(state.posture, float).tobytes() if view.scene.arm is not None else b"",
+        )
         img = self._cache.get(key)
         if img is None:
             img = view.render(state)

@@ -3,13 +3,18 @@
 The physics diagram has no camera (a camera costs every step); images come from separate render
 scenes whose positions are copied in only when a picture is needed (pixel-identical, cheaper).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.geometry import (
-    Box, CollisionFilterDeclaration, GeometrySet, MakeRenderEngineVtk, RenderEngineVtkParams,
+    Box,
+    CollisionFilterDeclaration,
+    GeometrySet,
+    MakeRenderEngineVtk,
+    RenderEngineVtkParams,
     SceneGraph,
 )
 from pydrake.math import RigidTransform, RotationMatrix
@@ -18,9 +23,9 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, Multibody
 from pydrake.multibody.tree import Frame, ModelInstanceIndex, PdControllerGains, RigidBody
 from pydrake.systems.framework import DiagramBuilder
 
+from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.config import Config
 from tooluse_cli.perception.geometry import look_at_rotation
-from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.assets import models_dir
 
 AREA_RGBA = np.array([0.05, 0.15, 0.85, 1.0])
@@ -34,12 +39,13 @@ class SceneHandles:
     toy: RigidBody
     arm: ModelInstanceIndex | None
     rake: ModelInstanceIndex | None
-    tip_frame: Frame | None     # at the blade centre
+    tip_frame: Frame | None  # at the blade centre
     toy_height: float
 
 
-def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: float | None = None
-              ) -> SceneHandles:
+def add_scene(
+    builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: float | None = None
+) -> SceneHandles:
     """Add plant + scene graph to `builder` and finalize the plant."""
     pc = cfg.physics
     plant_config = MultibodyPlantConfig(
@@ -58,8 +64,12 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
     toy = plant.GetBodyByName("toy", toy_instance)
     half = cfg.scene.area_size / 2
     plant.RegisterVisualGeometry(
-        plant.world_body(), RigidTransform([*cfg.scene.area_centre, 0.0005]),
-        Box(2 * half, 2 * half, 0.001), "retrieval_area", AREA_RGBA)
+        plant.world_body(),
+        RigidTransform([*cfg.scene.area_centre, 0.0005]),
+        Box(2 * half, 2 * half, 0.001),
+        "retrieval_area",
+        AREA_RGBA,
+    )
     arm = rake = tip = None
     if robot:
         arm, rake = add_arm_with_rake(plant, parser)
@@ -70,7 +80,8 @@ def add_scene(builder: DiagramBuilder, cfg: Config, *, robot: bool, time_step: f
         # (actuator indices per model instance exist only after Finalize: look up by name)
         for i, name in enumerate(kin.JOINT_NAMES):
             actuator = plant.get_mutable_joint_actuator(
-                plant.GetJointActuatorByName(name, arm).index())
+                plant.GetJointActuatorByName(name, arm).index()
+            )
             actuator.set_controller_gains(PdControllerGains(p=pc.kp[i], d=pc.kd[i]))
     plant.Finalize()
     _filter_toy_body_vs_table(plant, scene_graph, toy, table)
@@ -89,21 +100,27 @@ def add_arm_with_rake(plant: MultibodyPlant, parser: Parser):
     """The arm welded at iCub's root pose, the rake welded to its palm: (arm, rake) instances."""
     arm = parser.AddModels(url="package://tooluse/icub_right_arm.sdf")[0]
     rake = parser.AddModels(url="package://tooluse/rake.sdf")[0]
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root", arm),
-                     RigidTransform(kin.root_in_world()))
-    plant.WeldFrames(plant.GetFrameByName("hand", arm), plant.GetFrameByName("rake", rake),
-                     RigidTransform(kin.rake_mount()))
+    plant.WeldFrames(
+        plant.world_frame(), plant.GetFrameByName("root", arm), RigidTransform(kin.root_in_world())
+    )
+    plant.WeldFrames(
+        plant.GetFrameByName("hand", arm),
+        plant.GetFrameByName("rake", rake),
+        RigidTransform(kin.rake_mount()),
+    )
     return arm, rake
 
 
 def _filter_toy_body_vs_table(plant, scene_graph, toy, table) -> None:
     """A flat cylinder on a box gets one jittering contact point: let rim spheres carry it."""
     inspector = scene_graph.model_inspector()
-    body = [g for g in plant.GetCollisionGeometriesForBody(toy)
-            if inspector.GetName(g).endswith("body")]
+    body = [
+        g for g in plant.GetCollisionGeometriesForBody(toy) if inspector.GetName(g).endswith("body")
+    ]
     top = plant.GetCollisionGeometriesForBody(plant.GetBodyByName("top", table))
     scene_graph.collision_filter_manager().Apply(
-        CollisionFilterDeclaration().ExcludeBetween(GeometrySet(body), GeometrySet(top)))
+        CollisionFilterDeclaration().ExcludeBetween(GeometrySet(body), GeometrySet(top))
+    )
 
 
 def look_at(eye, target) -> RigidTransform:

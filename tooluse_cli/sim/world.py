@@ -3,6 +3,7 @@
 `World.run_trial` takes a 7 x T joint trajectory (clipped into Table I) and a start state, lets the
 arm's PD actuators track it in the physics diagram, and returns what the rest of the model sees.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,17 +15,18 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from tooluse_cli.bodies import kinematics as kin
+from tooluse_cli.bodies.state import ToyPose, WorldState, condition_state
 from tooluse_cli.config import Config
 from tooluse_cli.errors import SimulationError
-from tooluse_cli.bodies import kinematics as kin
 from tooluse_cli.sim.camera import Cameras
 from tooluse_cli.sim.scene import add_scene
-from tooluse_cli.bodies.state import ToyPose, WorldState, condition_state
 
 
 @dataclass(frozen=True)
 class TrialImages:
     """RGB images (H x W x 3, uint8): the full view, and the change view without arm and rake."""
+
     before: np.ndarray
     after: np.ndarray
     change_before: np.ndarray
@@ -35,8 +37,8 @@ class TrialImages:
 class TrialOutcome:
     start: WorldState
     end: WorldState
-    tip_path: np.ndarray        # (K, 3) blade-centre positions, sampled every record_period
-    toy_path: np.ndarray        # (K, 3)
+    tip_path: np.ndarray  # (K, 3) blade-centre positions, sampled every record_period
+    toy_path: np.ndarray  # (K, 3)
     images: TrialImages | None
     # With run_trial(..., frames=True): the state at every record_period, for replays.
     frames: list[WorldState] | None = None
@@ -54,11 +56,16 @@ def robot_clearance(scene, root_context, state: WorldState) -> dict[str, float]:
     plant.SetPositions(pc, scene.arm, kin.clip_to_range(state.posture))
     plant.SetFreeBodyPose(pc, scene.toy, state.toy.as_transform())
     query = scene.scene_graph.get_query_output_port().Eval(
-        scene.scene_graph.GetMyContextFromRoot(root_context))
+        scene.scene_graph.GetMyContextFromRoot(root_context)
+    )
     toy = set(plant.GetCollisionGeometriesForBody(scene.toy))
-    robot = set().union(*(plant.GetCollisionGeometriesForBody(plant.get_body(b))
-                          for instance in (scene.arm, scene.rake)
-                          for b in plant.GetBodyIndices(instance)))
+    robot = set().union(
+        *(
+            plant.GetCollisionGeometriesForBody(plant.get_body(b))
+            for instance in (scene.arm, scene.rake)
+            for b in plant.GetBodyIndices(instance)
+        )
+    )
     out = {"toy": np.inf, "table": np.inf}
     for d in query.ComputeSignedDistancePairwiseClosestPoints(0.5):
         pair = {d.id_A, d.id_B}
@@ -76,13 +83,19 @@ MAX_START_OVERLAP = 0.0005
 def check_conditions(cfg: Config) -> None:
     """UserError for a condition or hooked start the config changed or added whose robot starts
     inside the toy or the table (the defaults are checked by the tests)."""
-    from tooluse_cli.config import default_conditions, default_hooked_starts
+    from tooluse_cli.config import default_conditions, default_hooked_starts, default_moved_starts
     from tooluse_cli.errors import UserError
 
-    changed = [(group, n) for group, given, defaults in (
-        ("conditions", cfg.conditions, default_conditions()),
-        ("hooked_starts", cfg.hooked_starts, default_hooked_starts()))
-        for n, c in given.items() if defaults.get(n) != c or cfg.scene.toy_shift]
+    changed = [
+        (group, n)
+        for group, given, defaults in (
+            ("conditions", cfg.conditions, default_conditions()),
+            ("hooked_starts", cfg.hooked_starts, default_hooked_starts()),
+            ("moved_starts", cfg.moved_starts, default_moved_starts()),
+        )
+        for n, c in given.items()
+        if defaults.get(n) != c or cfg.scene.toy_shift
+    ]
     if not changed:
         return
     builder = DiagramBuilder()
@@ -93,8 +106,10 @@ def check_conditions(cfg: Config) -> None:
         what = min(gaps, key=gaps.get)
         if gaps[what] < -MAX_START_OVERLAP:
             kind = "condition" if group == "conditions" else "hooked start"
-            raise UserError(f"{kind} {name!r} starts with the robot {-gaps[what] * 1000:.1f} mm "
-                            f"inside the {what}: change {group}.{name}.posture_deg or toy_xy")
+            raise UserError(
+                f"{kind} {name!r} starts with the robot {-gaps[what] * 1000:.1f} mm "
+                f"inside the {what}: change {group}.{name}.posture_deg or toy_xy"
+            )
 
 
 class World:
@@ -107,10 +122,14 @@ class World:
         plant = self.scene.plant
         self._duration = cfg.trial.duration
         hold = np.tile(kin.Q_HOME[:, None], (1, 2))
-        self._source = builder.AddSystem(TrajectorySource(
-            self._desired(hold), output_derivative_order=1, zero_derivatives_beyond_limits=True))
-        builder.Connect(self._source.get_output_port(),
-                        plant.get_desired_state_input_port(self.scene.arm))
+        self._source = builder.AddSystem(
+            TrajectorySource(
+                self._desired(hold), output_derivative_order=1, zero_derivatives_beyond_limits=True
+            )
+        )
+        builder.Connect(
+            self._source.get_output_port(), plant.get_desired_state_input_port(self.scene.arm)
+        )
         self.diagram = builder.Build()
         self.simulator = Simulator(self.diagram)
         self.context = self.simulator.get_mutable_context()
@@ -133,8 +152,14 @@ class World:
         zeros = np.zeros(7)
         return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q, zeros, zeros)
 
-    def run_trial(self, trajectory: np.ndarray, start: WorldState, *, images: bool = True,
-                  frames: bool = False) -> TrialOutcome:
+    def run_trial(
+        self,
+        trajectory: np.ndarray,
+        start: WorldState,
+        *,
+        images: bool = True,
+        frames: bool = False,
+    ) -> TrialOutcome:
         """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`; with
         `frames`, also keep the state at every record period (what a replay draws)."""
         q = np.asarray(trajectory, float)
@@ -149,9 +174,12 @@ class World:
                 f"the physics diverged (Drake: a non-finite pose) in a trial starting from posture "
                 f"{np.round(np.rad2deg(start.posture), 1).tolist()} deg with the toy at "
                 f"{np.round(start.toy.xyz, 4).tolist()} m; finished results stay in the store; "
-                f"a smaller physics.time_step may avoid it") from None
+                f"a smaller physics.time_step may avoid it"
+            ) from None
 
-    def _track(self, q: np.ndarray, start: WorldState, images: bool, frames: bool = False) -> TrialOutcome:
+    def _track(
+        self, q: np.ndarray, start: WorldState, images: bool, frames: bool = False
+    ) -> TrialOutcome:
         plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
         self._source.UpdateTrajectory(self._desired(q))
@@ -176,7 +204,9 @@ class World:
         end = self.current_state()
         after = self._pictures(end) if images else None
         imgs = TrialImages(before[0], after[0], before[1], after[1]) if images else None
-        return TrialOutcome(start, end, np.array(tips), np.array(toys), imgs, states if frames else None)
+        return TrialOutcome(
+            start, end, np.array(tips), np.array(toys), imgs, states if frames else None
+        )
 
     def clearance(self, state: WorldState) -> dict[str, float]:
         """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table

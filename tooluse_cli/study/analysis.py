@@ -1,5 +1,7 @@
 """From lab results to what the paper reports: individual and group curves, suddenness with
-bootstrap CIs, Pearson r against infant data, and the verdict on each claim (docs/model.md, The study)."""
+bootstrap CIs, Pearson r against infant data, and the verdict on each claim (docs/model.md, The
+study)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -14,11 +16,15 @@ def curves(cells: list[Cell], results: dict) -> dict[str, dict[int, dict[int, di
     out: dict = {}
     for c in cells:
         rate = results[(c.seed, c.job.key())]["success"]
-        out.setdefault(c.design, {}).setdefault(c.seed, {}).setdefault(c.age, {})[c.condition] = rate
+        out.setdefault(c.design, {}).setdefault(c.seed, {}).setdefault(c.age, {})[c.condition] = (
+            rate
+        )
     return out
 
 
-def group_means(by_seed: dict[int, dict[int, dict[str, float]]], ages, conditions=("close", "far")) -> dict:
+def group_means(
+    by_seed: dict[int, dict[int, dict[str, float]]], ages, conditions=("close", "far")
+) -> dict:
     """{age: {condition: {mean, se, n}}} over the infants of one design."""
     out = {}
     for age in ages:
@@ -39,8 +45,13 @@ def suddenness_summary(values: dict[int, float], seed: int, n_boot: int) -> dict
     vals = np.array(list(values.values()), float)
     rng = np.random.default_rng([seed, 0x5DD])
     mean, lo, hi = bootstrap_ci(vals, rng, n_boot)
-    return {"mean": json_number(mean), "ci_low": json_number(lo), "ci_high": json_number(hi),
-            "infants_rising": int(np.isfinite(vals).sum()), "infants": len(vals)}
+    return {
+        "mean": json_number(mean),
+        "ci_low": json_number(lo),
+        "ci_high": json_number(hi),
+        "infants_rising": int(np.isfinite(vals).sum()),
+        "infants": len(vals),
+    }
 
 
 def pearson_against(group: dict, infant_curve: dict[int, float] | None) -> float | None:
@@ -51,7 +62,9 @@ def pearson_against(group: dict, infant_curve: dict[int, float] | None) -> float
     ages = [a for a in sorted(infant_curve) if a in group]
     if len(ages) < 3:
         return None
-    return json_number(pearson_r([group[a]["far"]["mean"] for a in ages], [infant_curve[a] for a in ages]))
+    return json_number(
+        pearson_r([group[a]["far"]["mean"] for a in ages], [infant_curve[a] for a in ages])
+    )
 
 
 def json_number(x: float) -> float | None:
@@ -67,7 +80,12 @@ def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
     trial and error against planning needs H2-planning's group far curve to rise by
     `study.min_rise`. `holds` is true only for "holds" (what `compare --check` asks)."""
     c = cfg.claims
-    t = {"close": c.close_min, "far_young": c.far_young_max, "far_old": c.far_old_min, "te_gap": c.te_gap_max}
+    t = {
+        "close": c.close_min,
+        "far_young": c.far_young_max,
+        "far_old": c.far_old_min,
+        "te_gap": c.te_gap_max,
+    }
     ages = list(cfg.study.ages)
     young, old = ages[0], ages[-1]
     out = {}
@@ -77,28 +95,50 @@ def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
 
     def verdict(holds: bool, because: str, judged_because: str | None = None) -> dict:
         if judged_because is not None:
-            return {"verdict": "cannot judge", "holds": False, "because": f"{because}; cannot judge: {judged_because}"}
+            return {
+                "verdict": "cannot judge",
+                "holds": False,
+                "because": f"{because}; cannot judge: {judged_because}",
+            }
         return {"verdict": "holds" if holds else "fails", "holds": bool(holds), "because": because}
 
     hyps = [d for d in cross if d.endswith("-planning")]
     close_min = {d: min(cross[d][a]["close"]["mean"] for a in ages) for d in hyps}
     out["close_high_at_every_age"] = verdict(
         all(v >= t["close"] for v in close_min.values()),
-        ", ".join(f"{d} lowest close {v:.2f}" for d, v in close_min.items()) + f" (need >= {t['close']})")
+        ", ".join(f"{d} lowest close {v:.2f}" for d, v in close_min.items())
+        + f" (need >= {t['close']})",
+    )
     out["far_rises_with_age"] = verdict(
         all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in hyps),
-        ", ".join(f"{d} far {far(d, young):.2f} at {young} -> {far(d, old):.2f} at {old}" for d in hyps)
-        + f" (need <= {t['far_young']} and >= {t['far_old']})")
+        ", ".join(
+            f"{d} far {far(d, young):.2f} at {young} -> {far(d, old):.2f} at {old}" for d in hyps
+        )
+        + f" (need <= {t['far_young']} and >= {t['far_old']})",
+    )
     s1, s2 = sudden.get("h1-planning", {}), sudden.get("h2-planning", {})
-    apart = (s1.get("ci_high") is not None and s2.get("ci_low") is not None
-             and s2["ci_low"] > s1["ci_high"])
-    few = [f"{d} {s.get('infants_rising', 0)} of {s.get('infants', 0)} infants rising"
-           for d, s in (("h2", s2), ("h1", s1))
-           if s.get("infants_rising", 0) < max(2, np.ceil(c.min_rising_share * s.get("infants", 0) - 1e-9))]
+    apart = (
+        s1.get("ci_high") is not None
+        and s2.get("ci_low") is not None
+        and s2["ci_low"] > s1["ci_high"]
+    )
+    few = [
+        f"{d} {s.get('infants_rising', 0)} of {s.get('infants', 0)} infants rising"
+        for d, s in (("h2", s2), ("h1", s1))
+        if s.get("infants_rising", 0)
+        < max(2, np.ceil(c.min_rising_share * s.get("infants", 0) - 1e-9))
+    ]
     out["h2_more_sudden_than_h1"] = verdict(
-        apart, f"h2 {_ci(s2)} vs h1 {_ci(s1)} (need the CIs apart, h2 above)",
-        (", ".join(few) + f" by {cfg.study.min_rise} (need at least {c.min_rising_share:.0%} of the infants, "
-                          f"and two)") if few else None)
+        apart,
+        f"h2 {_ci(s2)} vs h1 {_ci(s1)} (need the CIs apart, h2 above)",
+        (
+            ", ".join(few)
+            + f" by {cfg.study.min_rise} (need at least {c.min_rising_share:.0%} of the infants, "
+            f"and two)"
+        )
+        if few
+        else None,
+    )
     if "h2-planning" in cross and "h2-trial-and-error" in cross:
         gaps = [far("h2-planning", a) - far("h2-trial-and-error", a) for a in ages]
         gap = float(np.mean(gaps))
@@ -106,9 +146,12 @@ def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
         out["trial_and_error_below_planning"] = verdict(
             0.0 <= gap <= t["te_gap"],
             f"far, planning minus trial-and-error, mean over ages {gap:+.2f} (per age: "
-            + ", ".join(f"{g:+.2f}" for g in gaps) + f"; need the mean in [0, {t['te_gap']}])",
-            None if rise >= cfg.study.min_rise else
-            f"h2-planning's far rises by {rise:.2f} over the ages (need {cfg.study.min_rise})")
+            + ", ".join(f"{g:+.2f}" for g in gaps)
+            + f"; need the mean in [0, {t['te_gap']}])",
+            None
+            if rise >= cfg.study.min_rise
+            else f"h2-planning's far rises by {rise:.2f} over the ages (need {cfg.study.min_rise})",
+        )
     return out
 
 

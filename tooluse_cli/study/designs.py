@@ -4,6 +4,7 @@ which ages, and the lab jobs that gives, deduplicated.
 A lab job is fully described by its setting (infant seed, skills, strategy, sequences,
 condition); two designs that ask for the same setting (H1 at 24 months and H2 with all skills,
 both planning with 50 sequences) share one job and one result."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -28,18 +29,20 @@ class Design:
 @dataclass(frozen=True)
 class LabJob:
     seed: int
-    skills: tuple[str, ...]         # sorted
+    skills: tuple[str, ...]  # sorted
     strategy: str
     sequences: int
-    condition: str                  # "close" or "far"
+    condition: str  # "close" or "far"
 
     def key(self) -> str:
         from tooluse_cli.phases.lab import setting_key
+
         return setting_key(self.strategy, self.sequences, self.skills, self.condition)
 
 
 def parse_designs(items, hypotheses: dict, strategies: dict) -> list[Design]:
-    """"hypothesis:strategy" strings -> designs; unknown names are an error naming the installed."""
+    """ "hypothesis:strategy" strings -> designs; unknown names are an error naming the "
+    "installed."""
     out = []
     for item in items:
         hyp, sep, strat = item.partition(":")
@@ -68,6 +71,7 @@ def cross_section_seeds(cfg: Config, first_seed: int) -> dict[int, list[int]]:
 @dataclass(frozen=True)
 class Cell:
     """One (design, infant, age, condition) point of a curve and the job that measures it."""
+
     design: str
     seed: int
     age: int
@@ -75,8 +79,13 @@ class Cell:
     job: LabJob
 
 
-def cells(cfg: Config, designs: list[Design], hypotheses: dict, events: list[str],
-          seeds_by_age: dict[int, list[int]]) -> list[Cell]:
+def cells(
+    cfg: Config,
+    designs: list[Design],
+    hypotheses: dict,
+    events: list[str],
+    seeds_by_age: dict[int, list[int]],
+) -> list[Cell]:
     """Every point the designs need for these infants. An infant's skills at an age are its
     hypothesis's detectors (those it learned) plus R and P; that filtering happens when the
     job runs, on the infant's library, so a job names the detectors, not learned skills."""
@@ -88,5 +97,7 @@ def cells(cfg: Config, designs: list[Design], hypotheses: dict, events: list[str
                 s = hyp.at_age(age=age, infant_seed=seed, events=list(events))
                 skills = tuple(sorted(set(s.detectors) | {"P", "R"}))
                 for c in CONDITIONS:
-                    out.append(Cell(d.name, seed, age, c, LabJob(seed, skills, d.strategy, s.sequences, c)))
+                    out.append(
+                        Cell(d.name, seed, age, c, LabJob(seed, skills, d.strategy, s.sequences, c))
+                    )
     return out

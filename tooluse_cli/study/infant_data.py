@@ -9,6 +9,7 @@ CSV schema (header required, one row per point):
 - age_months: integer; success: mean success rate in [0, 1];
 - se: standard error (may be empty); infant: an identifier, required for longitudinal rows.
 """
+
 from __future__ import annotations
 
 import csv
@@ -54,13 +55,22 @@ def load_csv(path: Path) -> list[Point]:
     for n, row in enumerate(rows, start=2):
         where = f"infant data {path}, line {n}"
         try:
-            p = Point(row["design"].strip(), int(row["age_months"]), row["condition"].strip(),
-                      float(row["success"]), float(row["se"]) if row["se"].strip() else None,
-                      row["infant"].strip() or None)
+            p = Point(
+                row["design"].strip(),
+                int(row["age_months"]),
+                row["condition"].strip(),
+                float(row["success"]),
+                float(row["se"]) if row["se"].strip() else None,
+                row["infant"].strip() or None,
+            )
         except (TypeError, ValueError, AttributeError):
-            raise UserError(f"{where}: age_months must be an integer and success, se numbers") from None
+            raise UserError(
+                f"{where}: age_months must be an integer and success, se numbers"
+            ) from None
         if p.design not in DESIGNS or p.condition not in CONDITIONS:
-            raise UserError(f"{where}: design must be one of {DESIGNS}, condition one of {CONDITIONS}")
+            raise UserError(
+                f"{where}: design must be one of {DESIGNS}, condition one of {CONDITIONS}"
+            )
         if not 0.0 <= p.success <= 1.0:
             raise UserError(f"{where}: success {p.success} is outside [0, 1]")
         if p.se is not None and not 0.0 <= p.se <= 1.0:
@@ -77,5 +87,8 @@ def load_csv(path: Path) -> list[Point]:
 
 def group_curve(points: list[Point], condition: str = "far") -> dict[int, float]:
     """The cross-section curve: age -> success for one condition."""
-    return {p.age_months: p.success for p in sorted(points, key=lambda p: p.age_months)
-            if p.design == "cross-section" and p.condition == condition}
+    return {
+        p.age_months: p.success
+        for p in sorted(points, key=lambda p: p.age_months)
+        if p.design == "cross-section" and p.condition == condition
+    }

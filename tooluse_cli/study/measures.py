@@ -2,6 +2,7 @@
 `routes` (the two-step structure per infant, phases/routes.py), `lab` (the lab's targets:
 planning 0..50, trial and error, P, R, T only) and the study's claims (`pipeline.compare`).
 benchmarks/route_probe.py and lab.py, and `tooluse sweep`, all measure through here."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -20,12 +21,23 @@ def infant_routes(cfg: Config, library, executor, runs: int) -> dict:
     from tooluse_cli.phases.routes import route_rates
 
     routes = route_rates(cfg, library, executor, cfg.lab_far_condition, runs).as_dict()
-    close = route_rates(cfg, library, executor, "close", runs, ["R"]) if "R" in library.skills else None
+    # From `close`: R, and every other skill `close` affords followed by R (what affordances
+    # alone choose there, planning or not).
+    at_close = sorted(n for n, s in library.skills.items() if s.afforded.get("close") or n == "R")
+    close = (
+        route_rates(cfg, library, executor, "close", runs, at_close)
+        if "R" in library.skills
+        else None
+    )
     routes["close_R"] = close.single["R"] if close else 0.0
+    routes["close_afforded_then_R"] = dict(close.then_r) if close else {}
+    routes["close_afforded_then_R_min"] = min(close.then_r.values(), default=1.0) if close else 0.0
     far = [c for c in cfg.conditions if c != "close"]
     afforded = {c: sorted(n for n, s in library.skills.items() if s.afforded.get(c)) for c in far}
     routes["far_afforded"] = afforded
-    routes["far_affords_hook_not_R"] = all(set(HOOKS) & set(a) and "R" not in a for a in afforded.values())
+    routes["far_affords_hook_not_R"] = all(
+        set(HOOKS) & set(a) and "R" not in a for a in afforded.values()
+    )
     return routes
 
 
@@ -42,29 +54,50 @@ def routes_measure(cfg: Config, libraries: dict, make_executor, runs: int) -> di
     """Every infant's routes, whole infants side by side on the workers. -> {seed: routes}"""
     data = cfg.model_dump(mode="json")
     with make_executor() as ex:
-        done = dict(ex.imap_unordered(_route_task, [(data, lib, runs) for lib in libraries.values()]))
+        done = dict(
+            ex.imap_unordered(_route_task, [(data, lib, runs) for lib in libraries.values()])
+        )
     return {str(s): done[s] for s in sorted(done)}
 
 
 def route_targets(cfg: Config, per_seed: dict) -> dict:
-    """The two-step structure's targets over the infants (MODEL.md §3a): how many meet each,
-    and whether that is enough."""
+    """The two-step structure's targets over the infants (docs/model.md, the two-step
+    structure): how many meet each, and whether that is enough."""
     t, n = cfg.claims, len(per_seed)
     counts = {
-        "single_from_far_le": sum(v["best_single"] <= t.route_single_max for v in per_seed.values()),
+        "single_from_far_le": sum(
+            v["best_single"] <= t.route_single_max for v in per_seed.values()
+        ),
         "hook_then_R_ge": sum(v["best_hook_then_R"] >= t.route_pair_min for v in per_seed.values()),
         "R_from_close_ge": sum(v["close_R"] >= t.route_close_R_min for v in per_seed.values()),
         "far_affords_hook_not_R": sum(bool(v["far_affords_hook_not_R"]) for v in per_seed.values()),
+        "close_afforded_then_R_ge": sum(
+            v["close_afforded_then_R_min"] >= t.route_close_pair_min for v in per_seed.values()
+        ),
     }
-    shares = {"single_from_far_le": t.route_single_infants, "hook_then_R_ge": t.route_pair_infants,
-              "R_from_close_ge": t.route_close_R_infants, "far_affords_hook_not_R": t.route_afford_infants}
+    shares = {
+        "single_from_far_le": t.route_single_infants,
+        "hook_then_R_ge": t.route_pair_infants,
+        "R_from_close_ge": t.route_close_R_infants,
+        "far_affords_hook_not_R": t.route_afford_infants,
+        "close_afforded_then_R_ge": t.route_close_pair_infants,
+    }
     holds = {k: counts[k] >= np.ceil(shares[k] * n - 1e-9) for k in counts}
-    return {"infants": n, "meeting": counts, "needed": {k: int(np.ceil(shares[k] * n - 1e-9)) for k in shares},
-            "claims": {k: bool(v) for k, v in holds.items()},
-            "hooks": {str(s): v["best_hook"] for s, v in per_seed.items()
-                      if v["best_hook_then_R"] >= t.route_pair_min},
-            "T_hooks": sum(v["best_hook"] == "T" and v["best_hook_then_R"] >= t.route_pair_min
-                           for v in per_seed.values())}
+    return {
+        "infants": n,
+        "meeting": counts,
+        "needed": {k: int(np.ceil(shares[k] * n - 1e-9)) for k in shares},
+        "claims": {k: bool(v) for k, v in holds.items()},
+        "hooks": {
+            str(s): v["best_hook"]
+            for s, v in per_seed.items()
+            if v["best_hook_then_R"] >= t.route_pair_min
+        },
+        "T_hooks": sum(
+            v["best_hook"] == "T" and v["best_hook_then_R"] >= t.route_pair_min
+            for v in per_seed.values()
+        ),
+    }
 
 
 # ------------------------------------------------------------------------------ lab --
@@ -89,7 +122,9 @@ def lab_cells(seeds: list[int], skills_of) -> dict[tuple[int, str, str], Cell]:
     return out
 
 
-def lab_measure(cfg: Config, seeds: list[int], store, make_executor, detectors, progress=None) -> dict:
+def lab_measure(
+    cfg: Config, seeds: list[int], store, make_executor, detectors, progress=None
+) -> dict:
     """Every lab setting for every infant (`lab_settings`): per seed its success rates, means."""
     from tooluse_cli.study.runner import run_study
 
@@ -100,9 +135,17 @@ def lab_measure(cfg: Config, seeds: list[int], store, make_executor, detectors, 
     for (seed, name, condition), cell in cells.items():
         r = results[(seed, cell.job.key())]
         per_seed.setdefault(str(seed), {}).setdefault(name, {})[condition] = {
-            "success": r["success"], "mean_actions": r["mean_actions_to_success"], "wall_s": r.get("wall_s")}
-    means = {name: {c: round(float(np.mean([v[name][c]["success"] for v in per_seed.values()])), 3)
-                    for c in ("close", "far")} for name in lab_settings()}
+            "success": r["success"],
+            "mean_actions": r["mean_actions_to_success"],
+            "wall_s": r.get("wall_s"),
+        }
+    means = {
+        name: {
+            c: round(float(np.mean([v[name][c]["success"] for v in per_seed.values()])), 3)
+            for c in ("close", "far")
+        }
+        for name in lab_settings()
+    }
     return {"per_seed": per_seed, "mean_success": means}
 
 
@@ -115,7 +158,8 @@ def lab_targets(cfg: Config, means: dict) -> dict[str, bool]:
         f"planning_50_close_ge_{t.close_min}": means["planning_50"]["close"] >= t.close_min,
         f"planning_50_far_ge_{t.far_old_min}": p50 >= t.far_old_min,
         f"planning_0_far_le_{t.far_young_max}": far[0] <= t.far_young_max,
-        f"planning_0_close_ge_{t.close_no_planning_min}": means["planning_0"]["close"] >= t.close_no_planning_min,
+        f"planning_0_close_ge_{t.close_no_planning_min}": means["planning_0"]["close"]
+        >= t.close_no_planning_min,
         "far_rises_0_lt_10_lt_30_le_50": far[0] < far[10] < far[30] <= far[50],
         f"far_50_minus_0_ge_{t.far_rise_min}": p50 - far[0] >= t.far_rise_min,
         f"trial_and_error_within_{t.te_gap_max}_not_above": p50 - t.te_gap_max <= te <= p50,

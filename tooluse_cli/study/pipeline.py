@@ -1,6 +1,7 @@
 """The two study commands' work, apart from the command line: which cells they need, running
 them (runner), and the summaries (analysis). `compare` is the longitudinal design of every
 hypothesis plus the cross-section, against the infant data."""
+
 from __future__ import annotations
 
 from tooluse_cli.config import Config
@@ -12,11 +13,19 @@ from tooluse_cli.study.runner import run_study
 
 def _plugins(cfg: Config):
     from tooluse_cli.plugins import hypotheses, lab_strategies, resolve_detectors
+
     return hypotheses(cfg), lab_strategies(cfg), resolve_detectors(cfg, None)
 
 
-def longitudinal(cfg: Config, hypothesis: str, strategy: str, first_seed: int, store, make_executor,
-                 progress=None) -> dict:
+def longitudinal(
+    cfg: Config,
+    hypothesis: str,
+    strategy: str,
+    first_seed: int,
+    store,
+    make_executor,
+    progress=None,
+) -> dict:
     hyps, strategies, detectors = _plugins(cfg)
     design = parse_designs([f"{hypothesis}:{strategy}"], hyps, strategies)[0]
     seeds = longitudinal_seeds(cfg, first_seed)
@@ -24,16 +33,23 @@ def longitudinal(cfg: Config, hypothesis: str, strategy: str, first_seed: int, s
     results = run_study(cfg, need, store, make_executor, detectors, progress)
     by_seed = analysis.curves(need, results)[design.name]
     sudden = analysis.suddenness_by_infant(by_seed, cfg.study.ages, cfg.study.min_rise)
-    return {"design": design.name, "hypothesis": design.hypothesis, "strategy": design.strategy,
-            "first_seed": first_seed, "ages": list(cfg.study.ages),
-            "curves": {str(s): {str(a): v for a, v in c.items()} for s, c in by_seed.items()},
-            "suddenness": {str(s): analysis.json_number(v) for s, v in sudden.items()},
-            "suddenness_summary": analysis.suddenness_summary(sudden, first_seed, cfg.study.bootstrap),
-            "group": _jsonable(analysis.group_means(by_seed, cfg.study.ages)),
-            "provenance": provenance(cfg)}
+    return {
+        "design": design.name,
+        "hypothesis": design.hypothesis,
+        "strategy": design.strategy,
+        "first_seed": first_seed,
+        "ages": list(cfg.study.ages),
+        "curves": {str(s): {str(a): v for a, v in c.items()} for s, c in by_seed.items()},
+        "suddenness": {str(s): analysis.json_number(v) for s, v in sudden.items()},
+        "suddenness_summary": analysis.suddenness_summary(sudden, first_seed, cfg.study.bootstrap),
+        "group": _jsonable(analysis.group_means(by_seed, cfg.study.ages)),
+        "provenance": provenance(cfg),
+    }
 
 
-def compare(cfg: Config, first_seed: int, infant_points, store, make_executor, progress=None) -> dict:
+def compare(
+    cfg: Config, first_seed: int, infant_points, store, make_executor, progress=None
+) -> dict:
     from tooluse_cli.study.infant_data import group_curve, reference
 
     hyps, strategies, detectors = _plugins(cfg)
@@ -46,24 +62,40 @@ def compare(cfg: Config, first_seed: int, infant_points, store, make_executor, p
     results = run_study(cfg, cross_cells + long_cells, store, make_executor, detectors, progress)
 
     ages = list(cfg.study.ages)
-    cross = {d: analysis.group_means(v, ages) for d, v in analysis.curves(cross_cells, results).items()}
+    cross = {
+        d: analysis.group_means(v, ages) for d, v in analysis.curves(cross_cells, results).items()
+    }
     long_curves = analysis.curves(long_cells, results)
-    sudden_by = {d: analysis.suddenness_by_infant(v, ages, cfg.study.min_rise) for d, v in long_curves.items()}
-    sudden = {d: analysis.suddenness_summary(v, first_seed, cfg.study.bootstrap) for d, v in sudden_by.items()}
+    sudden_by = {
+        d: analysis.suddenness_by_infant(v, ages, cfg.study.min_rise)
+        for d, v in long_curves.items()
+    }
+    sudden = {
+        d: analysis.suddenness_summary(v, first_seed, cfg.study.bootstrap)
+        for d, v in sudden_by.items()
+    }
     infant_far = group_curve(infant_points, "far") if infant_points else None
     r = {d: analysis.pearson_against(g, infant_far) for d, g in cross.items()}
     verdicts = analysis.claims(cfg, cross, sudden)
     return {
-        "first_seed": first_seed, "ages": ages, "designs": [d.name for d in designs],
-        "infants_per_age": cfg.study.infants, "cross_section_seeds": cfg.study.cross_section_seeds,
+        "first_seed": first_seed,
+        "ages": ages,
+        "designs": [d.name for d in designs],
+        "infants_per_age": cfg.study.infants,
+        "cross_section_seeds": cfg.study.cross_section_seeds,
         "cross_section": _jsonable(cross),
-        "longitudinal": {d: {str(s): {str(a): v for a, v in c.items()} for s, c in by.items()}
-                         for d, by in long_curves.items()},
+        "longitudinal": {
+            d: {str(s): {str(a): v for a, v in c.items()} for s, c in by.items()}
+            for d, by in long_curves.items()
+        },
         "suddenness": sudden,
-        "suddenness_by_infant": {d: {str(s): analysis.json_number(x) for s, x in v.items()} for d, v in sudden_by.items()},
+        "suddenness_by_infant": {
+            d: {str(s): analysis.json_number(x) for s, x in v.items()} for d, v in sudden_by.items()
+        },
         "pearson_r": r,
-        "pearson_r_note": None if infant_far else
-            "no infant numbers: the reference holds statements only; pass --infant-data FILE",
+        "pearson_r_note": None
+        if infant_far
+        else "no infant numbers: the reference holds statements only; pass --infant-data FILE",
         "claims": {k: v["holds"] for k, v in verdicts.items()},
         "claims_detail": verdicts,
         "infant_reference": reference(),
@@ -74,8 +106,10 @@ def compare(cfg: Config, first_seed: int, infant_points, store, make_executor, p
 
 def _jsonable(group: dict) -> dict:
     """Ages as strings, NaN as null."""
+
     def fix(x):
         if isinstance(x, dict):
             return {str(k): fix(v) for k, v in x.items()}
         return analysis.json_number(x) if isinstance(x, float) else x
+
     return fix(group)

@@ -6,6 +6,7 @@ Workers return plain results; only this process writes the store, one transactio
 so a study killed at any moment keeps everything finished and, started again, computes only
 the rest. Every job is
 seeded by its own setting, so the numbers do not depend on order, executor or interruptions."""
+
 from __future__ import annotations
 
 import time
@@ -14,13 +15,14 @@ from dataclasses import dataclass
 from tooluse_cli import events
 from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
-from tooluse_cli.study.designs import Cell, LabJob
 from tooluse_cli.store import RunStore, lab_result_key, library_key
+from tooluse_cli.study.designs import Cell, LabJob
 
 
 @dataclass(frozen=True)
 class Task:
     """Learn an infant's library (`library` None, no job), or run one lab job on it."""
+
     cfg_data: dict
     seed: int
     detectors: tuple[str, ...]
@@ -31,6 +33,7 @@ class Task:
 @dataclass(frozen=True)
 class Learned:
     """A task's outcome: an infant's free play."""
+
     seed: int
     library: SkillLibrary
     wall_s: float
@@ -40,6 +43,7 @@ class Learned:
 class Ran:
     """A task's outcome: one lab job, `result` as the store keeps it (the fields
     `store.check_lab_result` checks, an example trace and the job's wall time)."""
+
     seed: int
     job: str
     result: dict
@@ -60,15 +64,28 @@ def run_task(task: Task) -> Learned | Ran:
         library = FreePlay(cfg, task.seed, resolve_detectors(cfg, list(task.detectors)), ex).run()
         return Learned(task.seed, library, round(time.perf_counter() - t0, 2))
     job, library = task.job, task.library
-    skills = [s for s in job.skills if s in library.skills]   # events it never found are absent
-    res = run_infant_lab(cfg, library, skills, lab_strategies(cfg)[job.strategy],
-                         lab_condition(cfg, job.condition), job.sequences, cfg.lab.tests, ex)
+    skills = [s for s in job.skills if s in library.skills]  # events it never found are absent
+    res = run_infant_lab(
+        cfg,
+        library,
+        skills,
+        lab_strategies(cfg)[job.strategy],
+        lab_condition(cfg, job.condition),
+        job.sequences,
+        cfg.lab.tests,
+        ex,
+    )
     wall = round(time.perf_counter() - t0, 2)
     # wall_s is kept with the result (what the study benchmark breaks its time down by); no
     # analysis reads it, so a resumed study's numbers do not depend on it.
-    result = {"seed": task.seed, "skills": skills, "success": res["success"],
-              "mean_actions_to_success": res["mean_actions_to_success"],
-              "example_trace": res["traces"][0] if res["traces"] else [], "wall_s": wall}
+    result = {
+        "seed": task.seed,
+        "skills": skills,
+        "success": res["success"],
+        "mean_actions_to_success": res["mean_actions_to_success"],
+        "example_trace": res["traces"][0] if res["traces"] else [],
+        "wall_s": wall,
+    }
     return Ran(task.seed, job.key(), result, wall)
 
 
@@ -80,13 +97,29 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     runs = conds + L.focus.repeats
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
     check = L.competence.runs // L.competence.check_rounds
-    focus = (L.pibb.updates * L.pibb.samples * runs + (L.final.candidates + 1) * L.final.repeats * runs
-             + check * conds * (L.competence.refocus_limit > 0))
+    focus = (
+        L.pibb.updates * L.pibb.samples * runs
+        + (L.final.candidates + 1) * L.final.repeats * runs
+        + check * conds * (L.competence.refocus_limit > 0)
+    )
     samples = L.extrinsic.samples or L.pibb.samples
-    extrinsic = L.extrinsic.updates * samples * (L.practice.single_condition_repeats
-                                                 + len(cfg.hooked_starts) + conds - 1)
-    return int(L.explore.trials + events_ * focus * (1 + L.competence.refocus_limit / 2) + extrinsic
-               + (events_ + 2) * conds * L.affordance.repeats * (1 + events_))
+    extrinsic = (
+        L.extrinsic.updates
+        * samples
+        * (
+            L.practice.single_condition_repeats
+            + len(cfg.hooked_starts)
+            + L.retrieve.moved_per_update
+            + conds
+            - 1
+        )
+    )
+    return int(
+        L.explore.trials
+        + events_ * focus * (1 + L.competence.refocus_limit / 2)
+        + extrinsic
+        + (events_ + 2) * conds * L.affordance.repeats * (1 + events_)
+    )
 
 
 def lab_job_trials(cfg: Config, job: LabJob) -> int:
@@ -95,8 +128,14 @@ def lab_job_trials(cfg: Config, job: LabJob) -> int:
     return max(1, real * cfg.lab.max_actions // 2)
 
 
-def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, detectors: dict,
-              progress: events.Progress | None = None) -> dict[tuple[int, str], dict]:
+def run_study(
+    cfg: Config,
+    cells: list[Cell],
+    store: RunStore,
+    make_executor,
+    detectors: dict,
+    progress: events.Progress | None = None,
+) -> dict[tuple[int, str], dict]:
     """Runs what the store does not hold yet: first the missing libraries, then the missing
     lab jobs (many small tasks keep every worker busy; the longest, trial and error, go
     first). -> {(seed, job key): result} for every cell."""
@@ -107,37 +146,68 @@ def run_study(cfg: Config, cells: list[Cell], store: RunStore, make_executor, de
     for cell in cells:
         jobs_by_seed.setdefault(cell.seed, {})[cell.job.key()] = cell.job
     lib_keys = {seed: library_key(cfg, seed, names) for seed in jobs_by_seed}
-    result_keys = {(seed, jk): lab_result_key(cfg, lib_keys[seed], jk)
-                   for seed, jobs in jobs_by_seed.items() for jk in jobs}
+    result_keys = {
+        (seed, jk): lab_result_key(cfg, lib_keys[seed], jk)
+        for seed, jobs in jobs_by_seed.items()
+        for jk in jobs
+    }
     stored = store.lab_results(result_keys.values())
-    pending = {seed: [job for jk, job in jobs.items() if result_keys[(seed, jk)] not in stored]
-               for seed, jobs in sorted(jobs_by_seed.items())}
+    pending = {
+        seed: [job for jk, job in jobs.items() if result_keys[(seed, jk)] not in stored]
+        for seed, jobs in sorted(jobs_by_seed.items())
+    }
     pending = {seed: jobs for seed, jobs in pending.items() if jobs}
     libraries = {seed: store.get_library(lib_keys[seed]) for seed in pending}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
     per_library = free_play_trials(cfg, len(names))
-    weight = len(to_learn) * per_library + sum(lab_job_trials(cfg, j) for js in pending.values() for j in js)
-    progress(events.StudyStarted(len(to_learn) + sum(map(len, pending.values())), len(jobs_by_seed),
-                                 len(jobs_by_seed) - len(pending), weight))
+    weight = len(to_learn) * per_library + sum(
+        lab_job_trials(cfg, j) for js in pending.values() for j in js
+    )
+    progress(
+        events.StudyStarted(
+            len(to_learn) + sum(map(len, pending.values())),
+            len(jobs_by_seed),
+            len(jobs_by_seed) - len(pending),
+            weight,
+        )
+    )
     if not pending:
         return {key: stored[rk] for key, rk in result_keys.items()}
     left = {seed: len(jobs) for seed, jobs in pending.items()}
     with make_executor() as ex:
         libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
-        tasks = [Task(data, seed, names, libraries[seed], job)
-                 for seed, jobs in pending.items() for job in jobs]
+        tasks = [
+            Task(data, seed, names, libraries[seed], job)
+            for seed, jobs in pending.items()
+            for job in jobs
+        ]
         tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
         for out in ex.imap_unordered(run_task, tasks):
-            store.put_infant(lib_keys[out.seed], None, {result_keys[(out.seed, out.job)]: (out.job, out.result)})
+            store.put_infant(
+                lib_keys[out.seed], None, {result_keys[(out.seed, out.job)]: (out.job, out.result)}
+            )
             stored[result_keys[(out.seed, out.job)]] = out.result
             left[out.seed] -= 1
-            progress(events.JobDone(out.seed, out.job, out.wall_s, left[out.seed] == 0,
-                                    lab_job_trials(cfg, jobs_by_seed[out.seed][out.job])))
+            progress(
+                events.JobDone(
+                    out.seed,
+                    out.job,
+                    out.wall_s,
+                    left[out.seed] == 0,
+                    lab_job_trials(cfg, jobs_by_seed[out.seed][out.job]),
+                )
+            )
     return {key: stored[rk] for key, rk in result_keys.items()}
 
 
-def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str, ...],
-           progress: events.Progress) -> dict[int, SkillLibrary]:
+def _learn(
+    cfg: Config,
+    seeds: list[int],
+    store: RunStore,
+    ex,
+    names: tuple[str, ...],
+    progress: events.Progress,
+) -> dict[int, SkillLibrary]:
     """Free play of these infants, whole infants side by side on the workers, each stored as it
     finishes (`RunStore.keep_library`)."""
     data, out_libs, weight = cfg.model_dump(mode="json"), {}, free_play_trials(cfg, len(names))
@@ -147,24 +217,42 @@ def _learn(cfg: Config, seeds: list[int], store: RunStore, ex, names: tuple[str,
     return out_libs
 
 
-def ensure_libraries(cfg: Config, seeds: list[int], store: RunStore, make_executor, detectors: dict,
-                     progress: events.Progress | None = None) -> dict[int, SkillLibrary]:
+def ensure_libraries(
+    cfg: Config,
+    seeds: list[int],
+    store: RunStore,
+    make_executor,
+    detectors: dict,
+    progress: events.Progress | None = None,
+) -> dict[int, SkillLibrary]:
     """The infants' libraries: from the store, the missing ones learned whole, side by side on
     the workers. -> {seed: library}"""
     progress = progress or events.ignore
     names = tuple(sorted(detectors))
     libraries = {seed: store.get_library(library_key(cfg, seed, names)) for seed in seeds}
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
-    progress(events.StudyStarted(len(to_learn), len(seeds), len(seeds) - len(to_learn),
-                                 len(to_learn) * free_play_trials(cfg, len(names))))
+    progress(
+        events.StudyStarted(
+            len(to_learn),
+            len(seeds),
+            len(seeds) - len(to_learn),
+            len(to_learn) * free_play_trials(cfg, len(names)),
+        )
+    )
     if to_learn:
         with make_executor() as ex:
             libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
     return libraries
 
 
-def ensure_library(cfg: Config, seed: int, detectors: dict, store: RunStore, make_executor,
-                   progress: events.Progress | None = None) -> tuple[SkillLibrary, bool]:
+def ensure_library(
+    cfg: Config,
+    seed: int,
+    detectors: dict,
+    store: RunStore,
+    make_executor,
+    progress: events.Progress | None = None,
+) -> tuple[SkillLibrary, bool]:
     """One infant's library: from the store, else learned here, its trials spread over the
     workers (free play's own progress), and stored. -> (library, reused)"""
     from tooluse_cli.phases.intrinsic import FreePlay

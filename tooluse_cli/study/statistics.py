@@ -1,4 +1,5 @@
 """Statistics of the study (numpy only): group curves, Pearson r, suddenness, bootstrap CIs."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -33,8 +34,9 @@ def suddenness(curve, min_rise: float = 0.2) -> float:
     return float(gains.max() / total) if total >= min_rise else float("nan")
 
 
-def bootstrap_ci(values, rng: np.random.Generator, n_boot: int = 2000, level: float = 0.95
-                 ) -> tuple[float, float, float]:
+def bootstrap_ci(
+    values, rng: np.random.Generator, n_boot: int = 2000, level: float = 0.95
+) -> tuple[float, float, float]:
     """(mean, low, high): percentile bootstrap CI of the mean of the finite values."""
     v = np.asarray(values, float)
     v = v[np.isfinite(v)]

@@ -8,6 +8,7 @@ touch, a lab job) is computed once, and a finished point is kept in the output d
 an interrupted sweep resumes where it stopped. The measures: `routes` (the two-step structure
 per infant), `lab` (the lab's targets), `study` (the claims of `compare`), each judged by the
 point's `claims.*` (study/measures.py)."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -29,7 +30,7 @@ MEASURES = ("routes", "lab", "study")
 
 @dataclass(frozen=True)
 class Point:
-    settings: tuple[tuple[str, str], ...]     # (key, value as written)
+    settings: tuple[tuple[str, str], ...]  # (key, value as written)
     first_seed: int
 
     @property
@@ -69,13 +70,15 @@ def parse_vary(item: str) -> tuple[str, list[str]]:
     key, sep, raw = item.partition("=")
     key = key.strip()
     if not sep or not key or not raw.strip():
-        raise UserError(f"--vary {item!r}: expected KEY=V1,V2,... (e.g. learning.motor_noise.weight=0.025,0.1)")
+        raise UserError(
+            f"--vary {item!r}: expected KEY=V1,V2,... (e.g. learning.motor_noise.weight=0.025,0.1)"
+        )
     values = split_values(raw)
     if any(v == "" for v in values):
         raise UserError(f"--vary {item!r}: an empty value")
     if len(set(values)) != len(values):
         raise UserError(f"--vary {item!r}: a value given twice")
-    parse_override(f"{key}={values[0]}")        # the --set reader's own errors
+    parse_override(f"{key}={values[0]}")  # the --set reader's own errors
     return key, values
 
 
@@ -103,11 +106,14 @@ def grid(varies: list[tuple[str, list[str]]], seeds: list[int]) -> list[Point]:
 class Plan:
     """A sweep before it runs: every point's config, and the command's own (`base`: the
     workers', the infants per point)."""
+
     base: Config
     configs: dict[Point, Config]
 
 
-def plan(measure: str, vary: list[str], first_seed: str | None, profile, config_file, overrides) -> Plan:
+def plan(
+    measure: str, vary: list[str], first_seed: str | None, profile, config_file, overrides
+) -> Plan:
     """The sweep `tooluse sweep` describes, every point's config checked as `--set` checks one
     (before any work): `vary` as given to --vary, `first_seed` to --first-seed."""
     if measure not in MEASURES:
@@ -129,8 +135,13 @@ def point_configs(points: list[Point], profile, config_file, overrides) -> dict[
 
 
 def point_id(measure: str, cfg: Config, point: Point, infants: int, runs: int) -> str:
-    payload = {"measure": measure, "config": config_to_dict(cfg), "first_seed": point.first_seed,
-               "infants": infants, "runs": runs}
+    payload = {
+        "measure": measure,
+        "config": config_to_dict(cfg),
+        "first_seed": point.first_seed,
+        "infants": infants,
+        "runs": runs,
+    }
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -138,6 +149,7 @@ def point_id(measure: str, cfg: Config, point: Point, infants: int, runs: int) -
 class PointMeasure:
     """One point's measure: its claims (name -> holds), its numbers, each headline measure per
     infant (what the figures plot), and per seed or per claim detail where the measure has it."""
+
     claims: dict[str, bool]
     numbers: dict
     per_infant: dict[str, list[float]]
@@ -148,8 +160,16 @@ class PointMeasure:
         return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
 
 
-def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: int, store,
-                  make_executor, progress=None) -> PointMeasure:
+def measure_point(
+    measure: str,
+    cfg: Config,
+    point: Point,
+    infants: int,
+    runs: int,
+    store,
+    make_executor,
+    progress=None,
+) -> PointMeasure:
     """One point's measure."""
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.study import measures
@@ -158,36 +178,67 @@ def measure_point(measure: str, cfg: Config, point: Point, infants: int, runs: i
     seeds = list(range(point.first_seed, point.first_seed + infants))
     if measure == "routes":
         from tooluse_cli.study.runner import ensure_libraries
+
         libraries = ensure_libraries(cfg, seeds, store, make_executor, detectors, progress)
         per_seed = measures.routes_measure(cfg, libraries, make_executor, runs)
         targets = measures.route_targets(cfg, per_seed)
-        headline = {"best single from far": [v["best_single"] for v in per_seed.values()],
-                    "best hook then R from far": [v["best_hook_then_R"] for v in per_seed.values()],
-                    "R from close": [v["close_R"] for v in per_seed.values()]}
+        headline = {
+            "best single from far": [v["best_single"] for v in per_seed.values()],
+            "best hook then R from far": [v["best_hook_then_R"] for v in per_seed.values()],
+            "R from close": [v["close_R"] for v in per_seed.values()],
+        }
         return PointMeasure(targets["claims"], targets, headline, per_seed=per_seed)
     if measure == "lab":
         lab = measures.lab_measure(cfg, seeds, store, make_executor, detectors, progress)
         rows = lab["per_seed"].values()
-        headline = {f"{name.replace('_', ' ')}, {c}": [r[name][c]["success"] for r in rows]
-                    for name in ("planning_0", "planning_50", "trial_and_error_50") for c in ("close", "far")}
-        return PointMeasure(measures.lab_targets(cfg, lab["mean_success"]), lab["mean_success"], headline,
-                            per_seed=lab["per_seed"])
+        headline = {
+            f"{name.replace('_', ' ')}, {c}": [r[name][c]["success"] for r in rows]
+            for name in ("planning_0", "planning_50", "trial_and_error_50")
+            for c in ("close", "far")
+        }
+        return PointMeasure(
+            measures.lab_targets(cfg, lab["mean_success"]),
+            lab["mean_success"],
+            headline,
+            per_seed=lab["per_seed"],
+        )
     if measure == "study":
         from tooluse_cli.study.pipeline import compare
+
         summary = compare(cfg, point.first_seed, None, store, make_executor, progress)
         ages = summary["ages"]
         young, old = str(ages[0]), str(ages[-1])
-        numbers = {d: {"far_young": g[young]["far"]["mean"], "far_old": g[old]["far"]["mean"],
-                       "close_min": min(g[str(a)]["close"]["mean"] for a in ages),
-                       "suddenness": summary["suddenness"][d]} for d, g in summary["cross_section"].items()}
-        headline = {f"{d}: far at {old} months": [c[old]["far"] for c in summary["longitudinal"][d].values()]
-                    for d in summary["longitudinal"]}
-        return PointMeasure(summary["claims"], numbers, headline, claims_detail=summary["claims_detail"])
+        numbers = {
+            d: {
+                "far_young": g[young]["far"]["mean"],
+                "far_old": g[old]["far"]["mean"],
+                "close_min": min(g[str(a)]["close"]["mean"] for a in ages),
+                "suddenness": summary["suddenness"][d],
+            }
+            for d, g in summary["cross_section"].items()
+        }
+        headline = {
+            f"{d}: far at {old} months": [
+                c[old]["far"] for c in summary["longitudinal"][d].values()
+            ]
+            for d in summary["longitudinal"]
+        }
+        return PointMeasure(
+            summary["claims"], numbers, headline, claims_detail=summary["claims_detail"]
+        )
     raise UserError(f"unknown measure {measure!r} (choose {', '.join(MEASURES)})")
 
 
-def run_sweep(measure: str, points: dict[Point, Config], infants: int, runs: int, store, make_executor,
-              out_dir: Path, progress: events.Progress | None = None) -> dict:
+def run_sweep(
+    measure: str,
+    points: dict[Point, Config],
+    infants: int,
+    runs: int,
+    store,
+    make_executor,
+    out_dir: Path,
+    progress: events.Progress | None = None,
+) -> dict:
     """Every point, resuming from `out_dir/points/` where a finished point is kept."""
     from tooluse_cli.provenance import provenance
 
@@ -203,25 +254,40 @@ def run_sweep(measure: str, points: dict[Point, Config], infants: int, runs: int
             try:
                 row = json.loads(path.read_text())
             except (OSError, ValueError):
-                raise UserError(f"sweep: {path} is not a finished point (damaged); delete it to "
-                                f"recompute that point") from None
+                raise UserError(
+                    f"sweep: {path} is not a finished point (damaged); delete it to "
+                    f"recompute that point"
+                ) from None
             resumed = True
         else:
             t0 = time.perf_counter()
-            result = measure_point(measure, cfg, point, infants, runs, store, make_executor, progress).as_dict()
-            row = {"id": pid, "settings": dict(point.settings), "first_seed": point.first_seed,
-                   "infants": infants, **result, "wall_s": round(time.perf_counter() - t0, 1),
-                   "provenance": provenance(cfg)}
+            result = measure_point(
+                measure, cfg, point, infants, runs, store, make_executor, progress
+            ).as_dict()
+            row = {
+                "id": pid,
+                "settings": dict(point.settings),
+                "first_seed": point.first_seed,
+                "infants": infants,
+                **result,
+                "wall_s": round(time.perf_counter() - t0, 1),
+                "provenance": provenance(cfg),
+            }
             tmp = path.with_suffix(".tmp")
             tmp.write_text(json.dumps(row, indent=1) + "\n")
             tmp.replace(path)
             resumed = False
         rows.append(row)
         progress(events.PointDone(i + 1, len(points), point.label, resumed))
-    return {"measure": measure, "infants": infants, "runs": runs if measure == "routes" else None,
-            "varied": sorted({k for p in points for k, _ in p.settings}),
-            "first_seeds": sorted({p.first_seed for p in points}),
-            "points": rows, "flips": flips(rows)}
+    return {
+        "measure": measure,
+        "infants": infants,
+        "runs": runs if measure == "routes" else None,
+        "varied": sorted({k for p in points for k, _ in p.settings}),
+        "first_seeds": sorted({p.first_seed for p in points}),
+        "points": rows,
+        "flips": flips(rows),
+    }
 
 
 def flips(rows: list[dict]) -> dict[str, list[str]]:
@@ -236,27 +302,42 @@ def flips(rows: list[dict]) -> dict[str, list[str]]:
 
 
 def point_label(row: dict) -> str:
-    return ", ".join([f"{k}={v}" for k, v in row["settings"].items()] + [f"first_seed={row['first_seed']}"])
+    return ", ".join(
+        [f"{k}={v}" for k, v in row["settings"].items()] + [f"first_seed={row['first_seed']}"]
+    )
 
 
 def markdown(summary: dict) -> str:
     rows = summary["points"]
     claims = sorted({c for r in rows for c in r["claims"]})
     keys = summary["varied"] + (["first_seed"] if len(summary["first_seeds"]) > 1 else [])
-    lines = [f"# Sweep: {summary['measure']} (infants per point: {summary['infants']})", "",
-             "Each claim: ✔ holds, ✗ does not, at that point (thresholds: the point's `claims.*`).", "",
-             "| " + " | ".join(keys + claims) + " |", "|" + "---|" * (len(keys) + len(claims))]
+    lines = [
+        f"# Sweep: {summary['measure']} (infants per point: {summary['infants']})",
+        "",
+        "Each claim: ✔ holds, ✗ does not, at that point (thresholds: the point's `claims.*`).",
+        "",
+        "| " + " | ".join(keys + claims) + " |",
+        "|" + "---|" * (len(keys) + len(claims)),
+    ]
     for r in rows:
-        cells = [str(r["settings"].get(k, r["first_seed"] if k == "first_seed" else "")) for k in keys]
+        cells = [
+            str(r["settings"].get(k, r["first_seed"] if k == "first_seed" else "")) for k in keys
+        ]
         cells += ["✔" if r["claims"].get(c) else "✗" for c in claims]
         lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "## Numbers per point", ""]
     for r in rows:
-        spread = "; ".join(f"{name} {np.mean(v):.2f} ± {_se(v):.2f}" for name, v in r["per_infant"].items())
-        lines.append(f"- {point_label(r)}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)")
+        spread = "; ".join(
+            f"{name} {np.mean(v):.2f} ± {_se(v):.2f}" for name, v in r["per_infant"].items()
+        )
+        lines.append(
+            f"- {point_label(r)}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)"
+        )
     lines += ["", "## Claims that flip across the grid", ""]
     if summary["flips"]:
-        lines += [f"- {c}: does not hold at {'; '.join(where)}" for c, where in summary["flips"].items()]
+        lines += [
+            f"- {c}: does not hold at {'; '.join(where)}" for c, where in summary["flips"].items()
+        ]
     else:
         lines.append("- none: every claim holds at every point, or at none")
     return "\n".join(lines) + "\n"
@@ -280,13 +361,24 @@ def figures(summary: dict, out_dir: Path) -> list[Path]:
         for j, name in enumerate(names):
             xs, ms, ses = [], [], []
             for i, value in enumerate(values):
-                pooled = [x for r in summary["points"] if r["settings"][key] == value for x in r["per_infant"][name]]
+                pooled = [
+                    x
+                    for r in summary["points"]
+                    if r["settings"][key] == value
+                    for x in r["per_infant"][name]
+                ]
                 off = (j - (len(names) - 1) / 2) * 0.06
                 ax.scatter([i + off] * len(pooled), pooled, s=8, alpha=0.35, color=f"C{j}")
                 xs.append(i + off), ms.append(np.mean(pooled)), ses.append(_se(pooled))
             ax.errorbar(xs, ms, yerr=ses, fmt="-o", color=f"C{j}", capsize=3, label=name)
-        ax.set(xticks=range(len(values)), xticklabels=values, xlabel=key, ylabel="success rate",
-               ylim=(-0.05, 1.05), title=f"sweep: {summary['measure']}")
+        ax.set(
+            xticks=range(len(values)),
+            xticklabels=values,
+            xlabel=key,
+            ylabel="success rate",
+            ylim=(-0.05, 1.05),
+            title=f"sweep: {summary['measure']}",
+        )
         ax.legend(fontsize=7, loc="best")
         made += save_figure(fig, out_dir / f"sweep_{key.replace('.', '_')}")
     return made

@@ -5,6 +5,7 @@ skills whose imagined outcome is the goal; everything else is left to the afford
 planner with a horizon of one step and no learning: it solves `close` (R) but not `far`, which
 needs two steps. Install with `pip install -e examples/tooluse-lookahead`, then
 `tooluse plugins` lists it and `tooluse test-lab --strategy lookahead` runs it."""
+
 from tooluse_cli import hookimpl
 
 __version__ = "0.1.0"

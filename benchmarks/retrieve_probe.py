@@ -1,0 +1,142 @@
+"""R's learning under a changed practice, without relearning the infants: R learned on its own
+(the infant's exploration, then R: R starts from random actions only, so it is the same
+whichever events an infant has), spliced into a stored full infant, whose routes are then
+measured as the route probe measures them: R from `close`, every other skill `close` affords
+then R, and from the far posture every skill then R (study/measures.infant_routes), beside the
+stored infant's own.
+
+    python benchmarks/retrieve_probe.py --profile paper --seeds 0-9 [--runs 20]
+        [--source-set KEY=VALUE ...] [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
+
+The stored infants are those of the config with `--source-set` (learned first where absent);
+`--set` makes the variant whose R is learned. Writes
+benchmarks/results/retrieve_probe_<profile>.json.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+
+import numpy as np
+
+from common import config, result_path, study_args
+from tooluse_cli.config import load_config
+from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.plugins import resolve_detectors
+from tooluse_cli.provenance import provenance
+from tooluse_cli.store import RunStore
+from tooluse_cli.study.runner import ensure_libraries
+
+KEYS = (
+    "close_R",
+    "close_afforded_then_R",
+    "close_afforded_then_R_min",
+    "best_hook",
+    "best_hook_then_R",
+    "best_single",
+)
+
+
+def probe_task(args) -> dict:
+    """In a worker: one infant's exploration and R under `cfg_data`, spliced into `source`."""
+    from tooluse_cli.executors import InWorker, ensure_world
+    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.study.measures import infant_routes
+
+    cfg_data, source, runs = args
+    cfg = ensure_world(cfg_data).cfg
+    ex = InWorker()
+    play = FreePlay(cfg, source.seed, {}, ex)
+    gate = play.learn_extrinsic(play.explore(), "R")
+    old = source.skills["R"]
+    spliced = dataclasses.replace(
+        source,
+        skills={**source.skills, "R": dataclasses.replace(old, theta=gate.thetas[0], gate=gate)},
+    )
+    new, before = infant_routes(cfg, spliced, ex, runs), infant_routes(cfg, source, ex, runs)
+    return {
+        "seed": source.seed,
+        "R_trials": play.spent.get("R/pibb", 0) + play.spent.get("R/final", 0),
+        "primitives": gate.primitives,
+        **{k: new[k] for k in KEYS},
+        "source": {k: before[k] for k in KEYS},
+    }
+
+
+def main() -> None:
+    def extra(ap):
+        ap.add_argument("--runs", type=int, default=20)
+        ap.add_argument("--source-set", action="append", default=[], metavar="KEY=VALUE")
+
+    args, seeds = study_args(__doc__, extra)
+    cfg = config(args)
+    source_cfg = load_config(args.profile, overrides=args.source_set)
+    t0 = time.perf_counter()
+    sources = ensure_libraries(
+        source_cfg,
+        seeds,
+        RunStore(args.store),
+        lambda: LocalExecutor(source_cfg, args.workers),
+        resolve_detectors(source_cfg, None),
+    )
+    data = cfg.model_dump(mode="json")
+    with LocalExecutor(cfg, args.workers) as ex:
+        done = sorted(
+            ex.imap_unordered(probe_task, [(data, sources[s], args.runs) for s in seeds]),
+            key=lambda r: r["seed"],
+        )
+    per_seed = {str(r.pop("seed")): r for r in done}
+    t = cfg.claims
+    rows = list(per_seed.values())
+
+    def count(key, bound, of=None):
+        return sum((r if of is None else r[of])[key] >= bound for r in rows)
+
+    summary = {
+        "infants": len(rows),
+        "R_from_close_ge": [
+            count("close_R", t.route_close_R_min),
+            count("close_R", t.route_close_R_min, "source"),
+        ],
+        "close_afforded_then_R_ge": [
+            count("close_afforded_then_R_min", t.route_close_pair_min),
+            count("close_afforded_then_R_min", t.route_close_pair_min, "source"),
+        ],
+        "hook_then_R_ge": [
+            count("best_hook_then_R", t.route_pair_min),
+            count("best_hook_then_R", t.route_pair_min, "source"),
+        ],
+        "mean_R_trials": round(float(np.mean([r["R_trials"] for r in rows]))),
+    }
+    for seed, r in per_seed.items():
+        print(
+            seed,
+            f"R close {r['source']['close_R']:.2f} -> {r['close_R']:.2f};",
+            "close X then R",
+            json.dumps(r["source"]["close_afforded_then_R"]),
+            "->",
+            json.dumps(r["close_afforded_then_R"]),
+            f"; far hook {r['source']['best_hook_then_R']:.2f} -> {r['best_hook_then_R']:.2f}",
+            flush=True,
+        )
+    result = {
+        "benchmark": "retrieve_probe",
+        "profile": args.profile,
+        "seeds": seeds,
+        "runs": args.runs,
+        "source_set": args.source_set,
+        "summary": summary,
+        "summary_reads": "[this R, the stored R]",
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
+    out = result_path(args, f"retrieve_probe_{args.profile}")
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps(summary, indent=1))
+
+
+if __name__ == "__main__":
+    main()

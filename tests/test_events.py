@@ -1,0 +1,92 @@
+"""The built-in IM-event classifier and its shaping score on synthetic changes (no rendering):
+each direction, ties, T, the cap, and changes that cannot be read."""
+
+import numpy as np
+import pytest
+
+from tooluse_change_events import TRANSLATION_SHARE, ChangeEventDetector, classify
+from tooluse_cli.perception.change import ChangeObservation
+
+JERK, CAP = 0.015, 0.025
+EMPTY = np.zeros((2, 2), bool)
+
+
+def change(
+    east: float,
+    north: float,
+    *,
+    distance: float = 10.0,
+    residual: float = 0.0,
+    changed: bool = True,
+) -> ChangeObservation:
+    """A change whose toy moved (east, north) metres on the table."""
+    return ChangeObservation(
+        EMPTY, EMPTY, distance, np.array([east, north]), np.array([east, north]), residual, changed
+    )
+
+
+def detector(name: str) -> ChangeEventDetector:
+    return ChangeEventDetector(name, JERK, CAP)
+
+
+@pytest.mark.parametrize(
+    "east, north, expected",
+    [
+        (0.0, 0.03, "N"),
+        (0.0, -0.03, "S"),
+        (0.03, 0.0, "E"),
+        (-0.03, 0.0, "W"),
+        (0.01, 0.04, "N"),
+        (-0.04, 0.02, "W"),
+        (0.02, -0.021, "S"),
+        (0.021, -0.02, "E"),
+    ],
+)
+def test_each_direction_is_the_dominant_axis_of_the_shift(east, north, expected):
+    assert classify(change(east, north), JERK) == expected
+    assert [n for n in "NEWST" if detector(n).detect(change(east, north))] == [expected]
+
+
+def test_a_tie_between_the_axes_is_north_or_south():
+    assert classify(change(0.02, 0.02), JERK) == "N"
+    assert classify(change(-0.02, -0.02), JERK) == "S"
+
+
+def test_t_is_a_change_without_a_translation():
+    assert classify(change(0.0, 0.5 * JERK), JERK) == "T"  # below the jerk shift
+    assert classify(change(0.0, JERK), JERK) == "N"  # at it: a push
+    big = 0.04
+    assert (
+        classify(change(0.0, big, residual=TRANSLATION_SHARE * 10.0 + 0.1), JERK) == "T"
+    )  # tipped
+    assert classify(change(0.0, big, residual=TRANSLATION_SHARE * 10.0), JERK) == "N"
+
+
+@pytest.mark.parametrize("shift", [np.nan, np.inf, -np.inf])
+def test_no_event_when_nothing_changed_or_the_shift_cannot_be_read(shift):
+    assert classify(change(0.0, 0.03, changed=False), JERK) is None
+    assert classify(change(shift, 0.03), JERK) is None
+    assert classify(change(0.03, shift), JERK) is None
+    assert all(detector(n).score(change(shift, 0.03)) == 0.0 for n in "NEWST")
+
+
+def test_the_score_is_the_push_along_minus_half_across_each_up_to_the_cap():
+    s = detector("S")
+    assert s.score(change(0.0, -0.01)) == pytest.approx(0.01)
+    assert s.score(change(0.004, -0.01)) == pytest.approx(0.01 - 0.002)
+    assert s.score(change(0.0, -0.2)) == pytest.approx(CAP)  # a longer push earns no more
+    assert s.score(change(0.2, -0.01)) == pytest.approx(
+        0.01 - 0.5 * CAP
+    )  # sideways counted up to the cap
+    assert s.score(change(0.0, 0.2)) == pytest.approx(-CAP)  # the wrong way, capped too
+    assert detector("E").score(change(0.01, 0.0)) == pytest.approx(0.01)
+    assert detector("W").score(change(0.01, 0.0)) == pytest.approx(-0.01)
+    assert detector("N").score(change(0.0, 0.01)) == pytest.approx(0.01)
+
+
+def test_t_scores_change_without_displacement():
+    t = detector("T")
+    assert t.score(change(0.0, 0.0, distance=6.0)) == pytest.approx(0.03 * 0.5)
+    assert t.score(change(0.0, 0.0, distance=60.0)) == pytest.approx(0.03)  # capped at 12 px
+    assert t.score(change(0.0, JERK + 0.01, distance=12.0)) == pytest.approx(0.03 - 0.01)
+    assert not t.moves_toy and all(detector(n).moves_toy for n in "NEWS")
