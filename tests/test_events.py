@@ -90,3 +90,38 @@ def test_t_scores_change_without_displacement():
     assert t.score(change(0.0, 0.0, distance=60.0)) == pytest.approx(0.03)  # capped at 12 px
     assert t.score(change(0.0, JERK + 0.01, distance=12.0)) == pytest.approx(0.03 - 0.01)
     assert not t.moves_toy and all(detector(n).moves_toy for n in "NEWS")
+
+
+class Outcome:
+    """What an event skill's cost reads of a rollout: the change and the tool's gap."""
+
+    def __init__(self, change, tool_gap):
+        self.change, self.tool_gap = change, tool_gap
+
+
+def s_task(**kw):
+    from tooluse_cli.mind.tasks import EventTask
+
+    return EventTask(
+        "S", detector("S"), push_limit=0.05, holds=True, tool_margin=0.015, shaping_cap=CAP, **kw
+    )
+
+
+def test_gap_shaping_is_a_slope_towards_the_toy_whatever_happened():
+    from tooluse_cli.mind.tasks import BONUS
+
+    shaped, unshaped = s_task(gap_shaping=True, gap_cap=0.1), s_task(gap_shaping=False)
+    nothing = change(0.0, 0.0, changed=False)
+    costs = [shaped.cost(Outcome(nothing, g)) for g in (0.0, 0.015, 0.03, 0.06, 0.115, 0.3, np.inf)]
+    assert costs == pytest.approx(
+        [0.0, 0.0, 0.015, 0.045, 0.1, 0.1, 0.1]
+    )  # beyond the margin, capped
+    assert all(unshaped.cost(Outcome(nothing, g)) == 0.0 for g in (0.0, 0.06, np.inf))
+    push = change(0.0, -0.02)  # S: 2 cm towards the robot
+    at_toy, away = Outcome(push, 0.005), Outcome(push, 0.05)
+    assert shaped.success(at_toy) and not shaped.success(away)
+    assert shaped.cost(at_toy) == pytest.approx(-(0.02 + BONUS))
+    assert shaped.cost(away) == pytest.approx(-0.02 + 0.035)  # the push's shaping, less the gap
+    assert unshaped.cost(away) == 0.0  # the old rule: the shaping undone, floored at nothing
+    drag = Outcome(change(0.0, -0.07), 0.0)  # beyond the push limit
+    assert shaped.cost(drag) == unshaped.cost(drag) == pytest.approx(BONUS + 0.02)

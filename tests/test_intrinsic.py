@@ -422,3 +422,46 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
         (u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb.updates
     )
     assert updates == expected and 2 <= updates <= 6
+
+
+def test_a_replayed_focus_is_the_skill_the_infant_learned(tiny_library, tiny_cfg):
+    """Exploration.replay: one event's focuses from the infant's logged exploration (no
+    exploratory trials run) give exactly the skill its free play learned, its check rates and
+    its trials, as free play is separable by event class."""
+    from tooluse_cli.phases.intrinsic import Exploration
+
+    for name in TINY_DETECTORS:
+        with SerialExecutor(tiny_cfg) as ex:
+            play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, [name]), ex)
+            replayed = Exploration(play).replay(tiny_library.event_log)
+        theta, _, competence = replayed.learned[name]
+        np.testing.assert_array_equal(theta, tiny_library.skills[name].theta)
+        assert competence == tiny_library.skills[name].competence
+        assert not any(k.startswith("explore") for k in play.spent)  # no exploratory trial
+        focus_parts = {
+            k: v for k, v in tiny_library.trials_by_part.items() if k.startswith(f"{name}/")
+        }
+        assert play.spent == focus_parts, (play.spent, focus_parts)
+
+
+def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
+    """learning.retrieve.moved_per_update: R gains a primitive practised from the moved starts
+    (that many drawn each update), and the gate runs it from every moved start."""
+    cfg = load_config(overrides=TINY + ["learning.retrieve.moved_per_update=2"])
+    with SerialExecutor(cfg) as ex:
+        play = FreePlay(cfg, TINY_SEED, {}, ex)
+        explored = play.explore()
+        gate = play.learn_extrinsic(explored, "R")
+    assert gate.primitives == 3
+    moved = {tuple(gate.at(play.practice_states[m].posture)) for m in cfg.moved_starts}
+    close = tuple(gate.at(play.states["close"].posture))
+    hooked = tuple(gate.at(play.practice_states["south_2"].posture))
+    assert len(moved) == 1 and moved.isdisjoint({close, hooked}) and close != hooked
+    # PI^BB's runs: each primitive's starts judged on all its practice starts (close repeated),
+    # then each update's samples from close (repeated), every hooked start, two moved starts.
+    L, k = cfg.learning, max(1, len(explored.extrinsic_start["R"]))
+    n, repeats = L.extrinsic.samples or L.pibb.samples, L.practice.single_condition_repeats
+    hooked_n, moved_n = len(cfg.hooked_starts), len(cfg.moved_starts)
+    assert play.spent["R/pibb"] == (
+        k * (repeats + hooked_n + moved_n) + L.extrinsic.updates * n * (repeats + hooked_n + 2)
+    )

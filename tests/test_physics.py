@@ -363,3 +363,81 @@ def test_a_hook_leaves_the_tool_at_the_toy_as_the_eye_sees_it(world, ik, cfg, co
         ),
     )
     assert away.change.tool_gap > 3 * cfg.learning.event.tool_margin, away.change.tool_gap
+
+
+MOVED = ["n_2", "n_4", "w_2", "w_4", "e_2", "e_4"]
+
+
+def test_moved_starts_are_what_the_scripted_pushes_leave(world, ik, cfg):
+    """config's moved starts are `sim.scripted.solve_moved_starts` today (postures to 0.1 deg,
+    the toy where the push left it, to the mm: regenerate them with `python -m
+    tooluse_cli.sim.scripted` when the scene changes)."""
+    solved = scripted().solve_moved_starts(world, ik)
+    assert set(solved) == set(cfg.moved_starts) == set(MOVED)
+    for name, (q, toy) in solved.items():
+        given = cfg.moved_starts[name]
+        np.testing.assert_allclose(given.posture_deg, q, atol=0.15, err_msg=name)
+        np.testing.assert_allclose(given.toy_xy, toy, atol=0.0015, err_msg=name)
+
+
+@pytest.mark.parametrize("name", MOVED)
+def test_moved_starts_leave_the_toy_pushed_with_the_tool_at_it_clear_and_at_rest(world, cfg, name):
+    """R's moved starts: the toy pushed 2-4 cm north, west or east (within the push limit), the
+    blade within the event margin of it on the side it pushed from, clear of toy and table;
+    holding the posture moves nothing."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.bodies.tool import footprint_gap
+
+    start = condition_state(cfg, name)
+    moved = start.toy.xyz[:2] - np.asarray(cfg.conditions["close"].toy_xy)
+    direction = {"n": (1, 0), "w": (0, 1), "e": (0, -1)}[name[0]]
+    assert 0.015 < moved @ direction < cfg.learning.event.push_limit, moved
+    assert min(world.clearance(start).values()) > 0.001
+    assert footprint_gap(start.posture, start.toy.xyz) <= cfg.learning.event.tool_margin
+    pushed_from = (world.tip_position(start.posture)[:2] - start.toy.xyz[:2]) @ direction
+    assert pushed_from < 0, pushed_from  # the blade on the side the toy was pushed from
+    out = world.run_trial(hold(start), start, images=False)
+    assert np.linalg.norm(out.toy_path - start.toy.xyz, axis=1).max() < 1e-3
+
+
+def test_the_footprint_gap_is_the_blades_distance_to_the_toy(world, cfg):
+    """bodies/tool.footprint_gap, from the arm's posture alone, against Drake's own distance
+    between the robot and the toy: equal (to 1 mm) wherever the blade is what is nearest."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.bodies.tool import footprint_gap
+
+    for name in ["close", *cfg.hooked_starts, *cfg.moved_starts]:
+        start = condition_state(cfg, name)
+        gap = footprint_gap(start.posture, start.toy.xyz)
+        assert abs(gap - world.clearance(start)["toy"]) < 0.001, (name, gap)
+
+
+@pytest.mark.parametrize("condition", FAR)
+def test_a_hook_leaves_the_blade_at_the_toy_by_its_footprint(world, ik, cfg, condition):
+    """The footprint gap after the scripted hook from every far posture is within the event
+    margin, and after a swing that leaves the tool over the table it is not (3x the margin)."""
+    from tooluse_cli.bodies.tool import footprint_gap
+
+    start = world.condition_state(condition)
+    xy = cfg.conditions[condition].toy_xy
+    margin = cfg.learning.event.tool_margin
+    for waypoints, near in (
+        ([(0.04, 0, _UP), (0.037, 0, 0.02)], True),
+        ([(0.04, 0, _UP), (-0.02, -0.15, _UP)], False),
+    ):
+        out = world.run_trial(
+            scripted().path_around(ik, start.posture, xy, waypoints), start, images=False
+        )
+        gap = footprint_gap(out.end.posture, out.end.toy.xyz)
+        assert (gap <= margin) if near else (gap > 3 * margin), (condition, near, gap)
+
+
+def test_every_scripted_push_ends_with_the_blade_at_the_toy_by_its_footprint(outcomes, cfg):
+    from tooluse_cli.bodies.tool import footprint_gap
+
+    margin = cfg.learning.event.tool_margin
+    for kind in ("N", "E", "W", "S"):
+        out = outcomes[kind]
+        assert footprint_gap(out.end.posture, out.end.toy.xyz) <= margin, kind
+    miss = outcomes["miss"]
+    assert footprint_gap(miss.end.posture, miss.end.toy.xyz) > 3 * margin

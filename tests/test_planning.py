@@ -20,9 +20,9 @@ def image(toy, tool):
 FAR = image([1, 0, 0, 0], [0, 0, 0, 1])
 HOOKED = image([1, 0, 0, 0], [0, 1, 0, 0])
 RETRIEVED = image([0, 0, 0, 1], [0, 0, 1, 0])
-# T from FAR moves part of the toy into the goal cell: once far enough (share 0.9), three
-# times not (0.4). No outcome but the first is the goal, yet their blend is (share 0.525).
-T_OUTCOMES = [image([0.1, 0, 0, 0.9], [0, 0, 0, 1])] + [image([0.6, 0, 0, 0.4], [0, 0, 0, 1])] * 3
+# T from FAR moves part of the toy into the goal cell: once in eight runs far enough (share
+# 0.9), else not (0.45). No outcome but the first is the goal, yet their blend is (share 0.52).
+T_OUTCOMES = [image([0.1, 0, 0, 0.9], [0, 0, 0, 1])] + [image([0.55, 0, 0, 0.45], [0, 0, 0, 1])] * 7
 
 
 def goal(img) -> bool:
@@ -48,7 +48,7 @@ def skill(name, rows) -> Skill:
 
 def library() -> SkillLibrary:
     """Two chains from FAR: S (hooks, every time) then R (retrieves from the hook, every time),
-    and T, which retrieves in one of its four outcomes but in the blend of them always."""
+    and T, which retrieves in one of its eight outcomes but in the blend of them always."""
     skills = {
         "S": skill("S", [(FAR, HOOKED)] * 3),
         "R": skill("R", [(HOOKED, RETRIEVED)] * 3 + [(FAR, FAR)] * 3),
@@ -77,24 +77,33 @@ def test_the_hand_made_chains_are_what_they_say():
     rng = np.random.default_rng(1)
     assert lab.imagined_goal(lab.imagine(lab.imagine(FAR, "S"), "R"))
     assert lab.imagined_goal(lab.imagine(FAR, "T"))  # the blend passes ...
-    sampled = [lab.imagined_goal(lab.imagine(FAR, "T", rng)) for _ in range(400)]
-    assert 0.15 < np.mean(sampled) < 0.35  # ... one outcome in four does
+    sampled = [lab.imagined_goal(lab.imagine(FAR, "T", rng)) for _ in range(800)]
+    assert 0.08 < np.mean(sampled) < 0.17  # ... one outcome in eight does
 
 
-@pytest.mark.parametrize("seed", range(5))
-def test_planning_in_the_blend_settles_on_a_chain_that_works_only_there(seed):
-    """What the default planning does wrong on this library (the imagined one-step T)."""
-    lab, q = planned(["lab.planning.model=blend", "lab.planning.alpha_decay=0"], seed=seed)
-    assert first_choice(lab, q) == "T"
+BEFORE = [
+    "lab.planning.model=blend",
+    "lab.alpha=0.5",
+    "lab.q_bias=true",
+]  # the planning of schema 3
+SEEDS = range(20)
 
 
-@pytest.mark.parametrize("seed", range(5))
-def test_planning_prefers_the_chain_that_works_in_what_the_infant_saw(seed):
+def test_planning_in_the_blend_settles_on_a_chain_that_works_only_there():
+    """What planning did before (the blend, a large step, a shared bias): it settles on the
+    imagined one-step T in nearly every draw."""
+    firsts = [first_choice(*planned(BEFORE, 100, seed)) for seed in SEEDS]
+    assert firsts.count("T") >= 18, "".join(firsts)
+
+
+def test_planning_prefers_the_chain_that_works_in_what_the_infant_saw():
     """Planning through the product's defaults imagines outcomes that happened: T's one-step
-    success is as rare as its outcomes, S then R is sure, so the test policy starts with S."""
-    lab, q = planned(["lab.planning.model=sample"], seed=seed)
-    assert first_choice(lab, q) == "S"
-    assert q.value(FAR, "S") > q.value(FAR, "T")
+    success is as rare as its outcomes, S then R is sure, so after 100 sequences the test policy
+    starts with S, in every draw."""
+    for seed in SEEDS:
+        lab, q = planned([], 100, seed)
+        assert first_choice(lab, q) == "S", seed
+        assert q.value(FAR, "S") > q.value(FAR, "T"), seed
 
 
 def test_no_planning_leaves_q_at_zero():

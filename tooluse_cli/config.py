@@ -478,8 +478,10 @@ class PlanningConfig(_Section):
     """Planning in imagination (plugins/tooluse_planning; docs/model.md, The lab)."""
 
     # What a forward model imagines: one of the outcomes it was trained on, drawn by its kernel
-    # weight ("sample", Dyna's sample model), or their kernel-weighted blend ("blend").
-    model: Literal["sample", "blend"] = "blend"
+    # weight ("sample", Dyna's sample model: an imagined chain works as often as it did in what
+    # the infant saw), or their kernel-weighted blend ("blend", which the goal test can pass
+    # where no outcome did).
+    model: Literal["sample", "blend"] = "sample"
     # Imagined sequences choose by the lab's softmax with this weight on Q (unset: the test's
     # `lab.beta_q`): exploration in imagination apart from the test's.
     beta_q: Optional[Annotated[float, Field(ge=0, le=1000)]] = None
@@ -496,11 +498,13 @@ class LabConfig(_Section):
     # Softmax preferences: beta_affordance * affordance + beta_q * Q over the afforded skills.
     beta_affordance: Annotated[float, Field(ge=-1000, le=1000)] = 2.0
     beta_q: Annotated[float, Field(ge=-1000, le=1000)] = 8.0
-    alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
+    # Q-learning's step size (on unit-norm features: the share of the TD error corrected at the
+    # image updated) and discount.
+    alpha: Annotated[float, Field(gt=0, le=1)] = 0.1
     gamma: Annotated[float, Field(gt=0, le=1)] = 0.9
-    # Q's features: the unit-norm abstraction and a bias feature shared by every image (true),
-    # or the abstraction alone (false).
-    q_bias: bool = True
+    # Q's features: the unit-norm abstraction alone (false), or with a bias feature shared by
+    # every image (true: an update at one image moves every image's Q by at least half as much).
+    q_bias: bool = False
     motor_noise: bool = True
     # The imagined goal test counts the toy's cells in the area square grown by this (m), where
     # its errors against the real reward balance (benchmarks/goal_test.py; docs/model.md, The lab).

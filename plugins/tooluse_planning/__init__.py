@@ -1,10 +1,14 @@
 """Built-in lab strategy `planning`: Dyna-style planning through the forward models.
 
 Before acting, `sequences` imagined sequences start from the condition's image; each step
-chooses a skill by the lab's softmax rule on the imagined image, imagines its outcome with the
-skill's forward model, gets reward 1 when the imagined image matches the goal (the toy in the
-area) and updates Q on the imagined transition. No simulation: imagination is free of motor
-noise, which is why it learns faster than trial and error (paper Section III-B)."""
+chooses a skill by the lab's softmax rule on the imagined image (`lab.planning.beta_q` on Q),
+imagines its outcome with the skill's forward model, gets reward 1 when the imagined image
+matches the goal (the toy in the area) and updates Q on the imagined transition. The imagined
+outcome is one the infant saw, drawn by its kernel weight (`lab.planning.model` = sample: an
+imagined chain works as often as it did in free play), so Q converges to the chains that work
+for real rather than locking onto one that works only in a blend of outcomes (docs/model.md, The
+lab). No simulation: imagination is free of motor noise, which is why it learns faster than
+trial and error (paper Section III-B)."""
 
 from __future__ import annotations
 

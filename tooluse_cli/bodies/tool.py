@@ -23,6 +23,11 @@ def blade_corners(posture: np.ndarray) -> np.ndarray:
     return local @ X[:3, :3].T + X[:3, 3]
 
 
+def _cross(o, a, b) -> float:
+    """The z of (a - o) x (b - o): > 0 when o -> a -> b turns counter-clockwise."""
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
 def _hull(points: np.ndarray) -> np.ndarray:
     """The convex hull of 2-D points, counter-clockwise (Andrew's monotone chain)."""
     pts = sorted(map(tuple, np.round(points, 12)))
@@ -30,10 +35,7 @@ def _hull(points: np.ndarray) -> np.ndarray:
     def half(seq):
         out: list[tuple] = []
         for p in seq:
-            while (
-                len(out) >= 2
-                and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0
-            ):
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
                 out.pop()
             out.append(p)
         return out[:-1]
