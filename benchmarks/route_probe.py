@@ -1,5 +1,6 @@
-"""The two-step structure per infant (MODEL.md §3a), in seconds instead of a lab run's minutes:
-from the lab's far posture every single skill and every (skill, R) pair, from `close` R alone,
+"""The two-step structure per infant (docs/model.md), in seconds instead of a lab run's
+minutes: from the lab's far posture every single skill and every (skill, R) pair, from `close` R
+and every other skill `close` affords followed by R,
 each on `--runs` noisy executions (phases/routes.py, study/measures.py), and what the far
 conditions afford; the targets' thresholds are `claims.route_*`.
 

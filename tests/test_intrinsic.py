@@ -322,8 +322,8 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
 
 
 def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cfg):
-    """MODEL.md §3: R's parameters are gated primitives, one DMP learned from `close` and one
-    from the hooked starts; an execution runs the one practised nearest its start posture. The
+    """docs/model.md, R and P: R's parameters are gated primitives, one DMP learned from `close` and
+    one from the hooked starts; an execution runs the one practised nearest its start posture. The
     library still holds one skill R (one affordance, one forward model)."""
     from tooluse_cli.bodies.state import condition_state
     from tooluse_cli.motor import parameters_at

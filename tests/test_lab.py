@@ -211,6 +211,21 @@ def test_a_failing_strategy_is_named(tiny_cfg, tiny_library, ex):
         run_condition(lab(tiny_cfg, tiny_library, ex), Broken(), "close", 1, 1)
 
 
+@pytest.mark.sim
+def test_a_failing_strategy_keeps_its_traceback_under_debug(
+    tiny_cfg, tiny_library, ex, monkeypatch
+):
+    class Broken:
+        name = "broken"
+
+        def learn(self, lab, condition, sequences, q):
+            raise ZeroDivisionError("oops")
+
+    monkeypatch.setenv("TOOLUSE_DEBUG", "1")
+    with pytest.raises(ZeroDivisionError, match="oops"):
+        run_condition(lab(tiny_cfg, tiny_library, ex), Broken(), "close", 1, 1)
+
+
 @pytest.fixture(scope="module")
 def stored_library(tiny_library, tmp_path_factory):
     path = tmp_path_factory.mktemp("lib") / "infant0"

@@ -231,3 +231,32 @@ def test_a_held_key_lock_makes_a_writer_wait_and_a_killed_holder_releases_it(tmp
     assert store.put_library(key, second) is False  # the second writer's copy is not kept
     assert store.keep_library(key, second).seed == 3 and store.get_library(key).seed == 3
     assert store.check() == []
+
+
+@pytest.mark.parametrize(
+    "break_it, message",
+    [
+        (lambda m: m.update(skills=["S", "R"]), "skills: not a table"),
+        (lambda m: m["skills"].update(S=3), "skill S: not a table"),
+        (lambda m: m.update(provenance="x"), "provenance: not a table"),
+    ],
+)
+def test_a_library_whose_tables_are_not_tables_is_corrupt(tmp_path, break_it, message):
+
+    _library().save(tmp_path / "lib")
+    meta = json.loads((tmp_path / "lib" / "library.json").read_text())
+    break_it(meta)
+    (tmp_path / "lib" / "library.json").write_text(json.dumps(meta))
+    with pytest.raises(UserError, match=f"is corrupt: missing or bad {message}"):
+        SkillLibrary.load(tmp_path / "lib")
+
+
+def test_a_bug_in_loading_is_not_reported_as_a_corrupt_library(tmp_path, monkeypatch):
+    _library().save(tmp_path / "lib")
+
+    def buggy(cls, meta, arrays):
+        return None.no_such_attribute
+
+    monkeypatch.setattr(SkillLibrary, "_from", classmethod(buggy))
+    with pytest.raises(AttributeError):
+        SkillLibrary.load(tmp_path / "lib")

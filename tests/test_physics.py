@@ -341,7 +341,7 @@ def test_a_rake_pressed_into_the_table_stays_on_it(world, cfg):
 
 @pytest.mark.parametrize("condition", FAR)
 def test_a_hook_leaves_the_tool_at_the_toy_as_the_eye_sees_it(world, ik, cfg, condition):
-    """MODEL.md §3: a directional event skill must end with the tool at the toy (within
+    """docs/model.md, Costs: a directional event skill must end with the tool at the toy (within
     `learning.event.tool_margin`, as the eye sees it): the scripted hook from every far posture
     does, and a swing that leaves the tool over the table does not."""
     from tooluse_cli.phases.rollouts import rollout_of

@@ -138,7 +138,20 @@ def study(tmp_path_factory):
         *SET,
     )
     assert out.returncode == 0, out.stderr
+    (root / "stderr.txt").write_text(out.stderr)
     return root, json.loads((root / "out" / "summary.json").read_text())
+
+
+@pytest.mark.sim
+def test_without_a_terminal_the_study_prints_progress_lines(study):
+    """Run from a script (stderr not a terminal), compare says what it does: the work to do,
+    each infant learned, the lab jobs with the time left."""
+    root, _ = study
+    lines = (root / "stderr.txt").read_text().splitlines()
+    assert any("to do:" in line and "expected trials" in line for line in lines), lines
+    learned = [line for line in lines if " learned in " in line]
+    assert len(learned) == 2 and all("libraries learned" in line for line in learned), lines
+    assert any("lab jobs done" in line and "infants done 2/2" in line for line in lines), lines
 
 
 @pytest.mark.sim

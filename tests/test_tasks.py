@@ -48,9 +48,9 @@ def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
 
 @pytest.mark.sim
 def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, ik, cfg):
-    """N's cost (MODEL.md §3): a push north that ends with the tool at the toy earns the bonus;
-    a push the wrong way (south) costs no more than a miss, so a skill whose event comes from some
-    conditions only is not pushed to do nothing; a run that moves the toy further than
+    """N's cost (docs/model.md, Costs): a push north that ends with the tool at the toy earns the
+    bonus; a push the wrong way (south) costs no more than a miss, so a skill whose event comes from
+    some conditions only is not pushed to do nothing; a run that moves the toy further than
     `learning.event.push_limit` fails its event and costs at least the bonus plus what it goes
     beyond (an event skill is a push, not a retrieval), and one that ends with the tool away from
     the toy produces no event."""

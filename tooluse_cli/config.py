@@ -361,10 +361,12 @@ class RetrieveConfig(_Section):
     gated: bool = True
     # With one DMP for every start: `close` counted this many times among them.
     close_weight: Annotated[int, Field(ge=1, le=10)] = 4
-    # With gated primitives, a third practised from the `moved_starts` (the toy moved with the
+    # With gated primitives, R practises also from the `moved_starts` (the toy moved with the
     # tool, as an event skill leaves it from `close`), this many of them drawn each update from
-    # the infant's stream (0: none, two primitives).
+    # the infant's stream (0: not at all), with the primitive of `close`, of the hooked starts,
+    # or one of their own ("moved").
     moved_per_update: Annotated[int, Field(ge=0, le=20)] = 0
+    moved_with: Literal["close", "hooked", "moved"] = "moved"
 
 
 class PracticeConfig(_Section):

@@ -129,7 +129,10 @@ def study_progress(console: Console, label: str):
                         status=f"infants done {count['infants']}/{count['of']} | "
                         f"infant {seed}: {job}",
                     )
-                    text, milestone = f"lab job {count['jobs']} done (infant {seed}: {job})", False
+                    text, milestone = (
+                        f"lab job {count['jobs']} done (infant {seed}: {job})",
+                        finished,
+                    )
                 case events.PointDone(done=done, points=n, label=point, resumed=resumed):
                     bar.update(task, description=f"{label} (point {done}/{n} done)")
                     text = (

@@ -221,7 +221,7 @@ class SkillLibrary:
         try:
             library = cls._from(meta, arrays)
             library.validate()
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:  # a bug's AttributeError is not "corrupt"
             raise UserError(
                 f"skill library at {directory} is corrupt: missing or bad {exc}"
             ) from None
@@ -329,7 +329,8 @@ class SkillLibrary:
             )
 
         skills = {}
-        for name, s in meta["skills"].items():
+        for name, s in _table(meta["skills"], "skills").items():
+            s = _table(s, f"skill {name}")
             bw = s["bandwidth"]
             skills[name] = Skill(
                 name=name,
@@ -364,8 +365,15 @@ class SkillLibrary:
             exploration_tips={
                 k[len(prefix[1]) :]: v for k, v in arrays.items() if k.startswith(prefix[1])
             },
-            provenance=dict(meta.get("provenance", {})),
+            provenance=dict(_table(meta.get("provenance", {}), "provenance")),
             affordance_threshold=float(meta["affordance_threshold"]),
             diverged_trials=int(meta.get("diverged_trials", 0)),
             trials_by_part=dict(meta.get("trials_by_part", {})),
         )
+
+
+def _table(value, what: str) -> dict:
+    """A JSON object of a stored library, or TypeError (a corrupt file, not a bug)."""
+    if not isinstance(value, dict):
+        raise TypeError(f"{what}: not a table")
+    return value

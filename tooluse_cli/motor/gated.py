@@ -1,4 +1,5 @@
-"""A skill's motor primitives gated by where it starts (a mixture of DMPs, MODEL.md §3).
+"""A skill's motor primitives gated by where it starts (a mixture of DMPs;
+docs/model.md, R and P).
 
 R practises from two kinds of start, `close` and the hooked starts a hooking skill leaves, and one
 DMP for both only traded one for the other (docs/model.md, R). So R keeps one DMP per kind of

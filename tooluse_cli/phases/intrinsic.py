@@ -130,22 +130,24 @@ class FreePlay:
         seen_in: list[str] | None = None,
         attempt: int = 0,
         samples: int | None = None,
-        draw: int | None = None,
+        draw: tuple[list[str], int] | None = None,
     ) -> np.ndarray:
         """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
         random stream (one per attempt: a refocus is a new one) makes it independent of which
         other skills the infant learns.
         seen_in: the condition each start was run from when it produced the event; PI^BB then
         practises the chosen start's condition `learning.focus.repeats` more times per sample.
-        draw: each update practises this many of `conditions`, drawn from the skill's stream
-        (the start and the final choice are judged on all of them)."""
+        draw: (pool, k): each update practises `conditions` and k of `pool`, drawn from the
+        skill's stream (the start and the final choice are judged on all of them)."""
         # The first attempt keeps the stream a skill always had (so refocus_limit 0 learns the
         # libraries learned before refocusing existed).
         rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
+        pool, k_drawn = draw or ([], 0)
+        fixed, conditions = list(conditions), list(conditions) + list(pool)
         start_costs = self._evaluate(task, np.array(starts), conditions, rng)
         k = int(np.argmin(start_costs))
         if seen_in is not None:
-            conditions = [seen_in[k]] * self.L.focus.repeats + list(conditions)
+            conditions = [seen_in[k]] * self.L.focus.repeats + conditions
         evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
         opt = PIBB(
             evaluated[0][1],
@@ -162,9 +164,8 @@ class FreePlay:
             practised = (
                 conditions
                 if draw is None
-                else [
-                    conditions[i] for i in sorted(rng.choice(len(conditions), draw, replace=False))
-                ]
+                else fixed
+                + [pool[i] for i in sorted(rng.choice(len(pool), k_drawn, replace=False))]
             )
             costs = self._evaluate(task, thetas, practised, rng)
             opt.tell(costs)
@@ -259,23 +260,28 @@ class FreePlay:
                 L.extrinsic.updates,
                 samples=L.extrinsic.samples,
             )
-        hooked, moved = list(self.cfg.hooked_starts), list(self.cfg.moved_starts)
-        kinds = [["close"], hooked] + ([moved] if L.retrieve.moved_per_update else [])
+        # Each primitive: (its fixed practice starts, moved starts drawn each update).
+        moved, k = list(self.cfg.moved_starts), L.retrieve.moved_per_update
+        kinds = {"close": (["close"], []), "hooked": (list(self.cfg.hooked_starts), [])}
+        if k:
+            where = L.retrieve.moved_with
+            kinds[where] = (kinds[where][0] if where in kinds else [], moved)
         primitives = [
             self.learn(
                 task,
                 starts,
-                where,
+                fixed,
                 L.extrinsic.updates,
-                attempt=k,
+                attempt=i,
                 samples=L.extrinsic.samples,
-                draw=L.retrieve.moved_per_update if where is moved else None,
+                draw=(pool, k) if pool else None,
             )
-            for k, where in enumerate(kinds)
+            for i, (fixed, pool) in enumerate(kinds.values())
         ]
+        practised = [fixed + pool for fixed, pool in kinds.values()]
         return GatedPrimitives(
-            np.array([self.practice_states[c].posture for where in kinds for c in where]),
-            np.array([theta for theta, where in zip(primitives, kinds) for _ in where]),
+            np.array([self.practice_states[c].posture for starts_ in practised for c in starts_]),
+            np.array([theta for theta, starts_ in zip(primitives, practised) for _ in starts_]),
         )
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):

@@ -299,6 +299,10 @@ def run_condition(
     except UserError:
         raise
     except Exception as exc:
+        from tooluse_cli.plugins import debug
+
+        if debug():  # TOOLUSE_DEBUG=1: the strategy's own traceback, for whoever writes it
+            raise
         raise UserError(
             f"lab strategy {strategy.name!r} failed: {type(exc).__name__}: {exc}"
         ) from None
