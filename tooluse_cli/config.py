@@ -275,13 +275,13 @@ class CompetenceConfig(_Section):
     refocuses run out (docs/model.md, Free play)."""
 
     # Further focuses at most (0: inhibited after the first, no check run).
-    refocus_limit: Annotated[int, Field(ge=0, le=100)] = 10
+    refocus_limit: Annotated[int, Field(ge=0, le=100)] = 1
     # Noisy check runs per condition, and the rounds they run in (a condition stops once the
     # threshold is settled for it; 1: all at once).
     runs: Count = 20
     rounds: Count = 4
     # The success rate (of `over`) at which the event is inhibited.
-    threshold: Annotated[float, Field(gt=0, le=1)] = 0.9
+    threshold: Annotated[float, Field(gt=0, le=1)] = 0.8
     # Whose rate: the best condition's ("best") or the best far condition's ("far").
     over: Literal["best", "far"] = "far"
 
@@ -333,12 +333,12 @@ class EventConfig(_Section):
     # How that gap is measured: between the blade's footprint on the table (from the arm's
     # posture) and the toy's ("footprint", bodies/tool.py), or between the tip's and the toy's
     # masks as the eye sees them, back-projected at the toy's mid height ("eye").
-    gap: Literal["footprint", "eye"] = "eye"
+    gap: Literal["footprint", "eye"] = "footprint"
     # A directional skill's cost counts the gap beyond the margin (up to `gap_cap`, m) whether
     # or not the event fired, a slope towards ending at the toy from every condition (true); or
     # the gap only undoes a push's shaping (false).
-    gap_shaping: bool = False
-    gap_cap: Annotated[float, Field(gt=0, le=1)] = 0.1
+    gap_shaping: bool = True
+    gap_cap: Annotated[float, Field(gt=0, le=1)] = 0.03
 
 
 class ExtrinsicConfig(_Section):
