@@ -68,14 +68,25 @@ def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, i
     }
     north, south = seen_shift(rs["N"].change), seen_shift(rs["S"].change)
     assert 0.05 < north < 0.08 and south > 0.08  # the scripted N pushes ~6 cm, S drags ~10
-    assert rs["N"].change.tool_gap <= cfg.learning.event.tool_margin < rs["miss"].change.tool_gap
+    margin = cfg.learning.event.tool_margin
+    # the tool's gap to the toy, on the blade's footprint (the default) as by the eye
+    assert rs["N"].tool_gap <= margin < rs["miss"].tool_gap
+    assert rs["N"].change.tool_gap <= margin < rs["miss"].change.tool_gap
 
     def task(c):
         return make_tasks(c, resolve_detectors(c, ["N"]))["N"]
 
     default, roomy = task(cfg), task(load_config(overrides=["learning.event.push_limit=0.08"]))
     assert roomy.success(rs["N"]) and roomy.cost(rs["N"]) < -BONUS
-    assert roomy.cost(rs["miss"]) == 0.0 and not roomy.success(rs["miss"])
+    # a miss moves nothing; with gap shaping it costs the gap beyond the margin, up to the cap
+    cap = cfg.learning.event.gap_cap
+    assert not roomy.success(rs["miss"]) and roomy.cost(rs["miss"]) == pytest.approx(cap)
+    unshaped = task(
+        load_config(
+            overrides=["learning.event.push_limit=0.08", "learning.event.gap_shaping=false"]
+        )
+    )
+    assert unshaped.cost(rs["miss"]) == 0.0
     assert roomy.cost(rs["S"]) == pytest.approx(BONUS + south - 0.08)
     # the default limit (5 cm) makes the same push a drag: no event, the bonus as a cost
     assert not default.success(rs["N"])
@@ -85,5 +96,5 @@ def test_an_event_skill_pushes_with_the_tool_and_a_drag_fails_its_event(world, i
         BONUS + 10 * (north - cfg.learning.event.push_limit)
     )
     # the same push ending with the tool 5 cm from the toy: no event, and no bonus
-    away = dataclasses.replace(rs["N"], change=dataclasses.replace(rs["N"].change, tool_gap=0.05))
+    away = dataclasses.replace(rs["N"], tool_gap=0.05)
     assert not roomy.success(away) and roomy.cost(away) > roomy.cost(rs["N"]) + BONUS

@@ -3,6 +3,7 @@ a log file) a short line now and then, so that a log shows the work moving."""
 
 from __future__ import annotations
 
+import threading
 import time
 from contextlib import contextmanager
 
@@ -19,23 +20,56 @@ from rich.progress import (
 from tooluse_cli import events
 
 LINE_EVERY_S = 30.0  # without a terminal: at most one line this often, besides milestones
+HEARTBEAT_S = 60.0  # ... and at least one this often, while the work goes on between events
 
 
 class _Lines:
-    """Plain progress lines for a console that is not a terminal: every milestone, and the
-    rest at most every LINE_EVERY_S seconds."""
+    """Plain progress lines for a console that is not a terminal: every milestone, the rest at
+    most every LINE_EVERY_S seconds, and the last status again when HEARTBEAT_S pass without a
+    line (an infant's free play runs for minutes between events)."""
 
     def __init__(self, console: Console, label: str):
         self.console, self.label = console, label
         self.t0 = self.last = time.monotonic()
+        self.status = "starting"
+        self._lock = threading.Lock()
+        self._done = threading.Event()
+        self._beat = threading.Thread(target=self._heartbeat, daemon=True)
+        self._beat.start()
 
     def say(self, text: str, milestone: bool = False) -> None:
-        now = time.monotonic()
-        if milestone or now - self.last >= LINE_EVERY_S:
-            self.last = now
-            self.console.print(
-                f"{self.label} [{_clock(now - self.t0)}] {text}", highlight=False, soft_wrap=True
-            )
+        with self._lock:
+            self.status = text
+            now = time.monotonic()
+            if milestone or now - self.last >= LINE_EVERY_S:
+                self._print(now, text)
+
+    def _print(self, now: float, text: str) -> None:
+        self.last = now
+        self.console.print(
+            f"{self.label} [{_clock(now - self.t0)}] {text}", highlight=False, soft_wrap=True
+        )
+
+    def _heartbeat(self) -> None:
+        while not self._done.wait(1.0):
+            with self._lock:
+                now = time.monotonic()
+                if now - self.last >= HEARTBEAT_S:
+                    self._print(now, f"working: {self.status}")
+
+    def close(self) -> None:
+        self._done.set()
+        self._beat.join()
+
+
+@contextmanager
+def _lines_unless_terminal(console: Console, label: str):
+    lines = None if console.is_terminal else _Lines(console, label)
+    try:
+        yield lines
+    finally:
+        if lines is not None:
+            lines.close()
 
 
 def _clock(seconds: float) -> str:
@@ -54,8 +88,10 @@ def free_play_progress(console: Console, budget: int, label: str = "free play"):
         TextColumn("{task.fields[status]}"),
         TimeElapsedColumn(),
     )
-    lines = None if console.is_terminal else _Lines(console, label)
-    with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
+    with (
+        _lines_unless_terminal(console, label) as lines,
+        Progress(*columns, console=console, disable=not console.is_terminal) as bar,
+    ):
         task = bar.add_task(label, total=budget, status="")
 
         def update(event: events.Event) -> None:
@@ -96,8 +132,10 @@ def study_progress(console: Console, label: str):
         TimeRemainingColumn(),
         TextColumn("{task.fields[status]}"),
     )
-    lines = None if console.is_terminal else _Lines(console, label)
-    with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
+    with (
+        _lines_unless_terminal(console, label) as lines,
+        Progress(*columns, console=console, disable=not console.is_terminal) as bar,
+    ):
         task = bar.add_task(label, total=None, status="")
         count = {"infants": 0, "of": 0, "libraries": 0, "jobs": 0, "weight": 0, "done": 0}
 
