@@ -370,8 +370,6 @@ VERDICT_MARK = {
 
 def sweep_table(summary: dict, out_dir: Path) -> list:
     """What `sweep` prints: one row a point, each claim ✔/✗, then which claims flip."""
-    from tooluse_cli.study.sweep import point_label
-
     table = Table(
         title=f"Sweep: {summary['measure']}, infants per point: {summary['infants']} "
         f"({out_dir / 'sweep.md'})"
@@ -381,7 +379,7 @@ def sweep_table(summary: dict, out_dir: Path) -> list:
         table.add_column(col, overflow="fold")
     for r in summary["points"]:
         table.add_row(
-            point_label(r), *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims)
+            r["label"], *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims)
         )
     return [table] + [
         f"flips: {c} (does not hold at {'; '.join(where)})" for c, where in summary["flips"].items()

@@ -277,7 +277,7 @@ def run_sweep(
             tmp.write_text(json.dumps(row, indent=1) + "\n")
             tmp.replace(path)
             resumed = False
-        rows.append(row)
+        rows.append({**row, "label": point.label})  # what tables and lists call the point
         progress(events.PointDone(i + 1, len(points), point.label, resumed))
     return {
         "measure": measure,
@@ -297,14 +297,8 @@ def flips(rows: list[dict]) -> dict[str, list[str]]:
     for c in names:
         held = [bool(r["claims"].get(c)) for r in rows]
         if any(held) and not all(held):
-            out[c] = [point_label(r) for r, h in zip(rows, held) if not h]
+            out[c] = [r["label"] for r, h in zip(rows, held) if not h]
     return out
-
-
-def point_label(row: dict) -> str:
-    return ", ".join(
-        [f"{k}={v}" for k, v in row["settings"].items()] + [f"first_seed={row['first_seed']}"]
-    )
 
 
 def markdown(summary: dict) -> str:
@@ -331,7 +325,7 @@ def markdown(summary: dict) -> str:
             f"{name} {np.mean(v):.2f} ± {_se(v):.2f}" for name, v in r["per_infant"].items()
         )
         lines.append(
-            f"- {point_label(r)}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)"
+            f"- {r['label']}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)"
         )
     lines += ["", "## Claims that flip across the grid", ""]
     if summary["flips"]:
