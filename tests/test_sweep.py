@@ -7,7 +7,7 @@ import pytest
 
 from tests.settings import TINY, TINY_SEED
 from tests.test_cli import tooluse
-from tooluse_cli.study.sweep import flips, parse_vary, split_values
+from tooluse_cli.study.sweep import Point, flips, parse_vary, split_values
 
 SETS = [a for item in TINY for a in ("--set", item)]
 
@@ -44,8 +44,8 @@ def test_values_split_at_top_level_commas_only():
 
 def test_a_claim_flips_where_its_threshold_is_not_met():
     rows = [
-        {"settings": {"k": "1"}, "first_seed": 0, "claims": {"a": True, "b": True}},
-        {"settings": {"k": "2"}, "first_seed": 0, "claims": {"a": False, "b": True}},
+        {"label": Point((("k", "1"),), 0).label, "claims": {"a": True, "b": True}},
+        {"label": Point((("k", "2"),), 0).label, "claims": {"a": False, "b": True}},
     ]
     assert flips(rows) == {"a": ["k=2, first_seed=0"]}
 
