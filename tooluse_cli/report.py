@@ -378,9 +378,7 @@ def sweep_table(summary: dict, out_dir: Path) -> list:
     for col in ("point", *claims):
         table.add_column(col, overflow="fold")
     for r in summary["points"]:
-        table.add_row(
-            r["label"], *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims)
-        )
+        table.add_row(r["label"], *("[green]✔" if r["claims"].get(c) else "[red]✗" for c in claims))
     return [table] + [
         f"flips: {c} (does not hold at {'; '.join(where)})" for c, where in summary["flips"].items()
     ]

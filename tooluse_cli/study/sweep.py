@@ -324,9 +324,7 @@ def markdown(summary: dict) -> str:
         spread = "; ".join(
             f"{name} {np.mean(v):.2f} ± {_se(v):.2f}" for name, v in r["per_infant"].items()
         )
-        lines.append(
-            f"- {r['label']}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)"
-        )
+        lines.append(f"- {r['label']}: {spread} (mean ± s.e. over infants; {r['wall_s']:.0f} s)")
     lines += ["", "## Claims that flip across the grid", ""]
     if summary["flips"]:
         lines += [
