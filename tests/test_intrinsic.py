@@ -243,15 +243,29 @@ def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg
         tiny_library.for_detectors(["N"])
 
 
-def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
+class EndNear:
+    """A cost with a known best: how far (rad) the arm ends from `posture`. A DMP ends at its
+    goal whatever its start, so the vector aiming there is the cheaper on any noisy run."""
+
+    name = "end-near"
+
+    def __init__(self, posture):
+        self.posture = np.asarray(posture)
+
+    def cost(self, r) -> float:
+        return float(np.linalg.norm(r.end.posture - self.posture))
+
+
+def test_the_skill_kept_is_checked_on_fresh_runs(tiny_cfg):
     """A parameter vector whose one evaluation was lucky (here: a cost it never earned) is not
     kept when fresh noisy runs show a better candidate; with final_candidates = 0 it is."""
     with SerialExecutor(tiny_cfg) as ex:
         fp = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
-        task, works = fp.tasks["S"], serial_library.skills["S"].theta
+        task = EndNear(fp.states["close"].posture)
         conditions = list(fp.states)
-        still = np.r_[np.zeros(70), fp.states["close"].posture]  # holds still: moves nothing
-        lucky = [(-10.0, still), (0.0, works)]
+        works = np.r_[np.zeros(70), fp.states["close"].posture]  # goes to `close`'s posture
+        away = np.r_[np.zeros(70), fp.states["far_side"].posture]
+        lucky = [(-10.0, away), (0.0, works)]
         rng = np.random.default_rng(0)
         assert np.array_equal(fp._choose(task, lucky, works, conditions, rng), works)
         trials = fp.trials
@@ -261,7 +275,7 @@ def test_the_skill_kept_is_checked_on_fresh_runs(serial_library, tiny_cfg):
             resolve_detectors(tiny_cfg, TINY_DETECTORS),
             ex,
         )
-        assert np.array_equal(unchecked._choose(task, lucky, still, conditions, rng), still)
+        assert np.array_equal(unchecked._choose(task, lucky, works, conditions, rng), away)
     assert trials == 2 * len(conditions) and unchecked.trials == 0
 
 

@@ -21,7 +21,16 @@ from tooluse_cli.cli.common import (
     skill_names,
     write_json,
 )
-from tooluse_cli.cli.options import MAX_SEED, ConfigOpt, ProfileOpt, SetOpt, StoreOpt, WorkersOpt
+from tooluse_cli.cli.options import (
+    MAX_SEED,
+    ConfigOpt,
+    LibraryOpt,
+    LibrarySeedOpt,
+    ProfileOpt,
+    SetOpt,
+    StoreOpt,
+    WorkersOpt,
+)
 from tooluse_cli.errors import UserError
 
 
@@ -50,16 +59,8 @@ def replay(
             "--condition", help="A condition or hooked start (default: the lab's far one)."
         ),
     ] = None,
-    library: Annotated[
-        Optional[str],
-        typer.Option("--library", help="A skill library: its directory or store key."),
-    ] = None,
-    seed: Annotated[
-        Optional[int],
-        typer.Option(
-            "--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store)."
-        ),
-    ] = None,
+    library: LibraryOpt = None,
+    seed: LibrarySeedOpt = None,
     noise_run: Annotated[
         Optional[int],
         typer.Option(

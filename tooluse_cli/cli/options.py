@@ -42,6 +42,15 @@ WorkersOpt = Annotated[
         rich_help_panel="Execution",
     ),
 ]
+# A skill library to read: one of these two (cli/common.py resolves them).
+LibraryOpt = Annotated[
+    Optional[str],
+    typer.Option("--library", help="A skill library: its directory or store key."),
+]
+LibrarySeedOpt = Annotated[
+    Optional[int],
+    typer.Option("--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store)."),
+]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")]
 
 

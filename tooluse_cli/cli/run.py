@@ -25,6 +25,8 @@ from tooluse_cli.cli.options import (
     MAX_SEED,
     ConfigOpt,
     JsonOpt,
+    LibraryOpt,
+    LibrarySeedOpt,
     MeshcatOpt,
     ProfileOpt,
     SetOpt,
@@ -160,16 +162,8 @@ def explore(
 
 
 def test_lab(
-    library: Annotated[
-        Optional[str],
-        typer.Option("--library", help="A skill library: its directory or store key."),
-    ] = None,
-    seed: Annotated[
-        Optional[int],
-        typer.Option(
-            "--seed", min=0, max=MAX_SEED, help="The infant's seed (library from the store)."
-        ),
-    ] = None,
+    library: LibraryOpt = None,
+    seed: LibrarySeedOpt = None,
     condition: Annotated[str, typer.Option("--condition", help="close, far or both.")] = "both",
     strategy: Annotated[
         str, typer.Option("--strategy", help="planning, trial-and-error or a plugin's.")
