@@ -242,7 +242,6 @@ def test_a_held_key_lock_makes_a_writer_wait_and_a_killed_holder_releases_it(tmp
     ],
 )
 def test_a_library_whose_tables_are_not_tables_is_corrupt(tmp_path, break_it, message):
-
     _library().save(tmp_path / "lib")
     meta = json.loads((tmp_path / "lib" / "library.json").read_text())
     break_it(meta)

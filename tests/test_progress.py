@@ -15,10 +15,9 @@ def test_without_a_terminal_milestones_print_and_a_heartbeat_fills_the_silence(m
         update(events.StudyStarted(3, 2, 0, 100))
         time.sleep(2.5)  # an infant learning, no event
         update(events.LibraryLearned(0, 2.0, 50))
-        update(
-            events.JobDone(0, "planning|0|P,R|far", 0.1, False, 1)
-        )  # not a milestone, soon after
-        update(events.JobDone(0, "planning|0|P,R|close", 0.1, True, 1))  # the infant's last job
+        # a job soon after (not a milestone), then the infant's last job (a milestone)
+        update(events.JobDone(0, "planning|0|P,R|far", 0.1, False, 1))
+        update(events.JobDone(0, "planning|0|P,R|close", 0.1, True, 1))
     lines = out.file.getvalue().splitlines()
     assert lines[0].startswith("compare [0:00:00] to do: 100 expected trials for 2 of 2 infants")
     assert any("working: to do" in line for line in lines[1:3]), lines
