@@ -36,7 +36,7 @@ from tooluse_cli.study.runner import ensure_libraries
 
 class Landscape:
     """Stands in for an event task in free play's `tasks`, recording every run it costs; the
-    skill's PibbUpdate events mark where each update's runs begin."""
+    skill's SearchUpdate events mark where each update's runs begin."""
 
     def __init__(self, task):
         self.task, self.name = task, task.name
@@ -52,7 +52,7 @@ class Landscape:
         return c
 
     def progress(self, event) -> None:
-        if isinstance(event, events.PibbUpdate) and event.skill == self.name:
+        if isinstance(event, events.SearchUpdate) and event.skill == self.name:
             self.marks.append((event.update, len(self.runs)))
 
     def updates(self) -> list[list[dict]]:

@@ -58,7 +58,7 @@ def probe_task(args) -> dict:
     new, before = infant_routes(cfg, spliced, ex, runs), infant_routes(cfg, source, ex, runs)
     return {
         "seed": source.seed,
-        "R_trials": play.spent.get("R/pibb", 0) + play.spent.get("R/final", 0),
+        "R_trials": play.spent.get("R/search", 0) + play.spent.get("R/final", 0),
         "primitives": gate.primitives,
         **{k: new[k] for k in KEYS},
         "source": {k: before[k] for k in KEYS},

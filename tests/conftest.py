@@ -28,11 +28,23 @@ def pytest_collection_finish(session):
         )
 
 
+_LOADED_BEFORE = pytest.StashKey[bool]()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    """Whether pydrake was loaded before this test's fixtures were set up: a session fixture a
+    test asks for (World, say) is set up before any function-scoped one, so the guard below
+    must look before them."""
+    item.stash[_LOADED_BEFORE] = "pydrake" in sys.modules
+
+
 @pytest.fixture(autouse=True)
 def _numpy_only_tests_leave_pydrake_alone(request):
-    """A test without the `sim` mark may not be the one that loads pydrake."""
-    loaded = "pydrake" in sys.modules
+    """A test without the `sim` mark may not be the one that loads pydrake, itself or through
+    a fixture of any scope."""
     yield
+    loaded = request.node.stash.get(_LOADED_BEFORE, True)
     if not loaded and not _is_sim(request.node) and "pydrake" in sys.modules:
         pytest.fail("this test loaded pydrake: mark it `sim` (tests/conftest.py)", pytrace=False)
 

@@ -2,8 +2,8 @@
 
 TINY = [
     "learning.explore.trials=24",
-    "learning.pibb.samples=2",
-    "learning.pibb.updates=1",
+    "learning.search.samples=2",
+    "learning.search.updates=1",
     "learning.extrinsic.updates=1",
     "learning.affordance.repeats=1",
     "learning.explore.batch=4",

@@ -48,18 +48,33 @@ def study_numbers(far_by_design):
     return cfg, curves, cross, by_infant, sudden
 
 
+# H1's ramps and H2's steps, each infant a little different, so that the bootstrap's CI has
+# a spread: ramps whose largest gain is 0.2-0.3 of their rise, steps of 0.8-1.0.
+UNEVEN_RAMP = [0.0, 0.1, 0.3, 0.5, 0.8, 1.0]
+
+
+def step_after(at: int, before: float) -> list[float]:
+    """`before` from age index 1 until `at`, then 1: a step with a small gain ahead of it."""
+    return [0.0] + [before] * (at - 1) + [1.0] * (len(AGES) - at)
+
+
 def test_h2_steps_are_more_sudden_than_h1_ramps():
-    h1 = {s: RAMP for s in range(10)}
-    h2 = {s: step(1 + s % 5) for s in range(10)}  # steps at different ages, as the paper's
+    h1 = {s: RAMP if s % 2 else UNEVEN_RAMP for s in range(10)}
+    # steps at different ages, as the paper's, some with a small gain ahead of them
+    h2 = {s: step(1 + s % 5) if s < 5 else step_after(2 + s % 4, 0.1 * (s % 3)) for s in range(10)}
     te = {s: [max(0.0, v - 0.1) for v in step(1 + s % 5)] for s in range(10)}
     cfg, curves, cross, by_infant, sudden = study_numbers(
         {"h1-planning": h1, "h2-planning": h2, "h2-trial-and-error": te}
     )
     assert curves["h1-planning"][3][18]["far"] == pytest.approx(0.4)
-    assert all(
-        v == pytest.approx(0.2) for v in by_infant["h1-planning"].values()
-    )  # 1 of 5 even steps
-    assert all(v == pytest.approx(1.0) for v in by_infant["h2-planning"].values())
+    h1_scores = sorted(by_infant["h1-planning"].values())
+    assert h1_scores[0] == pytest.approx(0.2) and h1_scores[-1] == pytest.approx(0.3)
+    h2_scores = sorted(by_infant["h2-planning"].values())
+    assert h2_scores[0] == pytest.approx(0.8) and h2_scores[-1] == pytest.approx(1.0)
+    for d, scores in (("h1-planning", h1_scores), ("h2-planning", h2_scores)):
+        s = sudden[d]  # a CI with a spread, inside the infants' range, around their mean
+        assert scores[0] <= s["ci_low"] < s["ci_high"] <= scores[-1], (d, s)
+        assert s["ci_low"] <= np.mean(scores) <= s["ci_high"], (d, s)
     assert sudden["h2-planning"]["ci_low"] > sudden["h1-planning"]["ci_high"]
     verdicts = analysis.claims(cfg, cross, sudden)
     assert verdicts["h2_more_sudden_than_h1"]["verdict"] == "holds"

@@ -19,7 +19,9 @@ def test_precedence_profile_file_then_set(tmp_path):
     f.write_text("[lab]\ntests = 7\n[physics]\ntime_step = 0.002\n")
     cfg = load_config("paper", f, ["physics.time_step=0.001"])
     assert cfg.lab.tests == 7 and cfg.physics.time_step == 0.001
-    assert cfg.learning.pibb.samples == load_config("paper").learning.pibb.samples  # the profile's
+    assert (
+        cfg.learning.search.samples == load_config("paper").learning.search.samples
+    )  # the profile's
 
 
 def test_a_partial_nested_table_keeps_its_other_fields():
@@ -66,12 +68,18 @@ def test_partial_condition_refines_defaults():
             r"`physics.kd.0`: Input should be greater than or equal to 0",
         ),
         (
-            "learning.pibb.patience=0",
-            r"`learning.pibb.patience`: Input should be greater than or equal to 1",
+            "learning.search.patience=0",
+            r"`learning.search.patience`: Input should be greater than or equal to 1",
         ),
         # no silent coercion
-        ("learning.pibb.samples=true", r"`learning.pibb.samples`: expected a number \(got True\)"),
-        ("learning.pibb.samples='4'", r"`learning.pibb.samples`: expected a number \(got '4'\)"),
+        (
+            "learning.search.samples=true",
+            r"`learning.search.samples`: expected a number \(got True\)",
+        ),
+        (
+            "learning.search.samples='4'",
+            r"`learning.search.samples`: expected a number \(got '4'\)",
+        ),
         (
             "learning.practice.noise='yes'",
             r"`learning.practice.noise`: expected true or false \(got 'yes'\)",
@@ -95,8 +103,13 @@ def test_partial_condition_refines_defaults():
         ("lab.beta_q=8\nlab.alpha=1", r"holds a line break"),
         (
             "learning.pibb_samples=4",
-            r"unknown key `learning.pibb_samples` \(since library schema 4 it is "
-            r"`learning.pibb.samples`\)",
+            r"unknown key `learning.pibb_samples` \(since library schema 5 it is "
+            r"`learning.search.samples`\)",
+        ),
+        (
+            "learning.pibb.samples=4",
+            r"unknown key `learning.pibb.samples` \(since library schema 5 it is "
+            r"`learning.search.samples`, for any optimiser\)",
         ),
     ],
 )

@@ -14,6 +14,7 @@ from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.intrinsic import FreePlay
+from tooluse_cli.phases.skill_search import choose
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.report import explore_summary
 
@@ -205,6 +206,12 @@ def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     focuses = {
         n: sum(n in e.get("competence", {}) for e in again.event_log) for n in TINY_DETECTORS
     }
+    # A refocus happened: some event's first check fell short and the event came again (TINY's
+    # skills, one update of two samples, are seldom competent; seed and config fix the draws).
+    assert max(focuses.values()) >= 2, focuses
+    for name, n in focuses.items():  # and each refocus followed a check short of the threshold
+        rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
+        assert all(r < cfg.learning.competence.threshold for r in rates[: n - 1]), (name, rates)
     for name in TINY_DETECTORS:  # the skill kept is the most competent
         rates = [e["competence"][name] for e in again.event_log if name in e.get("competence", {})]
         assert again.skills[name].competence == max(rates), (name, rates)
@@ -267,7 +274,13 @@ def test_the_skill_kept_is_checked_on_fresh_runs(tiny_cfg):
         away = np.r_[np.zeros(70), fp.states["far_side"].posture]
         lucky = [(-10.0, away), (0.0, works)]
         rng = np.random.default_rng(0)
-        assert np.array_equal(fp._choose(task, lucky, works, conditions, rng), works)
+
+        def kept(play):
+            F = play.L.final
+            evaluate = lambda th, conds, part: play._evaluate(task, th, conds, rng, part)  # noqa: E731
+            return choose(evaluate, lucky, works, conditions, F.candidates, F.repeats)
+
+        assert np.array_equal(kept(fp), works)
         trials = fp.trials
         unchecked = FreePlay(
             load_config(overrides=TINY + ["learning.final.candidates=0"]),
@@ -275,7 +288,7 @@ def test_the_skill_kept_is_checked_on_fresh_runs(tiny_cfg):
             resolve_detectors(tiny_cfg, TINY_DETECTORS),
             ex,
         )
-        assert np.array_equal(unchecked._choose(task, lucky, works, conditions, rng), away)
+        assert np.array_equal(kept(unchecked), away)
     assert trials == 2 * len(conditions) and unchecked.trials == 0
 
 
@@ -326,10 +339,10 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
                 fp.tasks["S"],
                 [serial_library.skills["S"].theta],
                 list(fp.states),
-                L.pibb.updates,
+                L.search.updates,
                 seen_in=["far_side"],
             )
-        runs = L.pibb.updates * L.pibb.samples + (L.final.candidates + 1) * L.final.repeats
+        runs = L.search.updates * L.search.samples + (L.final.candidates + 1) * L.final.repeats
         by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
         # the start itself is evaluated once from every condition, before PI^BB
         assert by_condition == {c: 1 + runs * (1 + repeats * (c == "far_side")) for c in fp.states}
@@ -368,7 +381,7 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
         events
     ) * conds * len(lib.skills)
     for name in lib.skills:
-        assert parts[f"{name}/pibb"] > 0 and parts[f"{name}/final"] > 0
+        assert parts[f"{name}/search"] > 0 and parts[f"{name}/final"] > 0
         assert (f"{name}/competence" in parts) == (name in events)
     assert sum(trials_by_kind(lib).values()) == lib.trials
 
@@ -405,12 +418,13 @@ def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_l
     assert short_trials < full_trials or all(len(h) == n for h in short.values())
 
 
-def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
-    """pibb_patience: the updates end at the first one whose samples' mean cost has not fallen
-    below the lowest so far for `patience` updates (recomputed here from the costs PI^BB saw)."""
+def test_the_search_stops_early_once_its_mean_cost_stops_falling(tiny_library):
+    """learning.search.patience: the updates end at the first one whose samples' mean cost has
+    not fallen below the lowest so far for `patience` updates (recomputed here from the costs the
+    optimiser saw)."""
     from tooluse_cli.motor import Plateau
 
-    cfg, play = _play(["learning.pibb.updates=6", "learning.pibb.patience=1"])
+    cfg, play = _play(["learning.search.updates=6", "learning.search.patience=1"])
     task, seen = play.tasks["T"], []
 
     class Watched:  # the real task, its costs recorded as PI^BB gets them
@@ -420,10 +434,13 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
             seen.append(task.cost(r))
             return seen[-1]
 
+        def success(self, r):
+            return task.success(r)
+
     conds = list(play.states)
     with play.ex:
-        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.pibb.updates)
-    per_update = cfg.learning.pibb.samples * len(conds)
+        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.search.updates)
+    per_update = cfg.learning.search.samples * len(conds)
     final = (cfg.learning.final.candidates + 1) * cfg.learning.final.repeats * len(conds)
     updates = (len(seen) - len(conds) - final) // per_update
     assert len(conds) + updates * per_update + final == len(seen)
@@ -433,7 +450,7 @@ def test_pibb_stops_early_once_its_mean_cost_stops_falling(tiny_library):
     ]
     plateau = Plateau(1)
     expected = next(
-        (u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.pibb.updates
+        (u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.search.updates
     )
     assert updates == expected and 2 <= updates <= 6
 
@@ -474,8 +491,88 @@ def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
     # PI^BB's runs: each primitive's starts judged on all its practice starts (close repeated),
     # then each update's samples from close (repeated), every hooked start, two moved starts.
     L, k = cfg.learning, max(1, len(explored.extrinsic_start["R"]))
-    n, repeats = L.extrinsic.samples or L.pibb.samples, L.practice.single_condition_repeats
+    n, repeats = L.extrinsic.samples or L.search.samples, L.practice.single_condition_repeats
     hooked_n, moved_n = len(cfg.hooked_starts), len(cfg.moved_starts)
-    assert play.spent["R/pibb"] == (
+    assert play.spent["R/search"] == (
         k * (repeats + hooked_n + moved_n) + L.extrinsic.updates * n * (repeats + hooked_n + 2)
     )
+
+
+class Recorded:
+    """A FreePlay whose practice noise and optimiser's asks are recorded as they happen (the
+    real draws and the real factory, passed through)."""
+
+    def __init__(self, play):
+        self.noise, self.asked = [], []
+        real_noise, factory = play.practice_noise, play.optimiser()
+        recorder, self.factory = self, factory
+
+        def noise(rng, shape):
+            self.noise.append(real_noise(rng, shape))
+            return self.noise[-1]
+
+        class Factory:
+            def create(self, *args):
+                opt = factory.create(*args)
+                ask = opt.ask
+                opt.ask = lambda: recorder.asked.append(ask().copy()) or recorder.asked[-1]
+                return opt
+
+        play.practice_noise, play.optimiser = noise, lambda: Factory()
+
+
+def _search_T(overrides, theta, updates=2):
+    cfg, play = _play([*overrides, f"learning.search.updates={updates}"])
+    seen = Recorded(play)
+    with play.ex:
+        play.learn(play.tasks["T"], [theta], list(play.states), updates)
+    return play, seen
+
+
+def test_a_second_optimiser_runs_through_the_seam_on_the_same_motor_noise(tiny_library):
+    """`learning.search.optimiser = random` is found through the plugin hook and searches
+    from the same start on exactly the motor-noise draws PI^BB's search of the same skill and
+    seed meets, and then asks other parameters than PI^BB."""
+    theta = tiny_library.skills["T"].theta
+    runs = {
+        name: _search_T([f"learning.search.optimiser={name}"], theta) for name in ("pibb", "random")
+    }
+    (pibb, p), (rand, r) = runs["pibb"], runs["random"]
+    assert (p.factory.name, r.factory.name) == ("pibb", "random")  # both found by the hook
+    assert len(p.noise) == len(r.noise) > 2
+    assert all(np.array_equal(a, b) for a, b in zip(p.noise, r.noise))
+    # one stream key for the search, whatever the optimiser: the first asks (around the same
+    # start) are the same; the second shows each updated in its own way
+    assert len(p.asked) == len(r.asked) == 2 and np.array_equal(p.asked[0], r.asked[0])
+    assert not np.allclose(p.asked[1], r.asked[1])
+    assert pibb.spent == rand.spent
+    # a learning curve per search: the start's share of events and one per update
+    assert [len(s["shares"]) for s in rand.searches["T"]] == [2]
+
+
+def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_library):
+    """learning.search.common_noise: within one update every sample's run from a practice
+    start has the same motor noise (the job's parameters minus the asked ones), which differs
+    from run to run; without it, two samples meet different noise."""
+
+    class Jobs(SerialExecutor):
+        def map(self, fn, items):
+            items = list(items)
+            self.thetas += [theta for theta, *_ in items]
+            return super().map(fn, items)
+
+    theta = tiny_library.skills["T"].theta
+    for common in (True, False):
+        cfg = load_config(overrides=TINY + [f"learning.search.common_noise={str(common).lower()}"])
+        ex = Jobs(cfg)
+        ex.thetas = []
+        play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
+        seen = Recorded(play)
+        with ex:
+            play.learn(play.tasks["T"], [theta], list(play.states), 1)
+        conds = len(play.states)
+        # the jobs: the start's runs, then the update's (sample-major), then the final's
+        update = np.array(ex.thetas[conds : conds + len(seen.asked[0]) * conds])
+        noise = update.reshape(len(seen.asked[0]), conds, -1) - seen.asked[0][:, None]
+        assert np.allclose(noise[0], noise[1]) == common
+        assert not np.allclose(noise[0, 0], noise[0, 1])  # each run its own draw

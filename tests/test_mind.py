@@ -1,5 +1,6 @@
 """Kernel regressor, skill-library files and the run store."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -119,7 +120,7 @@ def test_store_keys_and_reuse(tmp_path):
     assert key == library_key(
         load_config(overrides=["lab.tests=3"]), 3, ["S"]
     )  # the lab is not free play
-    assert key != library_key(load_config(overrides=["learning.pibb.updates=2"]), 3, ["S"])
+    assert key != library_key(load_config(overrides=["learning.search.updates=2"]), 3, ["S"])
     store = RunStore(tmp_path / "store")
     assert store.get_library(key) is None
     store.put_library(key, _library())
@@ -162,27 +163,42 @@ def test_a_lab_setting_key_reads_back():
     assert parse_setting_key(key) == ("planning", 50, ("P", "R", "S"), "far")
 
 
-def _store_one(args):
-    """One writer (its own process): store the library under `key`, read back what is kept."""
-    root, key, lib_dir = args
+def _store_one(root, key, lib_dir, seed, barrier, out):
+    """One writer (its own process): wait for the others at the barrier, then store its own
+    library (seed `seed`) under `key`; report whether it was kept and what the store holds."""
     store = RunStore(root)
-    store.put_library(key, SkillLibrary.load(lib_dir))
-    return store.get_library(key).seed
+    library = dataclasses.replace(SkillLibrary.load(lib_dir), seed=seed)
+    barrier.wait()
+    kept = store.put_library(key, library)
+    out.put((seed, kept, store.get_library(key).seed))
 
 
 def test_two_writers_of_one_key_do_not_collide(tmp_path):
-    """Two commands learning one infant into one store at once (two terminals, a sweep's points
-    side by side): both finish, and the store keeps one intact copy (the first writer's)."""
+    """Commands learning one infant into one store at once (two terminals, a sweep's points
+    side by side), released together at a barrier, each with a library of its own: all finish,
+    exactly one copy is kept, intact, and every writer reads back that one."""
     import multiprocessing as mp
 
+    ctx = mp.get_context("spawn")
     _library().save(tmp_path / "lib")
-    with mp.get_context("spawn").Pool(4) as pool:
-        for round_ in range(8):
-            root, key = tmp_path / f"store{round_}", f"k{round_}"
-            assert pool.map(_store_one, [(root, key, tmp_path / "lib")] * 4) == [3] * 4
-            store = RunStore(root)
-            assert store.check() == [] and store.get_library(key).seed == 3
-            assert not list((root / "libraries" / key).glob("*.tmp.*"))
+    for round_ in range(4):
+        root, key = tmp_path / f"store{round_}", f"k{round_}"
+        RunStore(root)
+        barrier, out = ctx.Barrier(4), ctx.Queue()
+        writers = [
+            ctx.Process(target=_store_one, args=(root, key, tmp_path / "lib", seed, barrier, out))
+            for seed in (3, 4, 5, 6)
+        ]
+        for w in writers:
+            w.start()
+        reports = [out.get(timeout=120) for _ in writers]
+        for w in writers:
+            w.join(timeout=60)
+        kept = [seed for seed, was_kept, _ in reports if was_kept]
+        assert len(kept) == 1 and {read for *_, read in reports} == set(kept), reports
+        store = RunStore(root)
+        assert store.check() == [] and store.get_library(key).seed == kept[0]
+        assert not list((root / "libraries" / key).glob("*.tmp.*"))
 
 
 HOLD_THE_LOCK = """
@@ -195,14 +211,12 @@ with RunStore(sys.argv[1]).key_lock(sys.argv[2]):
 
 
 def test_a_held_key_lock_makes_a_writer_wait_and_a_killed_holder_releases_it(tmp_path):
-    """One library key's lock across processes: a second writer waits while another holds it,
-    the holder's death (kill -9) releases it, and of two writers exactly the first's copy is
-    kept."""
-    import dataclasses
+    """One library key's lock across processes: two writers of different libraries wait while
+    another process holds it, the holder's death (kill -9) releases it, and of the two racing
+    writers exactly one copy is kept."""
     import subprocess
     import sys
     import threading
-    import time
 
     root, key = tmp_path / "store", "k"
     RunStore(root)
@@ -213,23 +227,29 @@ def test_a_held_key_lock_makes_a_writer_wait_and_a_killed_holder_releases_it(tmp
         assert holder.stdout.readline().strip() == "held"
         first, second = _library(), dataclasses.replace(_library(), seed=4)
         kept = {}
-        writer = threading.Thread(
-            target=lambda: kept.update(first=RunStore(root).put_library(key, first))
-        )
-        writer.start()
-        time.sleep(1.0)
-        assert (
-            writer.is_alive() and RunStore(root).get_library(key) is None
-        )  # waiting, nothing stored
+        writers = [
+            threading.Thread(
+                target=lambda n=n, lib=lib: kept.update({n: RunStore(root).put_library(key, lib)})
+            )
+            for n, lib in (("first", first), ("second", second))
+        ]
+        for w in writers:  # both start while the lock is held: both must wait
+            w.start()
+        writers[0].join(timeout=1.0)
+        assert all(w.is_alive() for w in writers) and RunStore(root).get_library(key) is None
         holder.kill()  # -9: no unlock runs
-        writer.join(timeout=30)
-        assert not writer.is_alive() and kept["first"] is True
+        for w in writers:
+            w.join(timeout=30)
+        assert not any(w.is_alive() for w in writers)
     finally:
         holder.kill()
         holder.wait()
+    # of the two racing writers exactly one copy is kept, and it is the one stored
+    assert sorted(kept.values()) == [False, True], kept
+    winner = first if kept["first"] else second
     store = RunStore(root)
-    assert store.put_library(key, second) is False  # the second writer's copy is not kept
-    assert store.keep_library(key, second).seed == 3 and store.get_library(key).seed == 3
+    assert store.get_library(key).seed == winner.seed
+    assert store.keep_library(key, dataclasses.replace(_library(), seed=9)).seed == winner.seed
     assert store.check() == []
 
 

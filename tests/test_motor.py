@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from tooluse_cli.bodies import kinematics as kin
+from tooluse_cli.config import load_config
 from tooluse_cli.motor import DMP, PIBB
 
 
@@ -52,7 +53,7 @@ def test_pibb_minimises_a_known_cost():
     for _ in range(60):
         thetas = opt.ask()
         opt.tell(np.sum((thetas - target) ** 2, axis=1))
-    assert np.linalg.norm(opt.theta - target) < 0.2
+    assert np.linalg.norm(opt.mean - target) < 0.2
     assert opt.best_cost < 0.1
 
 
@@ -71,3 +72,79 @@ def test_plateau_stops_once_the_cost_has_not_fallen_for_patience_updates():
     assert stops(1) == 3  # 4.5 is not below 4.0
     assert stops(2) == 6  # 4.0 and 4.1 are not below 3.9
     assert stops(3) is None and stops(None) is None
+
+
+def test_random_search_minimises_a_known_cost_and_both_optimisers_fit_the_seam():
+    from tooluse_cli.motor.optimisers import RandomSearch, SkillOptimiser
+
+    target = np.array([1.0, -2.0, 0.5, 3.0])
+    opt = RandomSearch(np.zeros(4), 1.0, np.random.default_rng(0), samples=10, decay=0.97)
+    start = float(np.sum(target**2))
+    for _ in range(80):
+        thetas = opt.ask()
+        assert thetas.shape == (opt.samples, 4)
+        opt.tell(np.sum((thetas - target) ** 2, axis=1))
+    assert np.sum((opt.mean - target) ** 2) < 0.05 * start
+    assert isinstance(opt, SkillOptimiser) and isinstance(
+        PIBB(np.zeros(2), 1.0, None), SkillOptimiser
+    )
+    with pytest.raises(RuntimeError, match="without ask"):
+        opt.tell([1.0] * 10)
+
+
+def test_the_shape_subspace_is_smooth_per_joint_and_keeps_the_goal_whole():
+    from tooluse_cli.motor.subspace import shape_basis, subspace_sigma
+
+    B = shape_basis(10, 3)
+    assert B.shape == (77, 28)
+    for j in range(7):  # joint j's shapes move joint j's weights only, smoothly, at most by 1
+        block = B[10 * j : 10 * (j + 1), 3 * j : 3 * (j + 1)]
+        assert np.count_nonzero(B[:, 3 * j : 3 * (j + 1)]) == np.count_nonzero(block)
+        assert np.allclose(block[:, 0], 1.0) and np.abs(block).max() == pytest.approx(1.0)
+        for degree in range(3):  # smooth: a polynomial's slope turns at most degree - 1 times
+            slope = np.sign(np.round(np.diff(block[:, degree]), 12))
+            assert np.count_nonzero(np.diff(slope[slope != 0])) <= max(degree - 1, 0)
+    np.testing.assert_array_equal(B[70:, 21:], np.eye(7))
+    assert np.linalg.matrix_rank(B) == 28
+    sigma = np.r_[np.full(70, 0.25), np.full(7, 0.15)]
+    np.testing.assert_allclose(subspace_sigma(B, sigma), np.r_[np.full(21, 0.25), np.full(7, 0.15)])
+    with pytest.raises(ValueError, match="directions"):
+        shape_basis(3, 4)
+
+
+def test_a_subspace_search_keeps_the_start_and_moves_only_in_its_span():
+    """search_skill with a basis: every evaluated vector is the start plus a combination of the
+    basis' directions (the start itself kept exactly), and the search lowers a cost whose best
+    lies in the span."""
+    from tooluse_cli.motor.optimisers import PibbFactory
+    from tooluse_cli.motor.subspace import shape_basis
+    from tooluse_cli.phases.skill_search import search_skill
+
+    cfg = load_config()
+    B = shape_basis(10, 2)
+    rng = np.random.default_rng(3)
+    start = rng.normal(0, 0.5, 77)
+    best = start + B @ rng.normal(0, 0.5, B.shape[1])
+    seen = []
+
+    def evaluate(thetas, conditions, part):
+        seen.extend(np.atleast_2d(thetas))
+        return np.sum((np.atleast_2d(thetas) - best) ** 2, axis=1)
+
+    factory = PibbFactory()
+    theta, trace = search_skill(
+        lambda x0, s: factory.create(x0, s, np.random.default_rng(4), 8, cfg),
+        evaluate,
+        [start],
+        ["close"],
+        sigma=np.full(77, 0.25),
+        basis=B,
+        updates=20,
+        candidates=1,
+        repeats=1,
+    )
+    np.testing.assert_array_equal(seen[0], start)
+    z, *_ = np.linalg.lstsq(B, np.array(seen).T - start[:, None], rcond=None)
+    np.testing.assert_allclose(B @ z, np.array(seen).T - start[:, None], atol=1e-9)
+    assert np.sum((theta - best) ** 2) < 0.2 * np.sum((start - best) ** 2)
+    assert trace.update_costs[-1] < trace.update_costs[0]

@@ -188,7 +188,11 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(tiny_cfg,
             tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex
         ).run()
         assert broken.calls > 5 and library.diverged_trials == 1
-        assert sum(library.trials_by_part.values()) == library.trials  # the void trial is counted
+        # The 5th trial is an exploratory action (batches of 4): void, it counts as one of
+        # exploration's trials (not retried, not dropped) and, the arm held still, shows no event.
+        assert tiny_cfg.learning.explore.batch < 5 <= tiny_cfg.learning.explore.trials
+        assert library.trials_by_part["explore"] == tiny_cfg.learning.explore.trials
+        assert all(entry["trial"] != 5 for entry in library.event_log)
         monkeypatch.setattr(world, "run_trial", RaisesOnce(world, call=1))
         lab = Lab(tiny_cfg, library, sorted(library.skills), ex, np.random.default_rng(0))
         start = world.condition_state("close")
@@ -441,3 +445,47 @@ def test_every_scripted_push_ends_with_the_blade_at_the_toy_by_its_footprint(out
         assert footprint_gap(out.end.posture, out.end.toy.xyz) <= margin, kind
     miss = outcomes["miss"]
     assert footprint_gap(miss.end.posture, miss.end.toy.xyz) > 3 * margin
+
+
+# A short S push from `close` (the blade north of the toy draws it 2-3 cm south), and the same
+# push followed by the blade swung round at mid height to end at the toy's south side.
+_DOWN = 0.017
+SHORT_S = [(0.04, 0, _DOWN), (-0.01, 0, _DOWN)]
+S_THEN_ROUND = SHORT_S + [
+    (0.0, 0, 0.04),
+    (0.0, -0.1, 0.04),
+    (-0.075, -0.1, 0.04),
+    (-0.075, 0.0, 0.04),
+    (-0.075, 0.0, _DOWN),
+    (-0.063, 0, _DOWN),
+]
+
+
+def test_a_push_fires_only_with_the_blade_on_the_side_it_pushed_from(world, ik, cfg):
+    """learning.event.push_side (docs/model.md, Costs): both motions move the toy south within
+    the push limit and end with the blade at it, and the detector sees S in both; the event
+    skill's success needs the blade north of the toy at the end, so only the push that kept it
+    there fires; without the rule both would."""
+    from tooluse_cli.config import load_config
+    from tooluse_cli.mind.tasks import make_tasks
+    from tooluse_cli.phases.rollouts import rollout_of
+    from tooluse_cli.plugins import resolve_detectors
+
+    start = world.condition_state("close")
+    xy = cfg.conditions["close"].toy_xy
+    ruled = make_tasks(cfg, resolve_detectors(cfg, ["S"]))["S"]
+    bare_cfg = load_config(overrides=["learning.event.push_side=false"])
+    bare = make_tasks(bare_cfg, resolve_detectors(bare_cfg, ["S"]))["S"]
+    fired = {}
+    for name, waypoints in (("push", SHORT_S), ("round", S_THEN_ROUND)):
+        r = rollout_of(
+            world, world.run_trial(scripted().path_around(ik, start.posture, xy, waypoints), start)
+        )
+        moved = r.toy_displacement[:2]
+        assert (
+            ruled.detector.detect(r.change) and -cfg.learning.event.push_limit < moved[0] < -0.015
+        )
+        assert r.tool_gap <= cfg.learning.event.tool_margin, (name, r.tool_gap)
+        fired[name] = (ruled.success(r), bare.success(r), float(r.tip_end[0] - r.end.toy.xyz[0]))
+    assert fired["push"][:2] == (True, True) and fired["push"][2] > 0.01, fired
+    assert fired["round"][:2] == (False, True) and fired["round"][2] < -0.01, fired

@@ -81,19 +81,19 @@ def test_the_hand_made_chains_are_what_they_say():
     assert 0.08 < np.mean(sampled) < 0.17  # ... one outcome in eight does
 
 
-BEFORE = [
-    "lab.planning.model=blend",
-    "lab.alpha=0.5",
-    "lab.q_bias=true",
-]  # the planning of schema 3
 SEEDS = range(20)
 
 
-def test_planning_in_the_blend_settles_on_a_chain_that_works_only_there():
-    """What planning did before (the blend, a large step, a shared bias): it settles on the
-    imagined one-step T in nearly every draw."""
-    firsts = [first_choice(*planned(BEFORE, 100, seed)) for seed in SEEDS]
-    assert firsts.count("T") >= 18, "".join(firsts)
+def test_the_sample_model_imagines_only_outcomes_the_infant_saw():
+    """lab.planning.model = sample (the default): an imagined outcome is one of the forward
+    model's stored outcomes, drawn by kernel weight (here equal: T's eight outcomes from FAR),
+    never their blend, which the blend model (no random stream) returns."""
+    lab, _ = planned([], sequences=0)
+    rng = np.random.default_rng(2)
+    drawn = [lab.imagine(FAR, "T", rng) for _ in range(400)]
+    which = [next(i for i, o in enumerate(T_OUTCOMES) if np.array_equal(d, o)) for d in drawn]
+    assert 0.07 < np.mean(np.array(which) == 0) < 0.19  # the first outcome, one in eight
+    assert not any(np.array_equal(lab.imagine(FAR, "T"), o) for o in T_OUTCOMES)
 
 
 def test_planning_prefers_the_chain_that_works_in_what_the_infant_saw():
@@ -111,19 +111,24 @@ def test_no_planning_leaves_q_at_zero():
     assert all(np.all(w == 0) for w in q.w.values())
 
 
-def test_linear_q_update_is_one_td_step_on_the_unit_features():
-    q = LinearQ(["A", "B"], 8, alpha=0.5, gamma=0.9)
+@pytest.mark.parametrize("bias", [False, True])
+def test_linear_q_update_is_one_td_step_on_the_unit_features(bias):
+    """One TD step on Q(x, A) alone, with and without the bias feature (the product's default,
+    `lab.q_bias`, and LinearQ's own are without)."""
+    assert LinearQ(["A"], 8, alpha=0.5, gamma=0.9).bias is False
+    q = LinearQ(["A", "B"], 8, alpha=0.5, gamma=0.9, bias=bias)
     x, y = np.arange(8.0).reshape(2, 1, 4), np.ones((2, 1, 4))
     q.w["B"][:] = 1.0 / 3.0  # Q(y, B) = 1/3 |phi(y)|_1 ...
-    qb = q.value(y, "B")
+    qb, b_before = q.value(y, "B"), q.w["B"].copy()
     delta = q.update(x, "A", 0.0, y, ["B"], done=False)
     assert delta == pytest.approx(0.9 * qb)  # target gamma max Q(y, .), Q(x, A) was 0
-    assert q.value(x, "A") == pytest.approx(0.5 * delta * float(features(x) @ features(x)))
+    phi = features(x, bias)
+    assert q.value(x, "A") == pytest.approx(0.5 * delta * float(phi @ phi))
     # done: the target is the reward alone; an explicit step size replaces alpha
     before = q.value(x, "A")
     delta = q.update(x, "A", 1.0, y, ["B"], done=True, alpha=0.1)
     assert delta == pytest.approx(1.0 - before)
-    assert q.value(x, "A") == pytest.approx(before + 0.1 * delta * 2.0)  # |phi|^2 = 2 (bias)
-    assert q.value(x, "B") == pytest.approx(float(q.w["B"] @ features(x)))  # other skills untouched
+    assert q.value(x, "A") == pytest.approx(before + 0.1 * delta * (1.0 + bias))  # |phi|^2
+    assert np.array_equal(q.w["B"], b_before)  # the other skill's weights untouched
     # no next skills: nothing to bootstrap from
     assert q.update(y, "B", 0.0, x, [], done=False) == pytest.approx(-qb)

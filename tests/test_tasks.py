@@ -18,6 +18,29 @@ def test_detour_is_the_farthest_sideways_from_the_straight_way():
     assert abs(detour(bowed) - 0.08) < 1e-12
 
 
+def test_each_directional_skill_needs_the_blade_behind_the_toy_along_its_push():
+    """EventTask.pushed_from_behind for the four built-in directions (world +x North, -y East):
+    the blade's centre must end on the side the push came from; T has no side."""
+    from types import SimpleNamespace
+
+    from tooluse_cli.bodies.state import ToyPose, WorldState
+
+    cfg = load_config()
+    tasks = make_tasks(cfg, resolve_detectors(cfg, None))
+    toy = np.array([0.5, -0.26, 0.03])
+    behind = {"N": (-0.03, 0.0), "S": (0.03, 0.0), "E": (0.0, 0.03), "W": (0.0, -0.03)}
+    for name, (dx, dy) in behind.items():
+        for sign in (1, -1):
+            r = SimpleNamespace(
+                tip_end=toy + [sign * dx, sign * dy, 0.0],
+                end=WorldState(np.zeros(7), ToyPose(toy, np.array([1.0, 0, 0, 0]))),
+            )
+            assert tasks[name].pushed_from_behind(r) == (sign == 1), (name, sign)
+    assert tasks["T"].side is None
+    off = load_config(overrides=["learning.event.push_side=false"])
+    assert make_tasks(off, resolve_detectors(off, None))["S"].side is None
+
+
 @pytest.mark.sim
 def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     """From `close` the blade is hooked behind the toy: the tip can reach the retrieval area

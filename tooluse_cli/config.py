@@ -291,14 +291,16 @@ class CompetenceConfig(_Section):
         return min(self.rounds, self.runs)
 
 
-class PibbConfig(_Section):
-    """PI^BB (docs/model.md, Motor skills): K samples per update, each run from every practice
-    start with motor noise."""
+class SearchConfig(_Section):
+    """How a skill's parameters are searched (docs/model.md, Motor skills): an optimiser asks
+    `samples` parameter vectors per update, each run from every practice start with motor
+    noise, for `updates` updates."""
 
+    # The skill optimiser, by name: "pibb" (PI^BB), "random" (random search around the best),
+    # or one a plugin provides (`tooluse plugins`; docs/plugins.md).
+    optimiser: str = "pibb"
     samples: Annotated[int, Field(ge=2, le=256)] = 8
     updates: Annotated[int, Field(ge=0, le=500)] = 6
-    # Eliteness: weights exp(-h (J - min) / (max - min)).
-    h: Annotated[float, Field(gt=0, le=1000)] = 10.0
     # Exploration noise: per-parameter sigma on weights and on the goal (rad), decayed by
     # `decay` per update.
     weight_sigma: Sigma = 0.25
@@ -306,6 +308,21 @@ class PibbConfig(_Section):
     decay: Annotated[float, Field(gt=0, le=1)] = 0.9
     # Stop once the samples' mean cost has not fallen for this many updates (unset: never).
     patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
+    # Common random numbers: the samples of one update see the same motor-noise draws (one per
+    # practice run), so the optimiser ranks parameters, not noise.
+    common_noise: bool = False
+    # Search a subspace: per joint, this many smooth shape directions over the DMP's weights
+    # (Chebyshev polynomials over the basis index, 1: a constant offset, 2: and a tilt, ...)
+    # plus the goal, around the start, which the subspace keeps exactly (its origin). Unset:
+    # every parameter (7 x n_basis weights and the goal). The sigmas are per direction.
+    shape_directions: Optional[Annotated[int, Field(ge=1, le=50)]] = None
+
+
+class PibbConfig(_Section):
+    """PI^BB's own setting (Stulp & Sigaud 2012)."""
+
+    # Eliteness: weights exp(-h (J - min) / (max - min)).
+    h: Annotated[float, Field(gt=0, le=1000)] = 10.0
 
 
 class FinalConfig(_Section):
@@ -339,12 +356,15 @@ class EventConfig(_Section):
     # the gap only undoes a push's shaping (false).
     gap_shaping: bool = True
     gap_cap: Annotated[float, Field(gt=0, le=1)] = 0.03
+    # A directional push fires its event only when the blade ends behind the toy's centre along
+    # the push (S: north of it): moving the toy with the tool (docs/model.md, Costs).
+    push_side: bool = True
 
 
 class ExtrinsicConfig(_Section):
     """R and P, learned after exploration on the experimenter's reward."""
 
-    # PI^BB updates, and samples per update (unset: `pibb.samples`).
+    # PI^BB updates, and samples per update (unset: `search.samples`).
     updates: Annotated[int, Field(ge=0, le=500)] = 20
     samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
     # PI^BB starts from the best of this many of the best exploratory actions under its cost.
@@ -411,12 +431,13 @@ class PullConfig(_Section):
 
 class LearningConfig(_Section):
     """Free play: exploration, PI^BB, affordances and forward models (docs/model.md), one
-    table a part (`[learning.pibb]`, `--set learning.pibb.samples=4`)."""
+    table a part (`[learning.search]`, `--set learning.search.samples=4`)."""
 
     dmp: DmpConfig = DmpConfig()
     explore: ExploreConfig = ExploreConfig()
     focus: FocusConfig = FocusConfig()
     competence: CompetenceConfig = CompetenceConfig()
+    search: SearchConfig = SearchConfig()
     pibb: PibbConfig = PibbConfig()
     final: FinalConfig = FinalConfig()
     event: EventConfig = EventConfig()
@@ -426,6 +447,16 @@ class LearningConfig(_Section):
     motor_noise: MotorNoiseConfig = MotorNoiseConfig()
     affordance: AffordanceConfig = AffordanceConfig()
     pull: PullConfig = PullConfig()
+
+    @model_validator(mode="after")
+    def _directions_fit_the_dmp(self):
+        k = self.search.shape_directions
+        if k is not None and k > self.dmp.n_basis:
+            raise ConfigError(
+                f"config: `learning.search.shape_directions` ({k}) exceeds the DMP's bases "
+                f"per joint (`learning.dmp.n_basis` {self.dmp.n_basis})"
+            )
+        return self
 
 
 # The flat keys of library schema 3 and their homes since schema 4, for the error that meets
@@ -444,13 +475,13 @@ RENAMED_LEARNING_KEYS = {
     "competence_rounds": "competence.rounds",
     "competence_threshold": "competence.threshold",
     "competence_over": "competence.over",
-    "pibb_samples": "pibb.samples",
-    "pibb_updates": "pibb.updates",
+    "pibb_samples": "search.samples",
+    "pibb_updates": "search.updates",
     "pibb_h": "pibb.h",
-    "pibb_decay": "pibb.decay",
-    "pibb_patience": "pibb.patience",
-    "pibb_weight_sigma": "pibb.weight_sigma",
-    "pibb_goal_sigma": "pibb.goal_sigma",
+    "pibb_decay": "search.decay",
+    "pibb_patience": "search.patience",
+    "pibb_weight_sigma": "search.weight_sigma",
+    "pibb_goal_sigma": "search.goal_sigma",
     "final_candidates": "final.candidates",
     "final_repeats": "final.repeats",
     "event_shaping_cap": "event.shaping_cap",
@@ -474,6 +505,8 @@ RENAMED_LEARNING_KEYS = {
     "pull_max_lift": "pull.max_lift",
     "pull_max_detour": "pull.max_detour",
 }
+# PI^BB's budget and noise became the search's, whatever the optimiser (library schema 5).
+MOVED_TO_SEARCH = ("samples", "updates", "weight_sigma", "goal_sigma", "decay", "patience")
 
 
 class PlanningConfig(_Section):
@@ -735,7 +768,9 @@ def _describe(err: ValidationError) -> str:
         hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
         old = e["loc"][-1]
         if list(e["loc"][:-1]) == ["learning"] and old in RENAMED_LEARNING_KEYS:
-            hint = f" (since library schema 4 it is `learning.{RENAMED_LEARNING_KEYS[old]}`)"
+            hint = f" (since library schema 5 it is `learning.{RENAMED_LEARNING_KEYS[old]}`)"
+        if list(e["loc"][:-1]) == ["learning", "pibb"] and old in MOVED_TO_SEARCH:
+            hint = f" (since library schema 5 it is `learning.search.{old}`, for any optimiser)"
         return f"config: unknown key `{loc}`{hint}"
     msg = e["msg"].removeprefix("Value error, ")
     got = e.get("input")

@@ -33,8 +33,8 @@ class Focus:
 
 
 @dataclass(frozen=True)
-class PibbUpdate:
-    """A PI^BB update of a skill starts."""
+class SearchUpdate:
+    """An update of a skill's search (its optimiser's ask and tell) starts."""
 
     skill: str
     update: int
@@ -87,7 +87,7 @@ class PointDone:
 
 
 Event = Union[
-    Explored, Focus, PibbUpdate, Affordances, StudyStarted, LibraryLearned, JobDone, PointDone
+    Explored, Focus, SearchUpdate, Affordances, StudyStarted, LibraryLearned, JobDone, PointDone
 ]
 Progress = Callable[[Event], None]
 

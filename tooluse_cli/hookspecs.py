@@ -58,3 +58,19 @@ def tooluse_hypotheses(config):
     ``events`` lists the installed detector names in a fixed order. An infant must keep what
     it had as it grows: the detectors at an age include those of every younger age.
     """
+
+
+@hookspec
+def tooluse_skill_optimisers(config):
+    """Return the skill optimisers this plugin contributes (a list).
+
+    An optimiser factory has a unique ``name`` (what ``learning.search.optimiser`` takes), a
+    one-line ``description``, and ``create(theta, sigma, rng, samples, config)`` returning an
+    optimiser with ``ask() -> (samples, D)`` parameter vectors, ``tell(costs)`` their mean
+    costs (lower is better), ``mean`` (its current estimate, D) and ``samples``. ``theta`` is
+    the start (the exploratory action that produced the event, or the kept skill), ``sigma``
+    per-parameter exploration noise (``learning.search``), ``rng`` a random stream of its own
+    (the motor noise has another, so two optimisers meet the same noise). Free play's loop
+    (`tooluse_cli.phases.skill_search`) runs ``learning.search.updates`` ask/tell rounds, then
+    keeps the cheapest of the best evaluated and ``mean`` on fresh runs.
+    """

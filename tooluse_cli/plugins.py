@@ -28,6 +28,7 @@ HOOK_ITEMS = {
     "tooluse_event_detectors": ("IM-event detector", ("detect",)),
     "tooluse_lab_strategies": ("lab strategy", ("learn",)),
     "tooluse_hypotheses": ("hypothesis", ("at_age",)),
+    "tooluse_skill_optimisers": ("skill optimiser", ("create",)),
 }
 
 
@@ -236,6 +237,19 @@ def lab_strategies(config, pm: pluggy.PluginManager | None = None) -> dict:
 def hypotheses(config, pm: pluggy.PluginManager | None = None) -> dict:
     """All installed hypotheses by name."""
     return _collect(pm or manager(), "tooluse_hypotheses", config)
+
+
+def skill_optimisers(config, pm: pluggy.PluginManager | None = None) -> dict:
+    """All installed skill optimisers by name."""
+    return _collect(pm or manager(), "tooluse_skill_optimisers", config)
+
+
+def check_optimiser(config) -> None:
+    """UserError, before any work, for a `learning.search.optimiser` no plugin provides."""
+    try:
+        pick(skill_optimisers(config), config.learning.search.optimiser, "skill optimiser")
+    except UserError as exc:
+        raise UserError(f"config: `learning.search.optimiser`: {exc}") from None
 
 
 def skipped_note(pm: pluggy.PluginManager | None = None) -> str:

@@ -100,7 +100,7 @@ def free_play_progress(console: Console, budget: int, label: str = "free play"):
                     status = f"found {','.join(found) or '-'} | {trials} trials"
                     bar.update(task, completed=n, status=status)
                     text = f"explored {n}/{budget}, {status}"
-                case events.PibbUpdate(skill=skill, update=u, updates=us, trials=trials):
+                case events.SearchUpdate(skill=skill, update=u, updates=us, trials=trials):
                     text = f"learning {skill} (update {u}/{us}) | {trials} trials"
                     bar.update(task, status=text)
                 case events.Focus(skill=skill, trials=trials):

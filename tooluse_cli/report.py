@@ -162,7 +162,7 @@ def focuses(library, name: str) -> int:
 
 TRIAL_KINDS = {
     "explore": "exploration",
-    "pibb": "event skills' PI^BB",
+    "search": "event skills' search",
     "final": "their final candidates",
     "competence": "their competence checks",
     "R": "R",

@@ -59,6 +59,12 @@ class ChangeEventDetector:
         (mind/tasks.EventTask). T is a touch that leaves the toy on the spot."""
         return self.name != "T"
 
+    @property
+    def direction(self) -> tuple[float, float] | None:
+        """The world (x, y) direction the event moves the toy in (+x North, away from the
+        robot; -y East): a push must come from behind it (mind/tasks.EventTask). None for T."""
+        return {"N": (1.0, 0.0), "S": (-1.0, 0.0), "E": (0.0, -1.0), "W": (0.0, 1.0)}.get(self.name)
+
     def detect(self, change: ChangeObservation) -> bool:
         return classify(change, self.jerk_shift) == self.name
 

@@ -22,7 +22,7 @@ from tooluse_cli.motor.gated import GatedPrimitives
 
 # The library format and the config layout its key is made of (CHANGELOG.md says what each
 # bump changed); a library of another schema is not reused.
-SCHEMA = "tooluse.skill_library/4"
+SCHEMA = "tooluse.skill_library/5"
 
 
 @dataclass

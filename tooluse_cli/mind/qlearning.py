@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def features(image: np.ndarray, bias: bool = True) -> np.ndarray:
+def features(image: np.ndarray, bias: bool = False) -> np.ndarray:
     """The unit-norm abstraction (step sizes then mean the same for every image), with a bias
-    feature appended unless `bias` is false."""
+    feature appended if `bias` (off by default, as `lab.q_bias`)."""
     x = np.asarray(image, float).ravel()
     n = np.linalg.norm(x)
     x = x / n if n > 0 else x
@@ -17,7 +17,7 @@ def features(image: np.ndarray, bias: bool = True) -> np.ndarray:
 class LinearQ:
     """Q(s, a) = w_a . phi(s), one weight vector per skill, learned by Q-learning."""
 
-    def __init__(self, skills, dim: int, alpha: float, gamma: float, bias: bool = True):
+    def __init__(self, skills, dim: int, alpha: float, gamma: float, bias: bool = False):
         self.skills = list(skills)
         self.bias = bias
         self.w = {a: np.zeros(dim + bias) for a in self.skills}

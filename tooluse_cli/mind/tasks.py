@@ -50,7 +50,10 @@ class EventTask:
     """An IM event's skill. With `holds` (a detector whose `moves_toy` is true: N, E, W, S) the
     skill moves the toy with the tool (docs/model.md, Costs): a run produces its event only
     when it ends with the tool within `tool_margin` of the toy (`Rollout.tool_gap`) and the toy
-    moved at most `push_limit`."""
+    moved at most `push_limit`; with `side` (the world (x, y) direction the event moves the toy
+    in, a detector's `direction`), only when the blade also ends on the side it pushed from
+    (behind the toy's centre along that direction: S leaves the blade north of the toy, a hook
+    by definition)."""
 
     name: str
     detector: EventDetector
@@ -61,13 +64,22 @@ class EventTask:
     shaping_cap: float = 0.025  # learning.event.shaping_cap (m)
     gap_shaping: bool = False  # learning.event.gap_shaping
     gap_cap: float = 0.1  # learning.event.gap_cap (m)
+    side: tuple[float, float] | None = None  # learning.event.push_side: the push's direction
 
     def success(self, r) -> bool:
         if not self.detector.detect(r.change):
             return False
         return not self.holds or (
-            r.tool_gap <= self.tool_margin and seen_shift(r.change) <= self.push_limit
+            r.tool_gap <= self.tool_margin
+            and seen_shift(r.change) <= self.push_limit
+            and self.pushed_from_behind(r)
         )
+
+    def pushed_from_behind(self, r) -> bool:
+        """Does the blade's centre end behind the toy's centre along the push (no side: yes)?"""
+        if self.side is None:
+            return True
+        return float((r.tip_end[:2] - r.end.toy.xyz[:2]) @ np.asarray(self.side)) < 0.0
 
     def cost(self, r) -> float:
         score = getattr(self.detector, "score", None)
@@ -158,6 +170,7 @@ def make_tasks(cfg: Config, detectors: dict) -> dict:
             shaping_cap=L.event.shaping_cap,
             gap_shaping=L.event.gap_shaping,
             gap_cap=L.event.gap_cap,
+            side=getattr(det, "direction", None) if L.event.push_side else None,
         )
         for name, det in detectors.items()
     }

@@ -24,13 +24,18 @@ class PIBB:
     ):
         self.theta = np.asarray(theta, float).copy()
         self.sigma = np.broadcast_to(np.asarray(sigma, float), self.theta.shape).copy()
-        self.rng, self.n_samples, self.h, self.decay = rng, n_samples, h, decay
+        self.rng, self.samples, self.h, self.decay = rng, n_samples, h, decay
         self.best_theta, self.best_cost = self.theta.copy(), np.inf
         self._samples: np.ndarray | None = None
 
+    @property
+    def mean(self) -> np.ndarray:
+        """The current estimate (the reward-weighted mean)."""
+        return self.theta
+
     def ask(self) -> np.ndarray:
         """The K parameter vectors to evaluate next, (K, D)."""
-        eps = self.rng.standard_normal((self.n_samples, self.theta.size)) * self.sigma
+        eps = self.rng.standard_normal((self.samples, self.theta.size)) * self.sigma
         self._samples = self.theta + eps
         return self._samples
 

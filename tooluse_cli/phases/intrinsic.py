@@ -24,7 +24,8 @@ from tooluse_cli.config import Config
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.motor import PIBB, GatedPrimitives, Plateau
+from tooluse_cli.motor import GatedPrimitives
+from tooluse_cli.motor.subspace import shape_basis
 from tooluse_cli.phases.rollouts import (
     name_code,
     param_sigma,
@@ -33,6 +34,7 @@ from tooluse_cli.phases.rollouts import (
     skill_job,
     with_motor_noise,
 )
+from tooluse_cli.phases.skill_search import search_skill
 from tooluse_cli.provenance import provenance
 
 TIPS_PER_CONDITION = 25
@@ -60,8 +62,12 @@ class FreePlay:
             **{h: condition_state(cfg, h) for h in [*cfg.hooked_starts, *cfg.moved_starts]},
         }
         self.diverged = 0
+        # Each search's learning curve, by skill: the share of its practice runs that
+        # succeeded before the updates (`start_share`) and at each update, with the samples'
+        # mean costs (what benchmarks/skill_probe.py plots).
+        self.searches: dict[str, list[dict]] = {}
         # Where the trials go, by part of free play ("explore", "affordances", and for each
-        # skill "<skill>/<part>": "pibb" (its starts and updates), "final" (the candidates'
+        # skill "<skill>/<part>": "search" (its starts and updates), "final" (the candidates'
         # repeats), "competence" (its checks)): what a budget cut is weighed against.
         self.spent: dict[str, int] = {}
 
@@ -103,23 +109,46 @@ class FreePlay:
         thetas: np.ndarray,
         conditions: list[str],
         rng: np.random.Generator,
-        part: str = "pibb",
+        part: str = "search",
+        shares: list[float] | None = None,
     ) -> np.ndarray:
         """Mean cost of each theta over the conditions, a list that may name one several times
-        (practised with motor noise)."""
+        (practised with motor noise, drawn from `rng`; with `learning.search.common_noise` every
+        theta meets the same draw in each practice run). `shares`, if given, gets the share of
+        the runs that succeeded (a learning curve's point)."""
         if len(conditions) == 1:
             conditions = conditions * self.L.practice.single_condition_repeats
-        noisy = (
-            (lambda th: with_motor_noise(th, rng, self.L))
-            if self.L.practice.noise
-            else (lambda th: th)
-        )
+        thetas = np.asarray(thetas, float)
+        n, runs, dims = len(thetas), len(conditions), thetas.shape[1]
+        if not self.L.practice.noise:
+            noise = np.zeros((1, runs, dims))
+        elif self.L.search.common_noise:
+            noise = self.practice_noise(rng, (runs, dims))[None]
+        else:
+            noise = self.practice_noise(rng, (n * runs, dims)).reshape(n, runs, dims)
+        noisy = thetas[:, None] + noise
         rs = self._run(
-            [(noisy(th), self.practice_states[c]) for th in thetas for c in conditions],
+            [
+                (noisy[i, j], self.practice_states[c])
+                for i in range(len(thetas))
+                for j, c in enumerate(conditions)
+            ],
             f"{task.name}/{part}",
             return_arm=task.name in EXTRINSIC,
         )
+        if shares is not None:
+            shares.append(float(np.mean([bool(task.success(r)) for r in rs])))
         return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
+
+    def practice_noise(self, rng: np.random.Generator, shape: tuple[int, int]) -> np.ndarray:
+        """Motor noise for `shape` = (practice runs, parameters): one draw per run."""
+        return with_motor_noise(np.zeros(shape), rng, self.L)
+
+    def optimiser(self):
+        """The factory of the skill optimiser `learning.search.optimiser` names."""
+        from tooluse_cli.plugins import pick, skill_optimisers
+
+        return pick(skill_optimisers(self.cfg), self.L.search.optimiser, "skill optimiser")
 
     def learn(
         self,
@@ -132,69 +161,51 @@ class FreePlay:
         samples: int | None = None,
         draw: tuple[list[str], int] | None = None,
     ) -> np.ndarray:
-        """PI^BB from the best of `starts`, then the final choice (`_choose`). The skill's own
-        random stream (one per attempt: a refocus is a new one) makes it independent of which
-        other skills the infant learns.
-        seen_in: the condition each start was run from when it produced the event; PI^BB then
-        practises the chosen start's condition `learning.focus.repeats` more times per sample.
-        draw: (pool, k): each update practises `conditions` and k of `pool`, drawn from the
-        skill's stream (the start and the final choice are judged on all of them)."""
-        # The first attempt keeps the stream a skill always had (so refocus_limit 0 learns the
-        # libraries learned before refocusing existed).
-        rng = self._stream(0x5C1, name_code(task.name), *([attempt] if attempt else []))
-        pool, k_drawn = draw or ([], 0)
-        fixed, conditions = list(conditions), list(conditions) + list(pool)
-        start_costs = self._evaluate(task, np.array(starts), conditions, rng)
-        k = int(np.argmin(start_costs))
-        if seen_in is not None:
-            conditions = [seen_in[k]] * self.L.focus.repeats + conditions
-        evaluated = [(float(start_costs[k]), np.asarray(starts[k]))]
-        opt = PIBB(
-            evaluated[0][1],
-            param_sigma(self.L, self.L.pibb.weight_sigma, self.L.pibb.goal_sigma),
-            rng,
-            n_samples=samples or self.L.pibb.samples,
-            h=self.L.pibb.h,
-            decay=self.L.pibb.decay,
-        )
-        plateau = Plateau(self.L.pibb.patience)
-        for u in range(updates):
-            self.progress(events.PibbUpdate(task.name, u + 1, updates, self.trials))
-            thetas = opt.ask()
-            practised = (
-                conditions
-                if draw is None
-                else fixed
-                + [pool[i] for i in sorted(rng.choice(len(pool), k_drawn, replace=False))]
-            )
-            costs = self._evaluate(task, thetas, practised, rng)
-            opt.tell(costs)
-            evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
-            if plateau.stalled(float(costs.mean())):  # the samples' mean cost stopped falling
-                break
-        return self._choose(task, evaluated, opt.theta, conditions, rng)
+        """Search `task`'s parameters from the best of `starts` (phases/skill_search.py), with
+        the optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new
+        one) has its own streams, apart from other skills': the motor noise, the optimiser's and
+        the draw of practice starts, so two optimisers meet the same noise.
+        seen_in: the condition each start was run from when it produced the event; the updates
+        then practise the chosen start's condition `learning.focus.repeats` more times a sample.
+        draw: (pool, k): each update practises `conditions` and k of `pool`."""
+        code, L = name_code(task.name), self.L
+        noise = self._stream(0x5C1, code, attempt)
+        factory = self.optimiser()
+        sigma = param_sigma(L, L.search.weight_sigma, L.search.goal_sigma)
+        k = samples or L.search.samples
+        shares: list[float] = []
 
-    def _choose(
-        self,
-        task,
-        evaluated: list[tuple[float, np.ndarray]],
-        mean: np.ndarray,
-        conditions: list[str],
-        rng: np.random.Generator,
-    ) -> np.ndarray:
-        """The skill kept. Each evaluated theta was run once per condition with motor noise, so
-        the cheapest of them is partly the luckiest; the `learning.final.candidates` cheapest and
-        PI^BB's mean are run again `learning.final.repeats` times and the cheapest on these fresh
-        runs is kept (0 candidates: the cheapest evaluated, unchecked)."""
-        ranked = [theta for _, theta in sorted(evaluated, key=lambda item: item[0])]
-        if self.L.final.candidates == 0:
-            return ranked[0]
-        candidates = ranked[: self.L.final.candidates] + [mean]
-        # Every repeat of every candidate in one batch on the executor.
-        costs = self._evaluate(
-            task, np.array(candidates * self.L.final.repeats), conditions, rng, "final"
+        def evaluate(thetas, conds, part):
+            curve = shares if part == "search" else None
+            return self._evaluate(task, thetas, conds, noise, part, curve)
+
+        directions = L.search.shape_directions
+        theta, trace = search_skill(
+            lambda x0, s: factory.create(x0, s, self._stream(0x5EA, code, attempt), k, self.cfg),
+            evaluate,
+            starts,
+            conditions,
+            sigma=sigma,
+            basis=shape_basis(L.dmp.n_basis, directions) if directions else None,
+            updates=updates,
+            candidates=L.final.candidates,
+            repeats=L.final.repeats,
+            focus=(seen_in, L.focus.repeats) if seen_in is not None else None,
+            draw=(*draw, self._stream(0xD7A, code, attempt)) if draw else None,
+            patience=L.search.patience,
+            on_update=lambda u: self.progress(
+                events.SearchUpdate(task.name, u + 1, updates, self.trials)
+            ),
         )
-        return candidates[int(np.argmin(costs.reshape(self.L.final.repeats, -1).mean(0)))].copy()
+        self.searches.setdefault(task.name, []).append(
+            {
+                "attempt": attempt,
+                "start_share": shares[0],
+                "shares": shares[1:],
+                "costs": trace.update_costs,
+            }
+        )
+        return theta
 
     def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
         """How reliably a just-learned skill produces its event: its success rate from each
@@ -535,7 +546,7 @@ class Exploration:
         play = self.play
         attempt = len(self.focuses.setdefault(name, []))
         theta = play.learn(
-            play.tasks[name], starts, list(play.states), self.L.pibb.updates, seen_in, attempt
+            play.tasks[name], starts, list(play.states), self.L.search.updates, seen_in, attempt
         )
         if self.L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             self.learned[name] = (theta, self.producers[name][0][0], None)

@@ -98,11 +98,11 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
     check = L.competence.runs // L.competence.check_rounds
     focus = (
-        L.pibb.updates * L.pibb.samples * runs
+        L.search.updates * L.search.samples * runs
         + (L.final.candidates + 1) * L.final.repeats * runs
         + check * conds * (L.competence.refocus_limit > 0)
     )
-    samples = L.extrinsic.samples or L.pibb.samples
+    samples = L.extrinsic.samples or L.search.samples
     extrinsic = (
         L.extrinsic.updates
         * samples

@@ -1,0 +1,238 @@
+"""How well free play's search learns event skills, for a candidate setting, without learning
+whole infants: each infant's exploration is run once with every detector watching (its log
+kept under the store), then each event skill is learned alone from that log
+(phases/intrinsic.Exploration.replay: free play is separable by event class, so a one-skill
+infant learns exactly the full infant's skill; no R, P or affordances). Per skill and infant:
+
+- the learning curve: the share of practice runs producing the event before the updates and
+  at each update of each focus (a figure: mean curves, one line per result file given to
+  `--plot`);
+- competence (the best far condition's check rate) and the trials the skill cost;
+- what it leaves from the lab's far posture on `--runs` noisy runs: the event's share, the
+  share ending with the blade behind the toy (within the event margin, behind its centre
+  along the push) and where toy and blade end.
+
+    python benchmarks/skill_probe.py --seeds 0-9 --skills S,W [--set KEY=VALUE ...] [--runs 10]
+        [--then-r]   (R learned too, once per infant: each skill then R from the far posture)
+    python benchmarks/skill_probe.py --plot A.json B.json [--figure FILE]
+
+Writes benchmarks/results/skill_probe_<profile>.json (a variant under results/variants/).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+
+from common import config, result_path, study_args
+from tooluse_cli.bodies.tool import footprint_gap
+from tooluse_cli.config import config_to_dict
+from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.phases.intrinsic import Exploration, FreePlay
+from tooluse_cli.phases.rollouts import name_code, repeated_jobs, run_dmp
+from tooluse_cli.phases.routes import route_rates
+from tooluse_cli.plugins import resolve_detectors
+from tooluse_cli.provenance import provenance
+
+
+def exploration_log(
+    cfg, seed: int, ex, store: Path, need_starts: bool = False
+) -> tuple[list[dict], dict]:
+    """The infant's exploration, every detector watching: its event log and the best random
+    actions R and P start from (kept in the store, keyed by what exploration depends on: seed,
+    the explore and DMP settings, the scene)."""
+    L = cfg.learning
+    what = json.dumps(
+        [seed, L.explore.model_dump(), L.dmp.model_dump(), config_to_dict(cfg)["conditions"]],
+        sort_keys=True,
+    )
+    path = store / "skill_probe" / f"log_{hashlib.sha256(what.encode()).hexdigest()[:16]}.json"
+    old = path.exists() and isinstance(json.loads(path.read_text()), list)  # a log alone
+    if old and not need_starts:
+        return json.loads(path.read_text()), {}
+    if not path.exists() or old:
+        play = FreePlay(cfg, seed, resolve_detectors(cfg, None), ex)
+        watching = Exploration(play)
+        watching.occurred = lambda fired, theta, c: watching.log.append(  # log only: no focus
+            {"trial": watching.explored, "condition": c, "events": fired}
+        )
+        watching.run()
+        starts = {
+            n: [(cost, trial, theta.tolist()) for cost, trial, theta in v]
+            for n, v in watching.extrinsic_start.items()
+        }
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({"log": watching.log, "extrinsic_start": starts}))
+    kept = json.loads(path.read_text())
+    starts = {
+        n: [(c, t, np.array(th)) for c, t, th in v] for n, v in kept["extrinsic_start"].items()
+    }
+    return kept["log"], starts
+
+
+def learn_r(cfg, seed: int, starts: dict, ex):
+    """R as free play learns it (from exploration's best random actions; the same whatever
+    event skills the infant has)."""
+    play = FreePlay(cfg, seed, resolve_detectors(cfg, []), ex)
+    explored = Exploration(play)
+    explored.extrinsic_start = starts
+    return play.learn_extrinsic(explored, "R"), play.trials
+
+
+def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
+    """The skill from the lab's far posture on `runs` noisy runs: what it leaves."""
+    far = cfg.lab_far_condition
+    task = play.tasks[name]
+    key = (play.seed, 0x9B0BE, name_code(name))
+    rs = play.ex.map(
+        run_dmp, repeated_jobs(name, theta, {far: play.states[far]}, runs, key, cfg.learning)
+    )
+    margin = cfg.learning.event.tool_margin
+    behind = [
+        footprint_gap(r.end.posture, r.end.toy.xyz) <= margin and task.pushed_from_behind(r)
+        for r in rs
+    ]
+    toy = np.array([r.end.toy.xyz[:2] - r.start.toy.xyz[:2] for r in rs])
+    blade = np.array([r.tip_end[:2] - r.end.toy.xyz[:2] for r in rs])
+    return {
+        "event": float(np.mean([task.success(r) for r in rs])),
+        "blade_behind": float(np.mean(behind)),
+        "toy_moved_xy_m": np.round(np.median(toy, axis=0), 4).tolist(),
+        "blade_from_toy_xy_m": np.round(np.median(blade, axis=0), 4).tolist(),
+    }
+
+
+def learn_alone(cfg, seed: int, name: str, log: list[dict], ex, runs: int, r=None) -> dict:
+    """One event skill learned alone from the logged exploration; with R's parameters `r`,
+    also the skill then R from the far posture (phases/routes.py) on `runs` noisy runs."""
+    play = FreePlay(cfg, seed, resolve_detectors(cfg, [name]), ex)
+    t0 = time.perf_counter()
+    explored = Exploration(play).replay(log)
+    if name not in explored.learned:
+        return {"found": False}
+    theta, first, competence = explored.learned[name]
+    out = {
+        "found": True,
+        "first_trial": first,
+        "competence": competence,
+        "trials": play.trials,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "searches": play.searches.get(name, []),
+        "far": far_ends(cfg, play, name, theta, runs),
+    }
+    if r is not None:
+        two = SimpleNamespace(
+            seed=seed,
+            skills={name: SimpleNamespace(parameters=theta), "R": SimpleNamespace(parameters=r)},
+        )
+        routes = route_rates(cfg, two, ex, cfg.lab_far_condition, runs, [name, "R"])
+        out["far"]["then_R"] = routes.then_r[name]
+        out["far"]["R_alone"] = routes.single["R"]
+    return out
+
+
+def summary(infants: dict, skills: list[str]) -> dict:
+    out = {}
+    for name in skills:
+        rows = [v[name] for v in infants.values() if v[name]["found"]]
+        pairs = [r["far"]["then_R"] for r in rows if "then_R" in r["far"]]
+        firsts = [r["searches"][0] for r in rows if r["searches"]]
+        curve = (
+            np.mean([[s["start_share"], *s["shares"]] for s in firsts], axis=0) if firsts else []
+        )
+        out[name] = {
+            "found": len(rows),
+            "competent_0.8": sum((r["competence"] or 0) >= 0.8 for r in rows),
+            "far_event_0.7": sum(r["far"]["event"] >= 0.7 for r in rows),
+            "far_blade_behind_0.7": sum(r["far"]["blade_behind"] >= 0.7 for r in rows),
+            "mean_trials": round(float(np.mean([r["trials"] for r in rows])), 1) if rows else 0,
+            "then_R_0.7": sum(p >= 0.7 for p in pairs) if pairs else None,
+            "first_focus_curve": np.round(curve, 3).tolist(),
+        }
+    return out
+
+
+def plot(files: list[Path], figure: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    results = [json.loads(f.read_text()) for f in files]
+    skills = sorted({s for r in results for s in r["summary"]})
+    fig, axes = plt.subplots(1, len(skills), figsize=(4.2 * len(skills), 3.4), squeeze=False)
+    for ax, name in zip(axes[0], skills):
+        for f, r in zip(files, results):
+            curve = r["summary"].get(name, {}).get("first_focus_curve", [])
+            if curve:
+                s = r["summary"][name]
+                label = f"{r.get('label') or f.stem} (competent {s['competent_0.8']}/{s['found']})"
+                ax.plot(range(len(curve)), curve, marker="o", label=label)
+        ax.set(title=f"{name}: first focus", xlabel="update (0: the start)", ylabel="event share")
+        ax.set_ylim(0, 1)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    figure.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(figure, dpi=120)
+    print(f"wrote {figure}")
+
+
+def main() -> None:
+    def extra(ap):
+        ap.add_argument("--skills", default="S,W")
+        ap.add_argument("--runs", type=int, default=10)
+        ap.add_argument("--label", default="")
+        ap.add_argument(
+            "--then-r", action="store_true", help="learn R too: each skill then R from far"
+        )
+        ap.add_argument("--plot", nargs="*", type=Path)
+        ap.add_argument("--figure", type=Path, default=Path("docs/figures/skill_probe.png"))
+
+    args, seeds = study_args(__doc__, extra)
+    if args.plot:
+        return plot(args.plot, args.figure)
+    cfg, skills = config(args), args.skills.split(",")
+    out = result_path(args, f"skill_probe_{args.profile}")
+    t0 = time.perf_counter()
+    infants = {}
+    with LocalExecutor(cfg, workers=args.workers) as ex:
+        for seed in seeds:
+            log, starts = exploration_log(cfg, seed, ex, args.store, args.then_r)
+            r = None
+            if args.then_r:
+                r, r_trials = learn_r(cfg, seed, starts, ex)
+            infants[seed] = {
+                name: learn_alone(cfg, seed, name, log, ex, args.runs, r) for name in skills
+            }
+            if args.then_r:
+                infants[seed]["R_trials"] = r_trials
+            got = {
+                n: (v.get("competence"), v.get("far", {}).get("blade_behind"))
+                + ((v.get("far", {}).get("then_R"),) if args.then_r else ())
+                for n, v in infants[seed].items()
+                if n in skills
+            }
+            what = "competence, far blade behind" + (", then R" if args.then_r else "")
+            print(f"seed {seed}: ({what}) {got}", flush=True)
+    result = {
+        "label": args.label,
+        "seeds": seeds,
+        "set": args.set,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "summary": summary(infants, skills),
+        "infants": infants,
+        "provenance": provenance(cfg),
+    }
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1))
+    print(json.dumps(result["summary"], indent=1))
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

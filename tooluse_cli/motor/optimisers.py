@@ -1,0 +1,86 @@
+"""Skill optimisers: the one box of the paper's architecture that searches a skill's DMP
+parameters (docs/model.md, Motor skills). Free play's learning loop (phases/skill_search.py)
+drives any optimiser through the same four things, so that a researcher's CMA-ES or goal
+explorer plugs in beside PI^BB (the `tooluse_skill_optimisers` hook, docs/plugins.md) and is
+compared with it on the same motor-noise draws.
+
+An optimiser is made by a factory item, `create(theta, sigma, rng, samples, config)`:
+theta the start (D,), sigma per-parameter exploration noise (D,), rng its own random stream
+(never the motor noise's), samples the parameter vectors per `ask`, config the resolved
+`Config`. It then has
+    ask() -> (samples, D)   the parameter vectors to evaluate next,
+    tell(costs)             their mean costs (samples,), lower is better,
+    mean -> (D,)            its current estimate (a final candidate of the loop),
+    samples                 how many vectors an ask returns (its budget per update)."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from tooluse_cli.motor.pibb import PIBB
+
+
+@runtime_checkable
+class SkillOptimiser(Protocol):
+    samples: int
+
+    def ask(self) -> np.ndarray: ...
+
+    def tell(self, costs: np.ndarray) -> None: ...
+
+    @property
+    def mean(self) -> np.ndarray: ...
+
+
+class RandomSearch:
+    """Plain random search: each ask samples around the cheapest vector told so far (the start
+    until one beats it), with Gaussian noise that decays as PI^BB's does. No averaging: a
+    baseline that shows what PI^BB's reward-weighted mean adds."""
+
+    def __init__(self, theta, sigma, rng: np.random.Generator, *, samples: int, decay: float):
+        self.best = np.asarray(theta, float).copy()
+        self.best_cost = np.inf
+        self.sigma = np.broadcast_to(np.asarray(sigma, float), self.best.shape).copy()
+        self.rng, self.samples, self.decay = rng, samples, decay
+        self._asked: np.ndarray | None = None
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.best
+
+    def ask(self) -> np.ndarray:
+        eps = self.rng.standard_normal((self.samples, self.best.size)) * self.sigma
+        self._asked = self.best + eps
+        return self._asked
+
+    def tell(self, costs) -> None:
+        if self._asked is None:
+            raise RuntimeError("tell() without ask()")
+        costs = np.asarray(costs, float)
+        k = int(np.argmin(costs))
+        if costs[k] < self.best_cost:
+            self.best_cost, self.best = float(costs[k]), self._asked[k].copy()
+        self.sigma *= self.decay
+        self._asked = None
+
+
+class PibbFactory:
+    name = "pibb"
+    description = "PI^BB: reward-weighted averaging of Gaussian perturbations (Stulp & Sigaud)"
+
+    def create(self, theta, sigma, rng, samples, config):
+        s = config.learning
+        return PIBB(theta, sigma, rng, n_samples=samples, h=s.pibb.h, decay=s.search.decay)
+
+
+class RandomSearchFactory:
+    name = "random"
+    description = "random search around the cheapest parameters so far (a baseline)"
+
+    def create(self, theta, sigma, rng, samples, config):
+        return RandomSearch(theta, sigma, rng, samples=samples, decay=config.learning.search.decay)
+
+
+BUILT_IN = (PibbFactory(), RandomSearchFactory())
