@@ -14,6 +14,7 @@ infant learns exactly the full infant's skill; no R, P or affordances). Per skil
 
     python benchmarks/skill_probe.py --seeds 0-9 --skills S,W [--set KEY=VALUE ...] [--runs 10]
         [--then-r]   (R learned too, once per infant: each skill then R from the far posture)
+        [--skills-from RESULT.json]   (the event skills of an earlier probe, not relearned)
     python benchmarks/skill_probe.py --plot A.json B.json [--figure FILE]
 
 Writes benchmarks/results/skill_probe_<profile>.json (a variant under results/variants/).
@@ -107,24 +108,34 @@ def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
     }
 
 
-def learn_alone(cfg, seed: int, name: str, log: list[dict], ex, runs: int, r=None) -> dict:
-    """One event skill learned alone from the logged exploration; with R's parameters `r`,
-    also the skill then R from the far posture (phases/routes.py) on `runs` noisy runs."""
+def learn_alone(
+    cfg, seed: int, name: str, log: list[dict], ex, runs: int, r=None, kept=None
+) -> dict:
+    """One event skill learned alone from the logged exploration (or, with `kept`, a probe
+    result's entry for it, its learning reused); with R's parameters `r`, also the skill then R
+    from the far posture (phases/routes.py) on `runs` noisy runs."""
     play = FreePlay(cfg, seed, resolve_detectors(cfg, [name]), ex)
-    t0 = time.perf_counter()
-    explored = Exploration(play).replay(log)
-    if name not in explored.learned:
-        return {"found": False}
-    theta, first, competence = explored.learned[name]
-    out = {
-        "found": True,
-        "first_trial": first,
-        "competence": competence,
-        "trials": play.trials,
-        "wall_s": round(time.perf_counter() - t0, 1),
-        "searches": play.searches.get(name, []),
-        "far": far_ends(cfg, play, name, theta, runs),
-    }
+    if kept is not None:
+        if not kept["found"]:
+            return kept
+        out = {k: v for k, v in kept.items() if k != "far"}
+        theta = np.array(kept["theta"])
+    else:
+        t0 = time.perf_counter()
+        explored = Exploration(play).replay(log)
+        if name not in explored.learned:
+            return {"found": False}
+        theta, first, competence = explored.learned[name]
+        out = {
+            "found": True,
+            "first_trial": first,
+            "competence": competence,
+            "trials": play.trials,
+            "wall_s": round(time.perf_counter() - t0, 1),
+            "searches": play.searches.get(name, []),
+            "theta": np.asarray(theta).tolist(),
+        }
+    out["far"] = far_ends(cfg, play, name, theta, runs)
     if r is not None:
         two = SimpleNamespace(
             seed=seed,
@@ -191,12 +202,19 @@ def main() -> None:
             "--then-r", action="store_true", help="learn R too: each skill then R from far"
         )
         ap.add_argument("--plot", nargs="*", type=Path)
+        ap.add_argument(
+            "--skills-from",
+            type=Path,
+            help="a probe result whose learned skills to reuse (their learning settings), "
+            "e.g. to measure another R after them",
+        )
         ap.add_argument("--figure", type=Path, default=Path("docs/figures/skill_probe.png"))
 
     args, seeds = study_args(__doc__, extra)
     if args.plot:
         return plot(args.plot, args.figure)
     cfg, skills = config(args), args.skills.split(",")
+    reused = json.loads(args.skills_from.read_text())["infants"] if args.skills_from else {}
     out = result_path(args, f"skill_probe_{args.profile}")
     t0 = time.perf_counter()
     infants = {}
@@ -206,8 +224,10 @@ def main() -> None:
             r = None
             if args.then_r:
                 r, r_trials = learn_r(cfg, seed, starts, ex)
+            kept = reused.get(str(seed), {})
             infants[seed] = {
-                name: learn_alone(cfg, seed, name, log, ex, args.runs, r) for name in skills
+                name: learn_alone(cfg, seed, name, log, ex, args.runs, r, kept.get(name))
+                for name in skills
             }
             if args.then_r:
                 infants[seed]["R_trials"] = r_trials

@@ -326,9 +326,9 @@ class PibbConfig(_Section):
 
 
 class FinalConfig(_Section):
-    """The skill kept after PI^BB: the `candidates` cheapest evaluated parameter vectors and
-    PI^BB's mean, each run `repeats` more times from every practice start; the cheapest on
-    those fresh runs (0 candidates: the cheapest evaluated, on its one noisy run)."""
+    """The skill kept after the search: the `candidates` cheapest evaluated parameter vectors
+    and the optimiser's mean, each run `repeats` more times from every practice start; the
+    cheapest on those fresh runs (0 candidates: the cheapest evaluated, on its one noisy run)."""
 
     candidates: Annotated[int, Field(ge=0, le=100)] = 1
     repeats: Annotated[int, Field(ge=1, le=100)] = 2

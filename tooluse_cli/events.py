@@ -61,6 +61,15 @@ class StudyStarted:
 
 
 @dataclass(frozen=True)
+class TrialsRunning:
+    """The trials the infants still learning have run so far (read from their workers' notes,
+    runner.TrialNotes), besides the finished units."""
+
+    trials: int
+    infants: int  # infants learning now
+
+
+@dataclass(frozen=True)
 class LibraryLearned:
     seed: int
     wall_s: float
@@ -87,7 +96,15 @@ class PointDone:
 
 
 Event = Union[
-    Explored, Focus, SearchUpdate, Affordances, StudyStarted, LibraryLearned, JobDone, PointDone
+    Explored,
+    Focus,
+    SearchUpdate,
+    Affordances,
+    StudyStarted,
+    TrialsRunning,
+    LibraryLearned,
+    JobDone,
+    PointDone,
 ]
 Progress = Callable[[Event], None]
 

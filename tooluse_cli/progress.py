@@ -137,7 +137,15 @@ def study_progress(console: Console, label: str):
         Progress(*columns, console=console, disable=not console.is_terminal) as bar,
     ):
         task = bar.add_task(label, total=None, status="")
-        count = {"infants": 0, "of": 0, "libraries": 0, "jobs": 0, "weight": 0, "done": 0}
+        count = {
+            "infants": 0,
+            "of": 0,
+            "libraries": 0,
+            "jobs": 0,
+            "weight": 0,
+            "done": 0,
+            "running": 0,
+        }
 
         def update(event: events.Event) -> None:
             match event:
@@ -148,9 +156,14 @@ def study_progress(console: Console, label: str):
                         f"to do: {weight} expected trials for {n - done} of {n} infants",
                         True,
                     )
+                case events.TrialsRunning(trials=trials, infants=k):
+                    count["running"] = trials
+                    bar.update(task, completed=count["done"] + trials)
+                    text, milestone = f"{k} infants in free play", False
                 case events.LibraryLearned(seed=seed, wall_s=wall, weight=w):
                     count["libraries"] += 1
                     count["done"] += w
+                    count["running"] = 0  # until the next notes: the finished one is counted
                     status = (
                         f"infants done {count['infants']}/{count['of']} | "
                         f"infant {seed} learned in {wall:.0f} s"
@@ -182,10 +195,11 @@ def study_progress(console: Console, label: str):
                 case _:
                     return
             if lines is not None:
-                left = _time_left(lines, count["done"], count["weight"])
+                done = count["done"] + count["running"]
+                left = _time_left(lines, done, count["weight"])
                 lines.say(
-                    f"{text}; libraries learned {count['libraries']}, lab jobs done "
-                    f"{count['jobs']}, "
+                    f"{text}; trials {done} of ~{count['weight']} expected, libraries learned "
+                    f"{count['libraries']}, lab jobs done {count['jobs']}, "
                     f"infants done {count['infants']}/{count['of']}{left}",
                     milestone,
                 )

@@ -173,7 +173,7 @@ TRIAL_KINDS = {
 
 def trials_by_kind(library) -> dict[str, int]:
     """Where an infant's trials went, summed over skills by kind (TRIAL_KINDS: exploration, the
-    event skills' PI^BB starts and updates, their final candidates' repeats and competence
+    event skills' search (starts and updates), their final candidates' repeats and competence
     checks, all of R's and P's, the affordance runs); {} for a library that did not record it."""
     out = dict.fromkeys(TRIAL_KINDS.values(), 0)
     for part, n in library.trials_by_part.items():

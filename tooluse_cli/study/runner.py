@@ -9,8 +9,12 @@ seeded by its own setting, so the numbers do not depend on order, executor or in
 
 from __future__ import annotations
 
+import os
+import shutil
+import threading
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 from tooluse_cli import events
 from tooluse_cli.config import Config
@@ -28,6 +32,73 @@ class Task:
     detectors: tuple[str, ...]
     library: SkillLibrary | None = None
     job: LabJob | None = None
+    note: str | None = None  # where free play notes its trials so far (TrialNotes)
+
+
+NOTE_EVERY_S = 5.0  # a worker notes its infant's trials at most this often
+WATCH_EVERY_S = 10.0  # the command reads the notes this often
+
+
+class _NoteTrials:
+    """In a worker: free play's progress events -> its trials so far, written to one small file
+    at most every NOTE_EVERY_S (replaced whole, so a reader never sees half of it). Best
+    effort: a note that cannot be written (a remote Dask worker's disk) is skipped."""
+
+    def __init__(self, path: str):
+        self.path, self.last = Path(path), 0.0
+
+    def __call__(self, event) -> None:
+        trials, now = getattr(event, "trials", None), time.monotonic()
+        if trials is None or now - self.last < NOTE_EVERY_S:
+            return
+        self.last = now
+        try:
+            tmp = self.path.with_suffix(".tmp")
+            tmp.write_text(str(int(trials)))
+            tmp.replace(self.path)
+        except OSError:
+            pass
+
+
+class TrialNotes:
+    """The trials of the infants still learning, for a study's progress between finished units:
+    each infant's worker notes its count in a file under the run store's `progress/`, in a
+    directory of this command's own (two commands on one store do not mix), which a thread
+    here reads every WATCH_EVERY_S and reports (events.TrialsRunning). Removed when done."""
+
+    def __init__(self, root: Path, progress: events.Progress):
+        self.dir = Path(root) / "progress" / f"{os.getpid()}-{time.time_ns()}"
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.progress, self._stop = progress, threading.Event()
+        self._watch = threading.Thread(target=self._run, daemon=True)
+        self._watch.start()
+
+    def path(self, seed: int) -> str:
+        return str(self.dir / f"{seed}.trials")
+
+    def finished(self, seed: int) -> None:
+        Path(self.path(seed)).unlink(missing_ok=True)
+
+    def running(self) -> tuple[int, int]:
+        """(trials noted, infants noting)."""
+        counts = []
+        for note in self.dir.glob("*.trials"):
+            try:
+                counts.append(int(note.read_text()))
+            except (OSError, ValueError):
+                continue
+        return sum(counts), len(counts)
+
+    def _run(self) -> None:
+        while not self._stop.wait(WATCH_EVERY_S):
+            trials, infants = self.running()
+            if infants:
+                self.progress(events.TrialsRunning(trials, infants))
+
+    def close(self) -> None:
+        self._stop.set()
+        self._watch.join()
+        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 @dataclass(frozen=True)
@@ -61,7 +132,9 @@ def run_task(task: Task) -> Learned | Ran:
     cfg = ensure_world(task.cfg_data).cfg
     ex = InWorker()
     if task.job is None:
-        library = FreePlay(cfg, task.seed, resolve_detectors(cfg, list(task.detectors)), ex).run()
+        noted = _NoteTrials(task.note) if task.note else None
+        detectors = resolve_detectors(cfg, list(task.detectors))
+        library = FreePlay(cfg, task.seed, detectors, ex, noted).run()
         return Learned(task.seed, library, round(time.perf_counter() - t0, 2))
     job, library = task.job, task.library
     skills = [s for s in job.skills if s in library.skills]  # events it never found are absent
@@ -209,11 +282,17 @@ def _learn(
     progress: events.Progress,
 ) -> dict[int, SkillLibrary]:
     """Free play of these infants, whole infants side by side on the workers, each stored as it
-    finishes (`RunStore.keep_library`)."""
+    finishes (`RunStore.keep_library`); their trials so far reported meanwhile (TrialNotes)."""
     data, out_libs, weight = cfg.model_dump(mode="json"), {}, free_play_trials(cfg, len(names))
-    for out in ex.imap_unordered(run_task, [Task(data, seed, names) for seed in seeds]):
-        out_libs[out.seed] = store.keep_library(library_key(cfg, out.seed, names), out.library)
-        progress(events.LibraryLearned(out.seed, out.wall_s, weight))
+    notes = TrialNotes(store.root, progress)
+    try:
+        tasks = [Task(data, seed, names, note=notes.path(seed)) for seed in seeds]
+        for out in ex.imap_unordered(run_task, tasks):
+            out_libs[out.seed] = store.keep_library(library_key(cfg, out.seed, names), out.library)
+            notes.finished(out.seed)
+            progress(events.LibraryLearned(out.seed, out.wall_s, weight))
+    finally:
+        notes.close()
     return out_libs
 
 
