@@ -191,6 +191,31 @@ def plot(files: list[Path], figure: Path) -> None:
     figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure, dpi=120)
     print(f"wrote {figure}")
+    print(table(files, results, skills))
+
+
+def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
+    """A markdown table of the results side by side: per skill, infants competent (>= 0.8 from
+    some far posture), firing its event from the far posture in >= 0.7 of runs, leaving the
+    blade behind the toy there in >= 0.7, skill then R >= 0.7 (where measured), trials."""
+    rows = [
+        "| setting | skill | competent >= 0.8 | far event >= 0.7 | far blade behind >= 0.7 "
+        "| then R >= 0.7 | trials a skill |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for f, r in zip(files, results):
+        n = len(r["seeds"])
+        for name in skills:
+            s = r["summary"].get(name)
+            if s is None:
+                continue
+            pair = "-" if s.get("then_R_0.7") is None else f"{s['then_R_0.7']} of {n}"
+            rows.append(
+                f"| {r.get('label') or f.stem} | {name} | {s['competent_0.8']} of {n} "
+                f"| {s['far_event_0.7']} of {n} | {s['far_blade_behind_0.7']} of {n} | {pair} "
+                f"| {s['mean_trials']:.0f} |"
+            )
+    return "\n".join(rows)
 
 
 def main() -> None:

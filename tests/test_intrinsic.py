@@ -576,3 +576,37 @@ def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_librar
         noise = update.reshape(len(seen.asked[0]), conds, -1) - seen.asked[0][:, None]
         assert np.allclose(noise[0], noise[1]) == common
         assert not np.allclose(noise[0, 0], noise[0, 1])  # each run its own draw
+
+
+def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter(tiny_library):
+    """learning.search.shape_directions = 2 (the default): an event skill's focus asks its
+    optimiser for 7 x 2 shapes + 7 goals, and every parameter vector it runs is the start plus
+    their span; R and P (event=False) and shape_directions = 0 search all 77 parameters."""
+    from tooluse_cli.motor.subspace import shape_basis
+
+    theta = tiny_library.skills["T"].theta
+    for directions, event, dims in ((2, True, 21), (2, False, 77), (0, True, 77)):
+        cfg, play = _play([f"learning.search.shape_directions={directions}"])
+        seen = Recorded(play)
+        with play.ex:
+            play.learn(play.tasks["T"], [theta], list(play.states), 1, event=event)
+        assert seen.asked[0].shape[1] == dims, (directions, event)
+    B = shape_basis(cfg.learning.dmp.n_basis, 2)
+    _, play = _play([])
+    seen = Recorded(play)
+
+    class Jobs(SerialExecutor):
+        def map(self, fn, items):
+            items = list(items)
+            self.thetas += [t for t, *_ in items]
+            return super().map(fn, items)
+
+    play.ex = Jobs(play.cfg)
+    play.ex.thetas = []
+    with play.ex:
+        play.learn(play.tasks["T"], [theta], list(play.states), 1, event=True)
+    conds = len(play.states)
+    runs = np.array(play.ex.thetas[conds : conds + seen.asked[0].shape[0] * conds])
+    asked = theta + seen.asked[0] @ B.T  # each sample in theta space
+    noise = runs.reshape(len(asked), conds, -1) - asked[:, None]
+    assert np.allclose(noise[0], noise[1])  # the samples' runs differ by the asked shapes alone

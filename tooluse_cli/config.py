@@ -310,12 +310,13 @@ class SearchConfig(_Section):
     patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     # Common random numbers: the samples of one update see the same motor-noise draws (one per
     # practice run), so the optimiser ranks parameters, not noise.
-    common_noise: bool = False
-    # Search a subspace: per joint, this many smooth shape directions over the DMP's weights
-    # (Chebyshev polynomials over the basis index, 1: a constant offset, 2: and a tilt, ...)
-    # plus the goal, around the start, which the subspace keeps exactly (its origin). Unset:
-    # every parameter (7 x n_basis weights and the goal). The sigmas are per direction.
-    shape_directions: Optional[Annotated[int, Field(ge=1, le=50)]] = None
+    common_noise: bool = True
+    # An event skill's focus searches a subspace: per joint, this many smooth shape directions
+    # over the DMP's weights (Chebyshev polynomials over the basis index, 1: a constant offset,
+    # 2: and a tilt, ...) plus the goal, around the start, which the subspace keeps exactly (its
+    # origin); the sigmas are per direction. 0: every parameter (7 x n_basis weights and the
+    # goal). R and P, with `learning.extrinsic.updates`, search every parameter.
+    shape_directions: Annotated[int, Field(ge=0, le=50)] = 2
 
 
 class PibbConfig(_Section):
@@ -451,7 +452,7 @@ class LearningConfig(_Section):
     @model_validator(mode="after")
     def _directions_fit_the_dmp(self):
         k = self.search.shape_directions
-        if k is not None and k > self.dmp.n_basis:
+        if k > self.dmp.n_basis:
             raise ConfigError(
                 f"config: `learning.search.shape_directions` ({k}) exceeds the DMP's bases "
                 f"per joint (`learning.dmp.n_basis` {self.dmp.n_basis})"

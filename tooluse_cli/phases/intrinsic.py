@@ -160,6 +160,7 @@ class FreePlay:
         attempt: int = 0,
         samples: int | None = None,
         draw: tuple[list[str], int] | None = None,
+        event: bool = False,
     ) -> np.ndarray:
         """Search `task`'s parameters from the best of `starts` (phases/skill_search.py), with
         the optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new
@@ -167,7 +168,9 @@ class FreePlay:
         the draw of practice starts, so two optimisers meet the same noise.
         seen_in: the condition each start was run from when it produced the event; the updates
         then practise the chosen start's condition `learning.focus.repeats` more times a sample.
-        draw: (pool, k): each update practises `conditions` and k of `pool`."""
+        draw: (pool, k): each update practises `conditions` and k of `pool`.
+        event: an event skill's focus, searched in `learning.search.shape_directions`' subspace
+        where set (R and P, with twenty updates, search every parameter)."""
         code, L = name_code(task.name), self.L
         noise = self._stream(0x5C1, code, attempt)
         factory = self.optimiser()
@@ -179,7 +182,7 @@ class FreePlay:
             curve = shares if part == "search" else None
             return self._evaluate(task, thetas, conds, noise, part, curve)
 
-        directions = L.search.shape_directions
+        directions = L.search.shape_directions if event else None
         theta, trace = search_skill(
             lambda x0, s: factory.create(x0, s, self._stream(0x5EA, code, attempt), k, self.cfg),
             evaluate,
@@ -546,7 +549,13 @@ class Exploration:
         play = self.play
         attempt = len(self.focuses.setdefault(name, []))
         theta = play.learn(
-            play.tasks[name], starts, list(play.states), self.L.search.updates, seen_in, attempt
+            play.tasks[name],
+            starts,
+            list(play.states),
+            self.L.search.updates,
+            seen_in,
+            attempt,
+            event=True,
         )
         if self.L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             self.learned[name] = (theta, self.producers[name][0][0], None)
