@@ -369,13 +369,16 @@ def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cf
 
 
 def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg):
-    """trials_by_part sums to the trials; exploration is its budget, the affordance runs are
-    every skill from every condition plus every skill after each event skill's first run."""
+    """Exploration is its budget, the affordance runs are every skill from every condition
+    plus every skill after each event skill's first run, every skill has its search and final
+    parts, and the kinds the explore command prints cover every part. (That the parts sum to
+    the trials is their definition, FreePlay.trials; that a void trial is counted in its part
+    is test_physics' void-trial test.)"""
     from tooluse_cli.report import trials_by_kind
 
     lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)
     parts = lib.trials_by_part
-    assert sum(parts.values()) == lib.trials and parts["explore"] == L.explore.trials
+    assert parts["explore"] == L.explore.trials
     events = [n for n, s in lib.skills.items() if s.origin == "event"]
     assert parts["affordances"] == len(lib.skills) * conds * L.affordance.repeats + len(
         events

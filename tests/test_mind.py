@@ -121,6 +121,9 @@ def test_store_keys_and_reuse(tmp_path):
         load_config(overrides=["lab.tests=3"]), 3, ["S"]
     )  # the lab is not free play
     assert key != library_key(load_config(overrides=["learning.search.updates=2"]), 3, ["S"])
+    for learner in ("optimiser=random", "common_noise=false", "shape_directions=0"):
+        # each learner setting stores its infants apart
+        assert key != library_key(load_config(overrides=[f"learning.search.{learner}"]), 3, ["S"])
     store = RunStore(tmp_path / "store")
     assert store.get_library(key) is None
     store.put_library(key, _library())

@@ -184,15 +184,23 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(tiny_cfg,
         world = worker_world()
         broken = RaisesOnce(world, call=5)
         monkeypatch.setattr(world, "run_trial", broken)
-        library = FreePlay(
-            tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex
-        ).run()
+        play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
+        batches, run = [], play._map
+
+        def watched(jobs, part):  # what each batch asked for and how many of it were void
+            rollouts = run(jobs, part)
+            batches.append((part, len(jobs), sum(r.diverged for r in rollouts)))
+            return rollouts
+
+        play._map = watched
+        library = play.run()
         assert broken.calls > 5 and library.diverged_trials == 1
-        # The 5th trial is an exploratory action (batches of 4): void, it counts as one of
-        # exploration's trials (not retried, not dropped) and, the arm held still, shows no event.
-        assert tiny_cfg.learning.explore.batch < 5 <= tiny_cfg.learning.explore.trials
-        assert library.trials_by_part["explore"] == tiny_cfg.learning.explore.trials
-        assert all(entry["trial"] != 5 for entry in library.event_log)
+        # The void trial is one trial of the part it was run for: counted there, not retried
+        # (no extra job) and not dropped.
+        (void_part,) = [part for part, _, void in batches if void]
+        asked = sum(n for part, n, _ in batches if part == void_part)
+        assert library.trials_by_part[void_part] == asked, (void_part, asked)
+        assert library.trials == sum(n for _, n, _ in batches)
         monkeypatch.setattr(world, "run_trial", RaisesOnce(world, call=1))
         lab = Lab(tiny_cfg, library, sorted(library.skills), ex, np.random.default_rng(0))
         start = world.condition_state("close")
