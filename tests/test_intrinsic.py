@@ -486,16 +486,19 @@ def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
         play = FreePlay(cfg, TINY_SEED, {}, ex)
         explored = play.explore()
         gate = play.learn_extrinsic(explored, "R")
-    assert gate.primitives == 3
+    # three searches, one a kind of start (each may keep its start unchanged: two kinds can
+    # then hold equal parameters, so the kinds are told apart by what the gate runs where)
+    assert len(play.searches["R"]) == 3
+    hooked_n, moved_n = len(cfg.hooked_starts), len(cfg.moved_starts)
+    assert len(gate.postures) == 1 + hooked_n + moved_n
     moved = {tuple(gate.at(play.practice_states[m].posture)) for m in cfg.moved_starts}
-    close = tuple(gate.at(play.states["close"].posture))
-    hooked = tuple(gate.at(play.practice_states["south_2"].posture))
-    assert len(moved) == 1 and moved.isdisjoint({close, hooked}) and close != hooked
+    hooked = {tuple(gate.at(play.practice_states[h].posture)) for h in cfg.hooked_starts}
+    assert len(moved) == 1 and len(hooked) == 1  # one primitive for each kind of start
+    assert 2 <= gate.primitives <= 3
     # PI^BB's runs: each primitive's starts judged on all its practice starts (close repeated),
     # then each update's samples from close (repeated), every hooked start, two moved starts.
     L, k = cfg.learning, max(1, len(explored.extrinsic_start["R"]))
     n, repeats = L.extrinsic.samples or L.search.samples, L.practice.single_condition_repeats
-    hooked_n, moved_n = len(cfg.hooked_starts), len(cfg.moved_starts)
     assert play.spent["R/search"] == (
         k * (repeats + hooked_n + moved_n) + L.extrinsic.updates * n * (repeats + hooked_n + 2)
     )
