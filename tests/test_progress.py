@@ -49,11 +49,16 @@ def test_the_trials_of_infants_still_learning_move_the_lines_and_the_time_left(m
         update(events.TrialsRunning(100, 2))
         time.sleep(0.1)
         update(events.TrialsRunning(400, 2))
+        # an infant finishes: the runner reports the one still learning, then the library
+        update(events.TrialsRunning(150, 1))
+        update(events.LibraryLearned(0, 5.0, 500))
     lines = out.file.getvalue().splitlines()
     running = [line for line in lines if "2 infants in free play" in line]
     assert "trials 100 of ~1000 expected" in running[0] and "trials 400 of" in running[1]
     left = [int(line.rsplit("about ", 1)[1].split()[0].replace(":", "")) for line in running]
     assert left[1] < left[0]  # 4x the trials in about the same time: less left
+    (learned,) = [line for line in lines if "infant 0 learned" in line]
+    assert "trials 650 of ~1000 expected" in learned  # its weight and the other's notes
 
 
 def test_workers_notes_add_up_and_are_gone_when_the_study_is(tmp_path, monkeypatch):

@@ -163,7 +163,6 @@ def study_progress(console: Console, label: str):
                 case events.LibraryLearned(seed=seed, wall_s=wall, weight=w):
                     count["libraries"] += 1
                     count["done"] += w
-                    count["running"] = 0  # until the next notes: the finished one is counted
                     status = (
                         f"infants done {count['infants']}/{count['of']} | "
                         f"infant {seed} learned in {wall:.0f} s"

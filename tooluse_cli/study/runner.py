@@ -289,7 +289,8 @@ def _learn(
         tasks = [Task(data, seed, names, note=notes.path(seed)) for seed in seeds]
         for out in ex.imap_unordered(run_task, tasks):
             out_libs[out.seed] = store.keep_library(library_key(cfg, out.seed, names), out.library)
-            notes.finished(out.seed)
+            notes.finished(out.seed)  # its trials now count in the library's weight
+            progress(events.TrialsRunning(*notes.running()))
             progress(events.LibraryLearned(out.seed, out.wall_s, weight))
     finally:
         notes.close()
