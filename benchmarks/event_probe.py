@@ -17,6 +17,9 @@ Writes benchmarks/results/event_probe_<profile>.json.
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import dataclasses
 import json
 import time

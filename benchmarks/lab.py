@@ -12,6 +12,9 @@ and the study reuses the jobs it shares. Writes benchmarks/results/lab_<profile>
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import json
 import time
 

@@ -18,6 +18,9 @@ benchmarks/results/planning_probe_<profile>.json.
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import json
 import time
 

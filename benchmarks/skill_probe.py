@@ -22,6 +22,9 @@ Writes benchmarks/results/skill_probe_<profile>.json (a variant under results/va
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import hashlib
 import json
 import time

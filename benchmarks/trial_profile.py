@@ -17,6 +17,9 @@ Writes benchmarks/results/trial_profile.json.
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import argparse
 import json
 import pickle

@@ -7,6 +7,9 @@ exploratory sweeps that mostly miss it, each with the before/after eye and chang
 
 from __future__ import annotations
 
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
 import argparse
 import json
 import os
