@@ -19,7 +19,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from tooluse_cli.motor.pibb import PIBB
+from tooluse_cli.motor.pibb import PIBB, GaussianSearch
 
 
 @runtime_checkable
@@ -34,36 +34,13 @@ class SkillOptimiser(Protocol):
     def mean(self) -> np.ndarray: ...
 
 
-class RandomSearch:
+class RandomSearch(GaussianSearch):
     """Plain random search: each ask samples around the cheapest vector told so far (the start
     until one beats it), with Gaussian noise that decays as PI^BB's does. No averaging: a
     baseline that shows what PI^BB's reward-weighted mean adds."""
 
-    def __init__(self, theta, sigma, rng: np.random.Generator, *, samples: int, decay: float):
-        self.best = np.asarray(theta, float).copy()
-        self.best_cost = np.inf
-        self.sigma = np.broadcast_to(np.asarray(sigma, float), self.best.shape).copy()
-        self.rng, self.samples, self.decay = rng, samples, decay
-        self._asked: np.ndarray | None = None
-
-    @property
-    def mean(self) -> np.ndarray:
-        return self.best
-
-    def ask(self) -> np.ndarray:
-        eps = self.rng.standard_normal((self.samples, self.best.size)) * self.sigma
-        self._asked = self.best + eps
-        return self._asked
-
-    def tell(self, costs) -> None:
-        if self._asked is None:
-            raise RuntimeError("tell() without ask()")
-        costs = np.asarray(costs, float)
-        k = int(np.argmin(costs))
-        if costs[k] < self.best_cost:
-            self.best_cost, self.best = float(costs[k]), self._asked[k].copy()
-        self.sigma *= self.decay
-        self._asked = None
+    def _move(self, costs: np.ndarray, samples: np.ndarray) -> np.ndarray:
+        return self.best_theta
 
 
 class PibbFactory:

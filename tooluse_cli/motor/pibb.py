@@ -8,29 +8,24 @@ from __future__ import annotations
 import numpy as np
 
 
-class PIBB:
-    """Sample K perturbations theta_k = theta + eps_k, eps_k ~ N(0, diag(sigma^2)); weight them
-    by P_k ~ exp(-h (J_k - min J) / (max J - min J)); theta <- sum_k P_k theta_k; sigma decays."""
+class GaussianSearch:
+    """What a Gaussian-perturbation optimiser shares (motor/optimisers.py): K samples
+    theta_k = theta + eps_k around its centre, eps_k ~ N(0, diag(sigma^2)), the cheapest told so
+    far (`best_theta`, `best_cost`), sigma decayed by `decay` per update; a subclass says where
+    the centre goes (`_move`)."""
 
     def __init__(
-        self,
-        theta: np.ndarray,
-        sigma: np.ndarray | float,
-        rng: np.random.Generator,
-        *,
-        n_samples: int = 8,
-        h: float = 10.0,
-        decay: float = 0.9,
+        self, theta: np.ndarray, sigma: np.ndarray | float, rng, *, samples: int, decay: float
     ):
         self.theta = np.asarray(theta, float).copy()
         self.sigma = np.broadcast_to(np.asarray(sigma, float), self.theta.shape).copy()
-        self.rng, self.samples, self.h, self.decay = rng, n_samples, h, decay
+        self.rng, self.samples, self.decay = rng, samples, decay
         self.best_theta, self.best_cost = self.theta.copy(), np.inf
         self._samples: np.ndarray | None = None
 
     @property
     def mean(self) -> np.ndarray:
-        """The current estimate (the reward-weighted mean)."""
+        """The current estimate (the centre)."""
         return self.theta
 
     def ask(self) -> np.ndarray:
@@ -44,15 +39,39 @@ class PIBB:
         if self._samples is None:
             raise RuntimeError("tell() without ask()")
         costs = np.asarray(costs, float)
-        span = costs.max() - costs.min()
-        p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
-        p /= p.sum()
         k = int(np.argmin(costs))
         if costs[k] < self.best_cost:
             self.best_cost, self.best_theta = float(costs[k]), self._samples[k].copy()
-        self.theta = p @ self._samples
+        self.theta = self._move(costs, self._samples)
         self.sigma *= self.decay
         self._samples = None
+
+    def _move(self, costs: np.ndarray, samples: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+
+class PIBB(GaussianSearch):
+    """Weight the samples by P_k ~ exp(-h (J_k - min J) / (max J - min J));
+    theta <- sum_k P_k theta_k; sigma decays."""
+
+    def __init__(
+        self,
+        theta: np.ndarray,
+        sigma: np.ndarray | float,
+        rng: np.random.Generator,
+        *,
+        n_samples: int = 8,
+        h: float = 10.0,
+        decay: float = 0.9,
+    ):
+        super().__init__(theta, sigma, rng, samples=n_samples, decay=decay)
+        self.h = h
+
+    def _move(self, costs: np.ndarray, samples: np.ndarray) -> np.ndarray:
+        span = costs.max() - costs.min()
+        p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
+        p /= p.sum()
+        return p @ samples
 
 
 class Plateau:

@@ -130,7 +130,7 @@ class FreePlay:
         rs = self._run(
             [
                 (noisy[i, j], self.practice_states[c])
-                for i in range(len(thetas))
+                for i in range(n)
                 for j, c in enumerate(conditions)
             ],
             f"{task.name}/{part}",
@@ -138,7 +138,7 @@ class FreePlay:
         )
         if shares is not None:
             shares.append(float(np.mean([bool(task.success(r)) for r in rs])))
-        return np.array([task.cost(r) for r in rs]).reshape(len(thetas), len(conditions)).mean(1)
+        return np.array([task.cost(r) for r in rs]).reshape(n, runs).mean(1)
 
     def practice_noise(self, rng: np.random.Generator, shape: tuple[int, int]) -> np.ndarray:
         """Motor noise for `shape` = (practice runs, parameters): one draw per run."""
