@@ -1,9 +1,11 @@
 """R's learning under a changed practice, without relearning the infants: R learned on its own
-(the infant's exploration, then R: R starts from random actions only, so it is the same
-whichever events an infant has), spliced into a stored full infant, whose routes are then
-measured as the route probe measures them: R from `close`, every other skill `close` affords
-then R, and from the far posture every skill then R (study/measures.infant_routes), beside the
-stored infant's own.
+(from the best random actions of the infant's exploration, kept under the store by
+skill_probe.exploration_log: R starts from random actions only, so it is the same whichever
+events an infant has), spliced into a stored full infant, whose routes are then measured as the
+route probe measures them: R from `close`, every other skill `close` affords then R, and from
+the far posture every skill then R (study/measures.infant_routes), beside the stored infant's
+own (kept under the store too, measured once). Also R's success from each of its practice
+starts (`close`, the hooked and the moved starts of the variant's config).
 
     python benchmarks/retrieve_probe.py --profile paper --seeds 0-9 [--runs 20]
         [--source-set KEY=VALUE ...] [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
@@ -21,15 +23,18 @@ import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before nu
 import dataclasses
 import json
 import time
+from pathlib import Path
 
 import numpy as np
+from skill_probe import exploration_log, learn_r
 
 from common import config, result_path, study_args
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.phases.rollouts import repeated_jobs, run_dmp
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
-from tooluse_cli.store import RunStore
+from tooluse_cli.store import RunStore, library_key
 from tooluse_cli.study.runner import ensure_libraries
 
 KEYS = (
@@ -42,30 +47,58 @@ KEYS = (
 )
 
 
-def probe_task(args) -> dict:
-    """In a worker: one infant's exploration and R under `cfg_data`, spliced into `source`."""
-    from tooluse_cli.executors import InWorker, ensure_world
+def practice_rates(cfg, seed: int, gate, ex, runs: int) -> dict[str, float]:
+    """R's success from each start it could practise from (`close`, hooked and moved starts)."""
     from tooluse_cli.phases.intrinsic import FreePlay
+
+    play = FreePlay(cfg, seed, {}, ex)
+    names = ["close", *cfg.hooked_starts, *cfg.moved_starts]
+    states = {c: play.practice_states[c] for c in names}
+    rs = ex.map(run_dmp, repeated_jobs("R", gate, states, runs, (seed, 0x9B0B3), cfg.learning))
+    task = play.tasks["R"]
+    return {
+        c: float(np.mean([task.success(r) for r in rs[i * runs : (i + 1) * runs]]))
+        for i, c in enumerate(names)
+    }
+
+
+def probe_task(args) -> dict:
+    """In a worker: one infant's R under `cfg_data` (from its exploration's best random actions
+    `starts`), spliced into `source`; the source's routes are measured unless given."""
+    from tooluse_cli.executors import InWorker, ensure_world
     from tooluse_cli.study.measures import infant_routes
 
-    cfg_data, source, runs = args
+    cfg_data, source, runs, starts, before = args
     cfg = ensure_world(cfg_data).cfg
     ex = InWorker()
-    play = FreePlay(cfg, source.seed, {}, ex)
-    gate = play.learn_extrinsic(play.explore(), "R")
+    gate, trials = learn_r(cfg, source.seed, starts, ex)
     old = source.skills["R"]
     spliced = dataclasses.replace(
         source,
         skills={**source.skills, "R": dataclasses.replace(old, theta=gate.thetas[0], gate=gate)},
     )
-    new, before = infant_routes(cfg, spliced, ex, runs), infant_routes(cfg, source, ex, runs)
+    new = infant_routes(cfg, spliced, ex, runs)
+    same = old.gate is not None and np.array_equal(old.gate.thetas, gate.thetas)
+    if before is None:  # the stored infant's own routes (those just measured, if R is the same)
+        before = {k: (new if same else infant_routes(cfg, source, ex, runs))[k] for k in KEYS}
     return {
         "seed": source.seed,
-        "R_trials": play.spent.get("R/search", 0) + play.spent.get("R/final", 0),
+        "R_trials": trials,
         "primitives": gate.primitives,
+        "same_R_as_stored": bool(same),
         **{k: new[k] for k in KEYS},
-        "source": {k: before[k] for k in KEYS},
+        "R_from_practice_starts": practice_rates(cfg, source.seed, gate, ex, runs),
+        "source": before,
     }
+
+
+def source_routes(store: Path, key: str, runs: int, routes: dict | None = None) -> dict | None:
+    """The stored infant's routes at `runs` runs, kept under the store (read, or written)."""
+    path = store / "retrieve_probe" / f"source_{key}_{runs}.json"
+    if routes is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(routes))
+    return json.loads(path.read_text()) if path.exists() else None
 
 
 def main() -> None:
@@ -85,11 +118,17 @@ def main() -> None:
         resolve_detectors(source_cfg, None),
     )
     data = cfg.model_dump(mode="json")
+    detectors = resolve_detectors(source_cfg, None)
+    keys = {s: library_key(source_cfg, s, detectors) for s in seeds}
     with LocalExecutor(cfg, args.workers) as ex:
-        done = sorted(
-            ex.imap_unordered(probe_task, [(data, sources[s], args.runs) for s in seeds]),
-            key=lambda r: r["seed"],
-        )
+        starts = {s: exploration_log(cfg, s, ex, args.store, need_starts=True)[1] for s in seeds}
+        tasks = [
+            (data, sources[s], args.runs, starts[s], source_routes(args.store, keys[s], args.runs))
+            for s in seeds
+        ]
+        done = sorted(ex.imap_unordered(probe_task, tasks), key=lambda r: r["seed"])
+    for r in done:
+        source_routes(args.store, keys[r["seed"]], args.runs, r["source"])
     per_seed = {str(r.pop("seed")): r for r in done}
     t = cfg.claims
     rows = list(per_seed.values())
@@ -122,6 +161,8 @@ def main() -> None:
             "->",
             json.dumps(r["close_afforded_then_R"]),
             f"; far hook {r['source']['best_hook_then_R']:.2f} -> {r['best_hook_then_R']:.2f}",
+            "; R from its practice starts",
+            json.dumps(r["R_from_practice_starts"]),
             flush=True,
         )
     result = {
