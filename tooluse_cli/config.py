@@ -380,6 +380,10 @@ class RetrieveConfig(_Section):
     # As gated primitives: one DMP from `close`, one from the hooked starts, an execution
     # running the one whose practice start is nearest (false: one DMP for every start).
     gated: bool = True
+    # With gated primitives, the hooked primitive practises this many of the hooked starts each
+    # update, drawn from the infant's stream (unset: every one of them; its start and final
+    # choice are judged on all of them either way): a spread of hooks for the trials of a few.
+    hooked_per_update: Optional[Annotated[int, Field(ge=1, le=50)]] = None
     # With one DMP for every start: `close` counted this many times among them.
     close_weight: Annotated[int, Field(ge=1, le=10)] = 4
     # With gated primitives, R practises also from the `moved_starts` (the toy moved with the

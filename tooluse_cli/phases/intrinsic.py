@@ -262,9 +262,10 @@ class FreePlay:
 
     def learn_retrieve(self, starts: list[np.ndarray]):
         """R's parameters: with `learning.retrieve.gated`, one DMP practised from `close`, one
-        from the hooked starts and, with `learning.retrieve.moved_per_update`, one from the moved
-        starts (that many of them each update), gated by the start (motor/gated.py; each on its
-        own stream); else one DMP for `close` and the hooked starts."""
+        from the hooked starts (`learning.retrieve.hooked_per_update` of them each update) and,
+        with `learning.retrieve.moved_per_update`, the moved starts (that many of them each
+        update, by the primitive `moved_with` names), gated by the start (motor/gated.py; each
+        on its own stream); else one DMP for `close` and the hooked starts."""
         task, L = self.tasks["R"], self.L
         if not (L.retrieve.gated and L.retrieve.from_hooked):
             return self.learn(
@@ -274,12 +275,17 @@ class FreePlay:
                 L.extrinsic.updates,
                 samples=L.extrinsic.samples,
             )
-        # Each primitive: (its fixed practice starts, moved starts drawn each update).
+        # Each primitive: (its fixed practice starts, the pool it draws k starts from each update).
+        hooked, kh = list(self.cfg.hooked_starts), L.retrieve.hooked_per_update
+        kinds = {
+            "close": (["close"], [], 0),
+            "hooked": (hooked, [], 0) if kh is None or kh >= len(hooked) else ([], hooked, kh),
+        }
         moved, k = list(self.cfg.moved_starts), L.retrieve.moved_per_update
-        kinds = {"close": (["close"], []), "hooked": (list(self.cfg.hooked_starts), [])}
         if k:
             where = L.retrieve.moved_with
-            kinds[where] = (kinds[where][0] if where in kinds else [], moved)
+            fixed, pool, drawn = kinds.get(where, ([], [], 0))
+            kinds[where] = (fixed, pool + moved, drawn + k)
         primitives = [
             self.learn(
                 task,
@@ -290,9 +296,9 @@ class FreePlay:
                 samples=L.extrinsic.samples,
                 draw=(pool, k) if pool else None,
             )
-            for i, (fixed, pool) in enumerate(kinds.values())
+            for i, (fixed, pool, k) in enumerate(kinds.values())
         ]
-        practised = [fixed + pool for fixed, pool in kinds.values()]
+        practised = [fixed + pool for fixed, pool, _ in kinds.values()]
         return GatedPrimitives(
             np.array([self.practice_states[c].posture for starts_ in practised for c in starts_]),
             np.array([theta for theta, starts_ in zip(primitives, practised) for _ in starts_]),
