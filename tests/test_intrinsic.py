@@ -504,6 +504,48 @@ def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
     )
 
 
+def test_R_hooked_primitive_practises_k_of_its_starts_an_update(tiny_cfg):
+    """learning.retrieve.hooked_per_update = k: each update's samples run from `close`
+    (repeated) and k hooked starts drawn from the primitive's stream, different ones across
+    updates; the start and final choice are judged on every hooked start, and the gate still
+    runs the hooked primitive from each of them."""
+    k, updates = 2, 3
+    cfg = load_config(
+        overrides=TINY
+        + [f"learning.retrieve.hooked_per_update={k}", f"learning.extrinsic.updates={updates}"]
+    )
+    with SerialExecutor(cfg) as ex:
+        play = FreePlay(cfg, TINY_SEED, {}, ex)
+        practised: list[list[str]] = []
+        real = play._evaluate
+
+        def evaluate(task, thetas, conditions, rng, part="search", shares=None):
+            if part == "search" and task.name == "R":
+                practised.append(list(conditions))
+            return real(task, thetas, conditions, rng, part, shares)
+
+        play._evaluate = evaluate
+        explored = play.explore()
+        gate = play.learn_extrinsic(explored, "R")
+    hooked = list(cfg.hooked_starts)
+    assert len(hooked) > k
+    # per primitive: the start choice, then its updates (close first, then the hooked one)
+    close_runs, hooked_runs = practised[: 1 + updates], practised[1 + updates :]
+    assert all(c == ["close"] for c in close_runs)
+    assert sorted(hooked_runs[0]) == sorted(hooked)  # the starts judged on all of them
+    drawn = hooked_runs[1:]
+    assert len(drawn) == updates
+    assert all(len(d) == k and len(set(d)) == k and set(d) <= set(hooked) for d in drawn)
+    assert len({tuple(d) for d in drawn}) > 1  # drawn anew each update
+    assert len({tuple(gate.at(play.practice_states[h].posture)) for h in hooked}) == 1
+    L, n = cfg.learning, cfg.learning.extrinsic.samples or cfg.learning.search.samples
+    starts, repeats = (
+        max(1, len(explored.extrinsic_start["R"])),
+        L.practice.single_condition_repeats,
+    )
+    assert play.spent["R/search"] == starts * (repeats + len(hooked)) + updates * n * (repeats + k)
+
+
 class Recorded:
     """A FreePlay whose practice noise and optimiser's asks are recorded as they happen (the
     real draws and the real factory, passed through)."""
