@@ -14,6 +14,8 @@ infant learns exactly the full infant's skill; no R, P or affordances). Per skil
 
     python benchmarks/skill_probe.py --seeds 0-9 --skills S,W [--set KEY=VALUE ...] [--runs 10]
         [--then-r]   (R learned too, once per infant: each skill then R from the far posture)
+        [--stored-r]   (instead: the R of the profile's stored infant; R does not depend on
+                        the event settings, so it is the R the variant's infant would learn)
         [--skills-from RESULT.json]   (the event skills of an earlier probe, not relearned)
     python benchmarks/skill_probe.py --plot A.json B.json [--figure FILE]
 
@@ -86,6 +88,18 @@ def learn_r(cfg, seed: int, starts: dict, ex):
     explored = Exploration(play)
     explored.extrinsic_start = starts
     return play.learn_extrinsic(explored, "R"), play.trials
+
+
+def stored_r(args, seed: int):
+    """The R of the profile's stored infant `seed` (learned by `compare` or the benchmarks)."""
+    from tooluse_cli.config import load_config
+    from tooluse_cli.store import RunStore, library_key
+
+    cfg = load_config(args.profile)
+    lib = RunStore(args.store).get_library(library_key(cfg, seed, resolve_detectors(cfg, None)))
+    if lib is None:
+        raise SystemExit(f"error: no stored {args.profile} infant {seed} in {args.store}")
+    return lib.skills["R"].parameters
 
 
 def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
@@ -229,6 +243,11 @@ def main() -> None:
         ap.add_argument(
             "--then-r", action="store_true", help="learn R too: each skill then R from far"
         )
+        ap.add_argument(
+            "--stored-r",
+            action="store_true",
+            help="each skill then the stored infant's R (the profile's defaults) from far",
+        )
         ap.add_argument("--plot", nargs="*", type=Path)
         ap.add_argument(
             "--skills-from",
@@ -249,7 +268,7 @@ def main() -> None:
     with LocalExecutor(cfg, workers=args.workers) as ex:
         for seed in seeds:
             log, starts = exploration_log(cfg, seed, ex, args.store, args.then_r)
-            r = None
+            r = stored_r(args, seed) if args.stored_r else None
             if args.then_r:
                 r, r_trials = learn_r(cfg, seed, starts, ex)
             kept = reused.get(str(seed), {})
@@ -261,11 +280,11 @@ def main() -> None:
                 infants[seed]["R_trials"] = r_trials
             got = {
                 n: (v.get("competence"), v.get("far", {}).get("blade_behind"))
-                + ((v.get("far", {}).get("then_R"),) if args.then_r else ())
+                + ((v.get("far", {}).get("then_R"),) if r is not None else ())
                 for n, v in infants[seed].items()
                 if n in skills
             }
-            what = "competence, far blade behind" + (", then R" if args.then_r else "")
+            what = "competence, far blade behind" + (", then R" if r is not None else "")
             print(f"seed {seed}: ({what}) {got}", flush=True)
     result = {
         "label": args.label,

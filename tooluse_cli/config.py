@@ -360,6 +360,10 @@ class EventConfig(_Section):
     # A directional push fires its event only when the blade ends behind the toy's centre along
     # the push (S: north of it): moving the toy with the tool (docs/model.md, Costs).
     push_side: bool = True
+    # With push_side, the toy's centre must also end within this distance of the blade's
+    # centre across the push (m): moved by the blade's middle, not at its end, where a drag
+    # loses it (unset: anywhere along the blade).
+    push_span: Optional[Annotated[float, Field(gt=0, le=0.2)]] = None
 
 
 class ExtrinsicConfig(_Section):

@@ -65,6 +65,7 @@ class EventTask:
     gap_shaping: bool = False  # learning.event.gap_shaping
     gap_cap: float = 0.1  # learning.event.gap_cap (m)
     side: tuple[float, float] | None = None  # learning.event.push_side: the push's direction
+    span: float | None = None  # learning.event.push_span (m)
 
     def success(self, r) -> bool:
         if not self.detector.detect(r.change):
@@ -76,10 +77,14 @@ class EventTask:
         )
 
     def pushed_from_behind(self, r) -> bool:
-        """Does the blade's centre end behind the toy's centre along the push (no side: yes)?"""
+        """Does the blade's centre end behind the toy's centre along the push, and, with `span`,
+        the toy's centre within `span` of it across the push (no side: yes)?"""
         if self.side is None:
             return True
-        return float((r.tip_end[:2] - r.end.toy.xyz[:2]) @ np.asarray(self.side)) < 0.0
+        side = np.asarray(self.side, float)
+        blade = r.tip_end[:2] - r.end.toy.xyz[:2]
+        across = abs(float(blade @ np.array([-side[1], side[0]])))
+        return float(blade @ side) < 0.0 and (self.span is None or across <= self.span)
 
     def cost(self, r) -> float:
         score = getattr(self.detector, "score", None)
@@ -171,6 +176,7 @@ def make_tasks(cfg: Config, detectors: dict) -> dict:
             gap_shaping=L.event.gap_shaping,
             gap_cap=L.event.gap_cap,
             side=getattr(det, "direction", None) if L.event.push_side else None,
+            span=L.event.push_span,
         )
         for name, det in detectors.items()
     }
