@@ -374,6 +374,8 @@ class ExtrinsicConfig(_Section):
     samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
     # PI^BB starts from the best of this many of the best exploratory actions under its cost.
     starts: Count = 5
+    # R's and P's samples on common motor-noise draws (unset: as `learning.search.common_noise`).
+    common_noise: Optional[bool] = None
 
 
 class RetrieveConfig(_Section):

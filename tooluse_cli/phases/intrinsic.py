@@ -122,7 +122,7 @@ class FreePlay:
         n, runs, dims = len(thetas), len(conditions), thetas.shape[1]
         if not self.L.practice.noise:
             noise = np.zeros((1, runs, dims))
-        elif self.L.search.common_noise:
+        elif self._common_noise(task.name):
             noise = self.practice_noise(rng, (runs, dims))[None]
         else:
             noise = self.practice_noise(rng, (n * runs, dims)).reshape(n, runs, dims)
@@ -139,6 +139,11 @@ class FreePlay:
         if shares is not None:
             shares.append(float(np.mean([bool(task.success(r)) for r in rs])))
         return np.array([task.cost(r) for r in rs]).reshape(n, runs).mean(1)
+
+    def _common_noise(self, name: str) -> bool:
+        """Do the samples of one of `name`'s updates meet the same motor-noise draws?"""
+        own = self.L.extrinsic.common_noise if name in EXTRINSIC else None
+        return self.L.search.common_noise if own is None else own
 
     def practice_noise(self, rng: np.random.Generator, shape: tuple[int, int]) -> np.ndarray:
         """Motor noise for `shape` = (practice runs, parameters): one draw per run."""
