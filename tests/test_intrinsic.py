@@ -601,7 +601,8 @@ def test_a_second_optimiser_runs_through_the_seam_on_the_same_motor_noise(tiny_l
 def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_library):
     """learning.search.common_noise: within one update every sample's run from a practice
     start has the same motor noise (the job's parameters minus the asked ones), which differs
-    from run to run; without it, two samples meet different noise."""
+    from run to run; without it, two samples meet different noise.
+    learning.extrinsic.common_noise overrides it for R and P only."""
 
     class Jobs(SerialExecutor):
         def map(self, fn, items):
@@ -610,19 +611,30 @@ def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_librar
             return super().map(fn, items)
 
     theta = tiny_library.skills["T"].theta
-    for common in (True, False):
-        cfg = load_config(overrides=TINY + [f"learning.search.common_noise={str(common).lower()}"])
+    cases = [  # (search.common_noise, extrinsic.common_noise, skill, common?)
+        ("true", None, "T", True),
+        ("false", None, "T", False),
+        ("true", None, "R", True),
+        ("true", "false", "R", False),
+        ("true", "false", "T", True),
+        ("false", "true", "R", True),
+    ]
+    for search, extrinsic, skill, common in cases:
+        overrides = TINY + [f"learning.search.common_noise={search}"]
+        if extrinsic is not None:
+            overrides.append(f"learning.extrinsic.common_noise={extrinsic}")
+        cfg = load_config(overrides=overrides)
         ex = Jobs(cfg)
         ex.thetas = []
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
         seen = Recorded(play)
         with ex:
-            play.learn(play.tasks["T"], [theta], list(play.states), 1)
+            play.learn(play.tasks[skill], [theta], list(play.states), 1)
         conds = len(play.states)
         # the jobs: the start's runs, then the update's (sample-major), then the final's
         update = np.array(ex.thetas[conds : conds + len(seen.asked[0]) * conds])
         noise = update.reshape(len(seen.asked[0]), conds, -1) - seen.asked[0][:, None]
-        assert np.allclose(noise[0], noise[1]) == common
+        assert np.allclose(noise[0], noise[1]) == common, (search, extrinsic, skill)
         assert not np.allclose(noise[0, 0], noise[0, 1])  # each run its own draw
 
 
