@@ -202,7 +202,7 @@ def plot(files: list[Path], figure: Path) -> None:
                 label = f"{r.get('label') or f.stem} (competent {s['competent_0.8']}/{s['found']})"
                 ax.plot(range(len(curve)), curve, marker="o", label=label)
         ax.set(title=f"{name}: first focus", xlabel="update (0: the start)", ylabel="event share")
-        ax.set_ylim(0, 1)
+        ax.set_ylim(0, None)  # event shares of a focus are small: scale to them
         ax.legend(fontsize=7)
     fig.tight_layout()
     figure.parent.mkdir(parents=True, exist_ok=True)
