@@ -1,0 +1,142 @@
+"""Where the infants' skills leave blade and toy, against the starts R practises from: each
+event skill of each stored infant run from one condition (`--condition`, default the lab's far
+posture) on `--runs` noisy runs, then R from where it ended, as the lab chains them. Per run:
+did the event fire, how far the toy moved, where the blade's centre ended relative to the toy
+(along the push and across it), the nearest of R's practice starts to the arm's end posture
+(joint space: the one whose primitive the gate runs) and whether R then retrieved.
+
+    python benchmarks/hook_ends.py --seeds 0-9 [--condition far_side] [--skills S,W] [--runs 10]
+
+Reads the infants of the profile's defaults from the run store (`compare` or the benchmarks
+learn them). Writes benchmarks/results/hook_ends_<profile>_<condition>.json.
+"""
+
+from __future__ import annotations
+
+import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
+
+# isort: split
+import json
+import time
+
+import numpy as np
+
+from common import config, result_path, study_args
+from tooluse_cli.bodies.state import condition_state
+from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.mind.tasks import in_area, make_tasks
+from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
+from tooluse_cli.plugins import resolve_detectors
+from tooluse_cli.provenance import provenance
+from tooluse_cli.store import RunStore, library_key
+
+
+def practice_starts(cfg) -> dict[str, np.ndarray]:
+    """R's practice starts: `close` and the hooked and moved starts (posture, rad)."""
+    names = ["close", *cfg.hooked_starts, *cfg.moved_starts]
+    return {c: condition_state(cfg, c).posture for c in names}
+
+
+def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
+    """Skill `name` of infant `lib` from `condition` on `runs` noisy runs, then R."""
+    start = condition_state(cfg, condition)
+    task, L = make_tasks(cfg, resolve_detectors(cfg, [name]))[name], cfg.learning
+
+    def rng(step, k):
+        return np.random.default_rng(
+            [lib.seed, 0x40E, name_code(condition), name_code(name), step, k]
+        )
+
+    first = ex.map(
+        run_dmp,
+        [
+            skill_job(name, lib.skills[name].parameters, start, start.posture, rng(0, k), L)
+            for k in range(runs)
+        ],
+    )
+    then = ex.map(
+        run_dmp,
+        [
+            skill_job("R", lib.skills["R"].parameters, r.end, start.posture, rng(1, k), L)
+            for k, r in enumerate(first)
+        ],
+    )
+    starts = practice_starts(cfg)
+    side = np.asarray(task.side if task.side is not None else (0.0, 0.0), float)
+    across_dir = np.array([-side[1], side[0]])
+    rows = []
+    for r, r2 in zip(first, then):
+        blade = r.tip_end[:2] - r.end.toy.xyz[:2]
+        gaps = {c: float(np.linalg.norm(r.end.posture - q)) for c, q in starts.items()}
+        near = min(gaps, key=gaps.get)
+        rows.append(
+            {
+                "event": bool(task.success(r)),
+                "toy_moved_xy_m": np.round(r.end.toy.xyz[:2] - r.start.toy.xyz[:2], 4).tolist(),
+                "blade_along_m": round(float(blade @ side), 4),
+                "blade_across_m": round(float(blade @ across_dir), 4),
+                "blade_from_toy_xy_m": np.round(blade, 4).tolist(),
+                "nearest_start": near,
+                "nearest_rad": round(gaps[near], 3),
+                "then_R": bool(in_area(cfg, r2.end.toy.xyz)),
+            }
+        )
+    fired = [row for row in rows if row["event"]]
+    return {
+        "event": float(np.mean([row["event"] for row in rows])),
+        "then_R": float(np.mean([row["then_R"] for row in rows])),
+        "then_R_where_fired": float(np.mean([row["then_R"] for row in fired])) if fired else None,
+        "median_abs_across_m": round(float(np.median([abs(x["blade_across_m"]) for x in rows])), 4),
+        "median_nearest_rad": round(float(np.median([x["nearest_rad"] for x in rows])), 3),
+        "runs": rows,
+    }
+
+
+def main() -> None:
+    def extra(ap):
+        ap.add_argument("--condition", default=None, help="default: the lab's far condition")
+        ap.add_argument("--skills", default="S,W,N,E")
+        ap.add_argument("--runs", type=int, default=10)
+
+    args, seeds = study_args(__doc__, extra)
+    cfg = config(args)
+    condition = args.condition or cfg.lab_far_condition
+    store, detectors = RunStore(args.store), resolve_detectors(cfg, None)
+    t0, per_seed = time.perf_counter(), {}
+    with LocalExecutor(cfg, args.workers) as ex:
+        for seed in seeds:
+            lib = store.get_library(library_key(cfg, seed, detectors))
+            if lib is None:
+                raise SystemExit(f"error: no stored {args.profile} infant {seed} in {args.store}")
+            per_seed[str(seed)] = {
+                n: ends(cfg, lib, n, condition, args.runs, ex)
+                for n in args.skills.split(",")
+                if n in lib.skills
+            }
+            print(
+                seed,
+                {
+                    n: (v["event"], v["then_R"], v["median_abs_across_m"], v["median_nearest_rad"])
+                    for n, v in per_seed[str(seed)].items()
+                },
+                flush=True,
+            )
+    result = {
+        "benchmark": "hook_ends",
+        "profile": args.profile,
+        "condition": condition,
+        "seeds": seeds,
+        "runs": args.runs,
+        "reads": "per skill: (event share, then R share, median |blade across the push|, "
+        "median joint distance to R's nearest practice start)",
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "per_seed": per_seed,
+        **provenance(cfg),
+    }
+    out = result_path(args, f"hook_ends_{args.profile}_{condition}")
+    out.write_text(json.dumps(result, indent=1) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
