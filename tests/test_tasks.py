@@ -41,6 +41,34 @@ def test_each_directional_skill_needs_the_blade_behind_the_toy_along_its_push():
     assert make_tasks(off, resolve_detectors(off, None))["S"].side is None
 
 
+def test_a_push_span_asks_the_toy_on_the_blades_middle_across_the_push():
+    """learning.event.push_span: besides being behind the toy along the push, the blade's
+    centre must end within the span of the toy's centre across it (S: sideways, W: north or
+    south); unset, anywhere along the blade."""
+    from types import SimpleNamespace
+
+    from tooluse_cli.bodies.state import ToyPose, WorldState
+
+    toy = np.array([0.5, -0.26, 0.03])
+
+    def behind(name, along, across, span=0.03):
+        cfg = load_config(overrides=[] if span is None else [f"learning.event.push_span={span}"])
+        task = make_tasks(cfg, resolve_detectors(cfg, None))[name]
+        side = np.asarray(task.side)
+        blade = -along * side + across * np.array([-side[1], side[0]])
+        r = SimpleNamespace(
+            tip_end=toy + [*blade, 0.0],
+            end=WorldState(np.zeros(7), ToyPose(toy, np.array([1.0, 0, 0, 0]))),
+        )
+        return task.pushed_from_behind(r)
+
+    for name in ("S", "W"):
+        assert behind(name, 0.035, 0.02) and behind(name, 0.035, -0.029)
+        assert not behind(name, 0.035, 0.05) and not behind(name, 0.035, -0.031)
+        assert not behind(name, -0.035, 0.0)  # in front: the side rule, span or not
+        assert behind(name, 0.035, 0.07, span=None)
+
+
 @pytest.mark.sim
 def test_going_round_the_toy_from_close_is_not_a_pull(world, ik, cfg):
     """From `close` the blade is hooked behind the toy: the tip can reach the retrieval area
