@@ -193,7 +193,7 @@ def plot(files: list[Path], figure: Path) -> None:
 
     results = [json.loads(f.read_text()) for f in files]
     skills = sorted({s for r in results for s in r["summary"]})
-    fig, axes = plt.subplots(1, len(skills), figsize=(4.2 * len(skills), 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(skills), figsize=(4.6 * len(skills), 4.6), squeeze=False)
     for ax, name in zip(axes[0], skills):
         for f, r in zip(files, results):
             curve = r["summary"].get(name, {}).get("first_focus_curve", [])
@@ -203,7 +203,9 @@ def plot(files: list[Path], figure: Path) -> None:
                 ax.plot(range(len(curve)), curve, marker="o", label=label)
         ax.set(title=f"{name}: first focus", xlabel="update (0: the start)", ylabel="event share")
         ax.set_ylim(0, None)  # event shares of a focus are small: scale to them
-        ax.legend(fontsize=7)
+        ax.legend(
+            fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16)
+        )  # below: off the curves
     fig.tight_layout()
     figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure, dpi=120)
