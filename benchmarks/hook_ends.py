@@ -7,8 +7,8 @@ did the event fire, how far the toy moved, where the blade's centre ended relati
 
     python benchmarks/hook_ends.py --seeds 0-9 [--condition far_side] [--skills S,W] [--runs 10]
 
-Reads the infants of the profile's defaults from the run store (`compare` or the benchmarks
-learn them). Writes benchmarks/results/hook_ends_<profile>_<condition>.json.
+The infants come from the run store (learned first where absent, as the route probe does).
+Writes benchmarks/results/hook_ends_<profile>_<condition>.json.
 """
 
 from __future__ import annotations
@@ -24,23 +24,24 @@ import numpy as np
 from common import config, result_path, study_args
 from tooluse_cli.bodies.state import condition_state
 from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.mind.tasks import in_area, make_tasks
+from tooluse_cli.mind.tasks import make_tasks
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
-from tooluse_cli.store import RunStore, library_key
+from tooluse_cli.store import RunStore
+from tooluse_cli.study.runner import ensure_libraries
 
 
-def practice_starts(cfg) -> dict[str, np.ndarray]:
-    """R's practice starts: `close` and the hooked and moved starts (posture, rad)."""
-    names = ["close", *cfg.hooked_starts, *cfg.moved_starts]
-    return {c: condition_state(cfg, c).posture for c in names}
+def practice_starts(cfg) -> dict:
+    """The starts R could practise from: `close`, the hooked and the moved starts (WorldState)."""
+    return {c: condition_state(cfg, c) for c in ["close", *cfg.hooked_starts, *cfg.moved_starts]}
 
 
 def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
     """Skill `name` of infant `lib` from `condition` on `runs` noisy runs, then R."""
     start = condition_state(cfg, condition)
-    task, L = make_tasks(cfg, resolve_detectors(cfg, [name]))[name], cfg.learning
+    tasks, L = make_tasks(cfg, resolve_detectors(cfg, [name])), cfg.learning
+    task = tasks[name]
 
     def rng(step, k):
         return np.random.default_rng(
@@ -67,7 +68,7 @@ def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
     rows = []
     for r, r2 in zip(first, then):
         blade = r.tip_end[:2] - r.end.toy.xyz[:2]
-        gaps = {c: float(np.linalg.norm(r.end.posture - q)) for c, q in starts.items()}
+        gaps = {c: float(np.linalg.norm(r.end.posture - q.posture)) for c, q in starts.items()}
         near = min(gaps, key=gaps.get)
         rows.append(
             {
@@ -78,7 +79,7 @@ def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
                 "blade_from_toy_xy_m": np.round(blade, 4).tolist(),
                 "nearest_start": near,
                 "nearest_rad": round(gaps[near], 3),
-                "then_R": bool(in_area(cfg, r2.end.toy.xyz)),
+                "then_R": bool(tasks["R"].success(r2)),
             }
         )
     fired = [row for row in rows if row["event"]]
@@ -101,13 +102,13 @@ def main() -> None:
     args, seeds = study_args(__doc__, extra)
     cfg = config(args)
     condition = args.condition or cfg.lab_far_condition
-    store, detectors = RunStore(args.store), resolve_detectors(cfg, None)
     t0, per_seed = time.perf_counter(), {}
-    with LocalExecutor(cfg, args.workers) as ex:
-        for seed in seeds:
-            lib = store.get_library(library_key(cfg, seed, detectors))
-            if lib is None:
-                raise SystemExit(f"error: no stored {args.profile} infant {seed} in {args.store}")
+    make = lambda: LocalExecutor(cfg, args.workers)  # noqa: E731
+    libraries = ensure_libraries(
+        cfg, seeds, RunStore(args.store), make, resolve_detectors(cfg, None)
+    )
+    with make() as ex:
+        for seed, lib in libraries.items():
             per_seed[str(seed)] = {
                 n: ends(cfg, lib, n, condition, args.runs, ex)
                 for n in args.skills.split(",")

@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from hook_ends import practice_starts
 from skill_probe import exploration_log, learn_r
 
 from common import config, result_path, study_args
@@ -49,16 +50,13 @@ KEYS = (
 
 def practice_rates(cfg, seed: int, gate, ex, runs: int) -> dict[str, float]:
     """R's success from each start it could practise from (`close`, hooked and moved starts)."""
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.mind.tasks import RetrieveTask
 
-    play = FreePlay(cfg, seed, {}, ex)
-    names = ["close", *cfg.hooked_starts, *cfg.moved_starts]
-    states = {c: play.practice_states[c] for c in names}
+    states, task = practice_starts(cfg), RetrieveTask(cfg)
     rs = ex.map(run_dmp, repeated_jobs("R", gate, states, runs, (seed, 0x9B0B3), cfg.learning))
-    task = play.tasks["R"]
     return {
         c: float(np.mean([task.success(r) for r in rs[i * runs : (i + 1) * runs]]))
-        for i, c in enumerate(names)
+        for i, c in enumerate(states)
     }
 
 
@@ -110,15 +108,15 @@ def main() -> None:
     cfg = config(args)
     source_cfg = load_config(args.profile, overrides=args.source_set)
     t0 = time.perf_counter()
+    detectors = resolve_detectors(source_cfg, None)
     sources = ensure_libraries(
         source_cfg,
         seeds,
         RunStore(args.store),
         lambda: LocalExecutor(source_cfg, args.workers),
-        resolve_detectors(source_cfg, None),
+        detectors,
     )
     data = cfg.model_dump(mode="json")
-    detectors = resolve_detectors(source_cfg, None)
     keys = {s: library_key(source_cfg, s, detectors) for s in seeds}
     with LocalExecutor(cfg, args.workers) as ex:
         starts = {s: exploration_log(cfg, s, ex, args.store, need_starts=True)[1] for s in seeds}

@@ -90,16 +90,22 @@ def learn_r(cfg, seed: int, starts: dict, ex):
     return play.learn_extrinsic(explored, "R"), play.trials
 
 
-def stored_r(args, seed: int):
-    """The R of the profile's stored infant `seed` (learned by `compare` or the benchmarks)."""
+def stored_rs(args, seeds: list[int]) -> dict:
+    """The R of each of the profile's infants (its defaults), from the store (learned first where
+    absent, as the route probe does). -> {seed: R's parameters}"""
     from tooluse_cli.config import load_config
-    from tooluse_cli.store import RunStore, library_key
+    from tooluse_cli.store import RunStore
+    from tooluse_cli.study.runner import ensure_libraries
 
     cfg = load_config(args.profile)
-    lib = RunStore(args.store).get_library(library_key(cfg, seed, resolve_detectors(cfg, None)))
-    if lib is None:
-        raise SystemExit(f"error: no stored {args.profile} infant {seed} in {args.store}")
-    return lib.skills["R"].parameters
+    libraries = ensure_libraries(
+        cfg,
+        seeds,
+        RunStore(args.store),
+        lambda: LocalExecutor(cfg, args.workers),
+        resolve_detectors(cfg, None),
+    )
+    return {seed: lib.skills["R"].parameters for seed, lib in libraries.items()}
 
 
 def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
@@ -203,9 +209,8 @@ def plot(files: list[Path], figure: Path) -> None:
                 ax.plot(range(len(curve)), curve, marker="o", label=label)
         ax.set(title=f"{name}: first focus", xlabel="update (0: the start)", ylabel="event share")
         ax.set_ylim(0, None)  # event shares of a focus are small: scale to them
-        ax.legend(
-            fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16)
-        )  # below: off the curves
+        # the legend below the axes, off the curves
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16))
     fig.tight_layout()
     figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure, dpi=120)
@@ -267,10 +272,11 @@ def main() -> None:
     out = result_path(args, f"skill_probe_{args.profile}")
     t0 = time.perf_counter()
     infants = {}
+    stored = stored_rs(args, seeds) if args.stored_r else {}
     with LocalExecutor(cfg, workers=args.workers) as ex:
         for seed in seeds:
             log, starts = exploration_log(cfg, seed, ex, args.store, args.then_r)
-            r = stored_r(args, seed) if args.stored_r else None
+            r = stored.get(seed)
             if args.then_r:
                 r, r_trials = learn_r(cfg, seed, starts, ex)
             kept = reused.get(str(seed), {})
