@@ -8,11 +8,12 @@ infant learns exactly the full infant's skill; no R, P or affordances). Per skil
   at each update of each focus (a figure: mean curves, one line per result file given to
   `--plot`);
 - competence (the best far condition's check rate) and the trials the skill cost;
-- what it leaves from the lab's far posture on `--runs` noisy runs: the event's share, the
-  share ending with the blade behind the toy (within the event margin, behind its centre
-  along the push) and where toy and blade end.
+- what it leaves from the lab's far posture (or the condition `--from` names) on `--runs`
+  noisy runs: the event's share, the share ending with the blade behind the toy (within the
+  event margin, behind its centre along the push) and where toy and blade end.
 
     python benchmarks/skill_probe.py --seeds 0-9 --skills S,W [--set KEY=VALUE ...] [--runs 10]
+        [--from CONDITION]   (what the skills leave from there; default the lab's far)
         [--then-r]   (R learned too, once per infant: each skill then R from the far posture)
         [--stored-r]   (instead: the R of the profile's stored infant; R does not depend on
                         the event settings, so it is the R the variant's infant would learn)
@@ -108,13 +109,12 @@ def stored_rs(args, seeds: list[int]) -> dict:
     return {seed: lib.skills["R"].parameters for seed, lib in libraries.items()}
 
 
-def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
-    """The skill from the lab's far posture on `runs` noisy runs: what it leaves."""
-    far = cfg.lab_far_condition
+def ends(cfg, play, name: str, theta, runs: int, where: str) -> dict:
+    """The skill from condition `where` on `runs` noisy runs: what it leaves."""
     task = play.tasks[name]
     key = (play.seed, 0x9B0BE, name_code(name))
     rs = play.ex.map(
-        run_dmp, repeated_jobs(name, theta, {far: play.states[far]}, runs, key, cfg.learning)
+        run_dmp, repeated_jobs(name, theta, {where: play.states[where]}, runs, key, cfg.learning)
     )
     margin = cfg.learning.event.tool_margin
     behind = [
@@ -132,16 +132,19 @@ def far_ends(cfg, play, name: str, theta, runs: int) -> dict:
 
 
 def learn_alone(
-    cfg, seed: int, name: str, log: list[dict], ex, runs: int, r=None, kept=None
+    cfg, seed: int, name: str, log: list[dict], ex, runs: int, r=None, kept=None, where=None
 ) -> dict:
     """One event skill learned alone from the logged exploration (or, with `kept`, a probe
-    result's entry for it, its learning reused); with R's parameters `r`, also the skill then R
-    from the far posture (phases/routes.py) on `runs` noisy runs."""
+    result's entry for it, its learning reused); what it leaves from condition `where` (the
+    lab's far posture unless named; the result's key "far" or the condition's name) and, with
+    R's parameters `r`, the skill then R from there (phases/routes.py) on `runs` noisy runs."""
+    where = where or cfg.lab_far_condition
+    at = ends_key(cfg, where)
     play = FreePlay(cfg, seed, resolve_detectors(cfg, [name]), ex)
     if kept is not None:
         if not kept["found"]:
             return kept
-        out = {k: v for k, v in kept.items() if k != "far"}
+        out = {k: v for k, v in kept.items() if k != at}
         theta = np.array(kept["theta"])
     else:
         t0 = time.perf_counter()
@@ -158,23 +161,28 @@ def learn_alone(
             "searches": play.searches.get(name, []),
             "theta": np.asarray(theta).tolist(),
         }
-    out["far"] = far_ends(cfg, play, name, theta, runs)
+    out[at] = ends(cfg, play, name, theta, runs, where)
     if r is not None:
         two = SimpleNamespace(
             seed=seed,
             skills={name: SimpleNamespace(parameters=theta), "R": SimpleNamespace(parameters=r)},
         )
-        routes = route_rates(cfg, two, ex, cfg.lab_far_condition, runs, [name, "R"])
-        out["far"]["then_R"] = routes.then_r[name]
-        out["far"]["R_alone"] = routes.single["R"]
+        routes = route_rates(cfg, two, ex, where, runs, [name, "R"])
+        out[at]["then_R"] = routes.then_r[name]
+        out[at]["R_alone"] = routes.single["R"]
     return out
 
 
-def summary(infants: dict, skills: list[str]) -> dict:
+def ends_key(cfg, where: str) -> str:
+    """A result's key for what skills leave from `where`: "far" for the lab's far posture."""
+    return "far" if where == cfg.lab_far_condition else where
+
+
+def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
     out = {}
     for name in skills:
         rows = [v[name] for v in infants.values() if v[name]["found"]]
-        pairs = [r["far"]["then_R"] for r in rows if "then_R" in r["far"]]
+        pairs = [r[at]["then_R"] for r in rows if "then_R" in r[at]]
         firsts = [r["searches"][0] for r in rows if r["searches"]]
         curve = (
             np.mean([[s["start_share"], *s["shares"]] for s in firsts], axis=0) if firsts else []
@@ -182,8 +190,8 @@ def summary(infants: dict, skills: list[str]) -> dict:
         out[name] = {
             "found": len(rows),
             "competent_0.8": sum((r["competence"] or 0) >= 0.8 for r in rows),
-            "far_event_0.7": sum(r["far"]["event"] >= 0.7 for r in rows),
-            "far_blade_behind_0.7": sum(r["far"]["blade_behind"] >= 0.7 for r in rows),
+            f"{at}_event_0.7": sum(r[at]["event"] >= 0.7 for r in rows),
+            f"{at}_blade_behind_0.7": sum(r[at]["blade_behind"] >= 0.7 for r in rows),
             "mean_trials": round(float(np.mean([r["trials"] for r in rows])), 1) if rows else 0,
             "then_R_0.7": sum(p >= 0.7 for p in pairs) if pairs else None,
             "first_focus_curve": np.round(curve, 3).tolist(),
@@ -220,23 +228,24 @@ def plot(files: list[Path], figure: Path) -> None:
 
 def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
     """A markdown table of the results side by side: per skill, infants competent (>= 0.8 from
-    some far posture), firing its event from the far posture in >= 0.7 of runs, leaving the
-    blade behind the toy there in >= 0.7, skill then R >= 0.7 (where measured), trials."""
+    some far posture), firing its event from the measured condition (the far posture unless
+    `--from` named another) in >= 0.7 of runs, leaving the blade behind the toy there in
+    >= 0.7, skill then R >= 0.7 (where measured), trials."""
     rows = [
-        "| setting | skill | competent >= 0.8 | far event >= 0.7 | far blade behind >= 0.7 "
+        "| setting | skill | competent >= 0.8 | from | event >= 0.7 | blade behind >= 0.7 "
         "| then R >= 0.7 | trials a skill |",
-        "|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for f, r in zip(files, results):
-        n = len(r["seeds"])
+        n, at = len(r["seeds"]), r.get("at", "far")
         for name in skills:
             s = r["summary"].get(name)
             if s is None:
                 continue
             pair = "-" if s.get("then_R_0.7") is None else f"{s['then_R_0.7']} of {n}"
             rows.append(
-                f"| {r.get('label') or f.stem} | {name} | {s['competent_0.8']} of {n} "
-                f"| {s['far_event_0.7']} of {n} | {s['far_blade_behind_0.7']} of {n} | {pair} "
+                f"| {r.get('label') or f.stem} | {name} | {s['competent_0.8']} of {n} | {at} "
+                f"| {s[f'{at}_event_0.7']} of {n} | {s[f'{at}_blade_behind_0.7']} of {n} | {pair} "
                 f"| {s['mean_trials']:.0f} |"
             )
     return "\n".join(rows)
@@ -263,11 +272,20 @@ def main() -> None:
             "e.g. to measure another R after them",
         )
         ap.add_argument("--figure", type=Path, default=Path("docs/figures/skill_probe.png"))
+        ap.add_argument(
+            "--from",
+            dest="where",
+            help="the condition to measure what the skills leave from (default: the lab's far)",
+        )
 
     args, seeds = study_args(__doc__, extra)
     if args.plot:
         return plot(args.plot, args.figure)
     cfg, skills = config(args), args.skills.split(",")
+    where = args.where or cfg.lab_far_condition
+    if where not in cfg.conditions:
+        raise SystemExit(f"--from {where!r}: not a condition ({', '.join(cfg.conditions)})")
+    at = ends_key(cfg, where)
     reused = json.loads(args.skills_from.read_text())["infants"] if args.skills_from else {}
     out = result_path(args, f"skill_probe_{args.profile}")
     t0 = time.perf_counter()
@@ -281,25 +299,27 @@ def main() -> None:
                 r, r_trials = learn_r(cfg, seed, starts, ex)
             kept = reused.get(str(seed), {})
             infants[seed] = {
-                name: learn_alone(cfg, seed, name, log, ex, args.runs, r, kept.get(name))
+                name: learn_alone(cfg, seed, name, log, ex, args.runs, r, kept.get(name), where)
                 for name in skills
             }
             if args.then_r:
                 infants[seed]["R_trials"] = r_trials
             got = {
-                n: (v.get("competence"), v.get("far", {}).get("blade_behind"))
-                + ((v.get("far", {}).get("then_R"),) if r is not None else ())
+                n: (v.get("competence"), v.get(at, {}).get("blade_behind"))
+                + ((v.get(at, {}).get("then_R"),) if r is not None else ())
                 for n, v in infants[seed].items()
                 if n in skills
             }
-            what = "competence, far blade behind" + (", then R" if r is not None else "")
+            what = f"competence, {at} blade behind" + (", then R" if r is not None else "")
             print(f"seed {seed}: ({what}) {got}", flush=True)
     result = {
         "label": args.label,
         "seeds": seeds,
         "set": args.set,
+        "from": where,
+        "at": at,  # the key of what the skills leave from there
         "wall_s": round(time.perf_counter() - t0, 1),
-        "summary": summary(infants, skills),
+        "summary": summary(infants, skills, at),
         "infants": infants,
         "provenance": provenance(cfg),
     }

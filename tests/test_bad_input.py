@@ -193,6 +193,7 @@ def option_cases(tmp: str) -> list[tuple[str, list[str]]]:
         ),
         ("replay --lab: unknown strategy", ["replay", "--seed", "0", "--lab", "--strategy", "zz"]),
         ("replay: unknown skill", ["replay", "--library", f"{tmp}/nolib", "--skill", "Q"]),
+        ("an unknown holding event", ["explore", "--set", 'learning.event.holding=["Q"]']),
         ("hue out of range", ["scene", "--set", "perception.toy.hue=[200, 8]"]),
         ("hue not a pair", ["scene", "--set", "perception.toy.hue=5"]),
         ("camera too large", ["scene", "--set", "camera.width=100000"]),

@@ -125,3 +125,21 @@ def test_gap_shaping_is_a_slope_towards_the_toy_whatever_happened():
     assert unshaped.cost(away) == 0.0  # the old rule: the shaping undone, floored at nothing
     drag = Outcome(change(0.0, -0.07), 0.0)  # beyond the push limit
     assert shaped.cost(drag) == unshaped.cost(drag) == pytest.approx(BONUS + 0.02)
+
+
+def test_holding_names_the_events_that_end_at_the_toy():
+    """`learning.event.holding` unset: the directional events hold and T does not; naming T
+    makes a strike that leaves the tool away from the toy no event."""
+    from tooluse_cli.config import load_config
+    from tooluse_cli.mind.tasks import make_tasks
+
+    detectors = {n: detector(n) for n in "NEWST"}
+    default = make_tasks(load_config("paper"), detectors)
+    assert [n for n in "NEWST" if default[n].holds] == list("NEWS")
+    t_cfg = load_config("paper", overrides=['learning.event.holding=["T", "S"]'])
+    t_too = make_tasks(t_cfg, detectors)
+    assert [n for n in "NEWST" if t_too[n].holds] == ["S", "T"]
+    strike = change(0.0, 0.0, distance=12.0)  # the toy jerked on the spot
+    assert default["T"].success(Outcome(strike, 0.3))
+    assert t_too["T"].success(Outcome(strike, 0.005))
+    assert not t_too["T"].success(Outcome(strike, 0.3))

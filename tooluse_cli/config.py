@@ -364,6 +364,11 @@ class EventConfig(_Section):
     # centre across the push (m): moved by the blade's middle, not at its end, where a drag
     # loses it (unset: anywhere along the blade).
     push_span: Optional[Annotated[float, Field(gt=0, le=0.2)]] = None
+    # The events whose skill must end with the tool at the toy (within `tool_margin`, the toy
+    # moved at most `push_limit`, with the gap's shaping): unset, those whose detector moves
+    # the toy (N, E, W, S); naming T too makes T's strike end at the toy, where R can take the
+    # toy on (docs/model.md, Costs).
+    holding: Optional[list[Annotated[str, Field(min_length=1)]]] = None
 
 
 class ExtrinsicConfig(_Section):

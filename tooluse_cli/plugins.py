@@ -244,12 +244,19 @@ def skill_optimisers(config, pm: pluggy.PluginManager | None = None) -> dict:
     return _collect(pm or manager(), "tooluse_skill_optimisers", config)
 
 
-def check_optimiser(config) -> None:
-    """UserError, before any work, for a `learning.search.optimiser` no plugin provides."""
+def check_plugin_names(config) -> None:
+    """UserError, before any work, for a `learning.search.optimiser` or a
+    `learning.event.holding` name no plugin provides."""
     try:
         pick(skill_optimisers(config), config.learning.search.optimiser, "skill optimiser")
     except UserError as exc:
         raise UserError(f"config: `learning.search.optimiser`: {exc}") from None
+    detectors = event_detectors(config)
+    for name in config.learning.event.holding or []:
+        try:
+            pick(detectors, name, "IM-event detector")
+        except UserError as exc:
+            raise UserError(f"config: `learning.event.holding`: {exc}") from None
 
 
 def skipped_note(pm: pluggy.PluginManager | None = None) -> str:

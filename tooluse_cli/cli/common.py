@@ -66,12 +66,12 @@ class OnePool:
 def run_config(profile, config, set_):
     """The config of a command that runs trials: also checked for conditions whose robot starts
     inside the toy or the table (`scene` renders them anyway, to look at)."""
-    from tooluse_cli.plugins import check_optimiser
+    from tooluse_cli.plugins import check_plugin_names
     from tooluse_cli.sim.world import check_conditions
 
     cfg = load_config(profile, config, set_ or [])
     check_conditions(cfg)
-    check_optimiser(cfg)
+    check_plugin_names(cfg)
     return cfg
 
 

@@ -47,13 +47,13 @@ BONUS = 0.2  # an event skill's success bonus (against shaping of ~cm)
 
 @dataclass(frozen=True)
 class EventTask:
-    """An IM event's skill. With `holds` (a detector whose `moves_toy` is true: N, E, W, S) the
-    skill moves the toy with the tool (docs/model.md, Costs): a run produces its event only
-    when it ends with the tool within `tool_margin` of the toy (`Rollout.tool_gap`) and the toy
-    moved at most `push_limit`; with `side` (the world (x, y) direction the event moves the toy
-    in, a detector's `direction`), only when the blade also ends on the side it pushed from
-    (behind the toy's centre along that direction: S leaves the blade north of the toy, a hook
-    by definition)."""
+    """An IM event's skill. With `holds` (`learning.event.holding`; unset, a detector whose
+    `moves_toy` is true: N, E, W, S) the skill ends with the tool at the toy (docs/model.md,
+    Costs): a run produces its event only when it ends with the tool within `tool_margin` of
+    the toy (`Rollout.tool_gap`) and the toy moved at most `push_limit`; with `side` (the
+    world (x, y) direction the event moves the toy in, a detector's `direction`), only when
+    the blade also ends on the side it pushed from (behind the toy's centre along that
+    direction: S leaves the blade north of the toy, a hook by definition)."""
 
     name: str
     detector: EventDetector
@@ -170,7 +170,9 @@ def make_tasks(cfg: Config, detectors: dict) -> dict:
             det,
             L.event.push_limit,
             L.event.push_penalty,
-            holds=bool(getattr(det, "moves_toy", False)),
+            holds=bool(getattr(det, "moves_toy", False))
+            if L.event.holding is None
+            else name in L.event.holding,
             tool_margin=L.event.tool_margin,
             shaping_cap=L.event.shaping_cap,
             gap_shaping=L.event.gap_shaping,
