@@ -497,3 +497,45 @@ def test_a_push_fires_only_with_the_blade_on_the_side_it_pushed_from(world, ik, 
         fired[name] = (ruled.success(r), bare.success(r), float(r.tip_end[0] - r.end.toy.xyz[0]))
     assert fired["push"][:2] == (True, True) and fired["push"][2] > 0.01, fired
     assert fired["round"][:2] == (False, True) and fired["round"][2] < -0.01, fired
+
+
+@pytest.mark.parametrize("name", ["w_2", "w_4", "e_2", "e_4"])
+def test_a_sideways_moved_start_is_retrievable_by_going_round_the_toy(world, ik, cfg, name):
+    """The states a sideways push from `close` leaves (R's moved starts: the blade beside the
+    toy) are retrievable: lift the blade, come down behind the toy, drag it into the area. R
+    learns none of them (0.00-0.10 even when practised, docs/results.md), so its learner, not
+    the physics, stops R after `close`'s sideways pushes."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.mind.tasks import in_area
+
+    start = condition_state(cfg, name)
+    toy = start.toy.xyz
+    blade = world.tip_position(start.posture)[:2] - toy[:2]
+    hook = _along(ik, world, start, [(*blade, _UP), (0.045, 0, _UP), (0.037, 0, 0.02)], toy[:2])
+    assert not in_area(cfg, hook.end.toy.xyz)
+    toy = hook.end.toy.xyz
+    drag = _along(
+        ik,
+        world,
+        hook.end,
+        [(0.035, 0, 0.018), (*(np.asarray(cfg.scene.area_centre) + (0.03, 0) - toy[:2]), 0.018)],
+        toy[:2],
+    )
+    assert in_area(cfg, drag.end.toy.xyz), (hook.end.toy.xyz, drag.end.toy.xyz)
+
+
+@pytest.mark.parametrize("name", ["n_2", "n_4"])
+def test_after_a_push_north_from_close_no_posture_puts_the_blade_behind_the_toy(ik, cfg, name):
+    """A push north from `close` leaves the toy where the blade cannot come down behind it
+    (the upright blade at the toy's far side is out of the arm's reach): no R can follow N from
+    `close` (the paper's `close` does not afford N; docs/results.md)."""
+    from tooluse_cli.bodies.state import condition_state
+
+    start = condition_state(cfg, name)
+    x, y, _ = start.toy.xyz
+    assert ik.solve((x + 0.037, y, 0.02), start.posture, tilt_deg=40.0, yaw_deg=45.0) is None
+    close = cfg.conditions["close"].toy_xy  # where the toy starts, the blade can be put behind it
+    assert (
+        ik.solve((close[0] + 0.037, close[1], 0.02), start.posture, tilt_deg=40.0, yaw_deg=45.0)
+        is not None
+    )
