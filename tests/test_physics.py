@@ -246,6 +246,19 @@ def _along(ik, world, start, waypoints, xy):
     )
 
 
+def _drag(ik, world, cfg, hooked, dy):
+    """From a hook's end state, the blade kept behind the toy and drawn towards the robot until
+    it is 3 cm past the area's centre, `dy` sideways from the toy (m)."""
+    toy = hooked.toy.xyz
+    return _along(
+        ik,
+        world,
+        hooked,
+        [(0.035, 0, 0.018), (cfg.scene.area_centre[0] + 0.03 - toy[0], dy, 0.018)],
+        toy[:2],
+    )
+
+
 def test_the_toy_must_travel_twice_a_shaped_push_to_reach_the_area(cfg):
     """The area's nearest point is >= 6 cm from the toy's start, at least twice the push event
     skills are shaped for."""
@@ -283,14 +296,7 @@ def test_a_hook_then_a_drag_retrieves_from_far(world, ik, cfg, condition):
     xy = cfg.conditions[condition].toy_xy
     hook = _along(ik, world, start, [(0.04, 0, _UP), (0.037, 0, 0.02)], xy)
     assert not in_area(cfg, hook.end.toy.xyz)
-    toy = hook.end.toy.xyz
-    drag = _along(
-        ik,
-        world,
-        hook.end,
-        [(0.035, 0, 0.018), (cfg.scene.area_centre[0] + 0.03 - toy[0], -0.005, 0.018)],
-        toy[:2],
-    )
+    drag = _drag(ik, world, cfg, hook.end, -0.005)
     assert in_area(cfg, drag.end.toy.xyz), drag.end.toy.xyz
     assert drag.toy_displacement[0] < -0.06
 
@@ -513,14 +519,7 @@ def test_a_sideways_moved_start_is_retrievable_by_going_round_the_toy(world, ik,
     blade = world.tip_position(start.posture)[:2] - toy[:2]
     hook = _along(ik, world, start, [(*blade, _UP), (0.045, 0, _UP), (0.037, 0, 0.02)], toy[:2])
     assert not in_area(cfg, hook.end.toy.xyz)
-    toy = hook.end.toy.xyz
-    drag = _along(
-        ik,
-        world,
-        hook.end,
-        [(0.035, 0, 0.018), (*(np.asarray(cfg.scene.area_centre) + (0.03, 0) - toy[:2]), 0.018)],
-        toy[:2],
-    )
+    drag = _drag(ik, world, cfg, hook.end, cfg.scene.area_centre[1] - hook.end.toy.xyz[1])
     assert in_area(cfg, drag.end.toy.xyz), (hook.end.toy.xyz, drag.end.toy.xyz)
 
 
