@@ -31,16 +31,14 @@ from tooluse_cli.study import analysis
 def judged(cfg: Config, summary: dict, seeds: list[str]) -> tuple[dict, dict]:
     """The claims' verdicts and each hypothesis's far rise (oldest minus youngest age) for the
     infants `seeds` of a study's summary, as `compare` would report them for those alone."""
-    ages = list(summary["ages"])
-    first = int(summary["first_seed"])
-    cross, sudden, rise = {}, {}, {}
-    for design, by_seed in summary["longitudinal"].items():
-        curves = {int(s): {int(a): v for a, v in by_seed[s].items()} for s in seeds if s in by_seed}
-        cross[design] = analysis.group_means(curves, ages)
-        per = analysis.suddenness_by_infant(curves, ages, cfg.study.min_rise)
-        sudden[design] = analysis.suddenness_summary(per, first, cfg.study.bootstrap)
-        far = [cross[design][a]["far"]["mean"] for a in (ages[0], ages[-1])]
-        rise[design] = far[1] - far[0]
+    ages = list(cfg.study.ages)
+    curves = {
+        design: {int(s): {int(a): v for a, v in by_seed[s].items()} for s in seeds if s in by_seed}
+        for design, by_seed in summary["longitudinal"].items()
+    }
+    cross = {design: analysis.group_means(c, ages) for design, c in curves.items()}
+    _, sudden = analysis.suddenness_by_design(cfg, curves, int(summary["first_seed"]))
+    rise = {d: g[ages[-1]]["far"]["mean"] - g[ages[0]]["far"]["mean"] for d, g in cross.items()}
     verdicts = analysis.claims(cfg, cross, sudden)
     return {k: v["verdict"] for k, v in verdicts.items()}, rise
 

@@ -247,16 +247,26 @@ def skill_optimisers(config, pm: pluggy.PluginManager | None = None) -> dict:
 def check_plugin_names(config) -> None:
     """UserError, before any work, for a `learning.search.optimiser` or a
     `learning.event.holding` name no plugin provides."""
-    try:
-        pick(skill_optimisers(config), config.learning.search.optimiser, "skill optimiser")
-    except UserError as exc:
-        raise UserError(f"config: `learning.search.optimiser`: {exc}") from None
-    detectors = event_detectors(config)
-    for name in config.learning.event.holding or []:
-        try:
-            pick(detectors, name, "IM-event detector")
-        except UserError as exc:
-            raise UserError(f"config: `learning.event.holding`: {exc}") from None
+    checks = [  # (the setting, what plugins provide, what they are, the names it gives)
+        (
+            "learning.search.optimiser",
+            skill_optimisers(config),
+            "skill optimiser",
+            [config.learning.search.optimiser],
+        ),
+        (
+            "learning.event.holding",
+            event_detectors(config),
+            "IM-event detector",
+            config.learning.event.holding or [],
+        ),
+    ]
+    for key, installed, what, names in checks:
+        for name in names:
+            try:
+                pick(installed, name, what)
+            except UserError as exc:
+                raise UserError(f"config: `{key}`: {exc}") from None
 
 
 def skipped_note(pm: pluggy.PluginManager | None = None) -> str:

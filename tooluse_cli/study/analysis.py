@@ -54,6 +54,14 @@ def suddenness_summary(values: dict[int, float], seed: int, n_boot: int) -> dict
     }
 
 
+def suddenness_by_design(cfg: Config, long_curves: dict, first_seed: int) -> tuple[dict, dict]:
+    """Each design's infants' suddenness ({design: {seed: value}}) and its bootstrap summary
+    ({design: suddenness_summary}), from the longitudinal curves ({design: {seed: curve}})."""
+    ages, study = list(cfg.study.ages), cfg.study
+    by = {d: suddenness_by_infant(v, ages, study.min_rise) for d, v in long_curves.items()}
+    return by, {d: suddenness_summary(v, first_seed, study.bootstrap) for d, v in by.items()}
+
+
 def pearson_against(group: dict, infant_curve: dict[int, float] | None) -> float | None:
     """r between a design's far group curve and the infant far curve over their common ages;
     None without infant numbers or with fewer than three common ages."""

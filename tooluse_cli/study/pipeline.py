@@ -32,7 +32,8 @@ def longitudinal(
     need = cells(cfg, [design], hyps, list(detectors), {a: seeds for a in cfg.study.ages})
     results = run_study(cfg, need, store, make_executor, detectors, progress)
     by_seed = analysis.curves(need, results)[design.name]
-    sudden = analysis.suddenness_by_infant(by_seed, cfg.study.ages, cfg.study.min_rise)
+    by, summary = analysis.suddenness_by_design(cfg, {design.name: by_seed}, first_seed)
+    sudden = by[design.name]
     return {
         "design": design.name,
         "hypothesis": design.hypothesis,
@@ -41,7 +42,7 @@ def longitudinal(
         "ages": list(cfg.study.ages),
         "curves": {str(s): {str(a): v for a, v in c.items()} for s, c in by_seed.items()},
         "suddenness": {str(s): analysis.json_number(v) for s, v in sudden.items()},
-        "suddenness_summary": analysis.suddenness_summary(sudden, first_seed, cfg.study.bootstrap),
+        "suddenness_summary": summary[design.name],
         "group": _jsonable(analysis.group_means(by_seed, cfg.study.ages)),
         "provenance": provenance(cfg),
     }
@@ -66,14 +67,7 @@ def compare(
         d: analysis.group_means(v, ages) for d, v in analysis.curves(cross_cells, results).items()
     }
     long_curves = analysis.curves(long_cells, results)
-    sudden_by = {
-        d: analysis.suddenness_by_infant(v, ages, cfg.study.min_rise)
-        for d, v in long_curves.items()
-    }
-    sudden = {
-        d: analysis.suddenness_summary(v, first_seed, cfg.study.bootstrap)
-        for d, v in sudden_by.items()
-    }
+    sudden_by, sudden = analysis.suddenness_by_design(cfg, long_curves, first_seed)
     infant_far = group_curve(infant_points, "far") if infant_points else None
     r = {d: analysis.pearson_against(g, infant_far) for d, g in cross.items()}
     verdicts = analysis.claims(cfg, cross, sudden)
