@@ -40,6 +40,7 @@ from common import config, result_path, study_args
 from tooluse_cli.bodies.tool import footprint_gap
 from tooluse_cli.config import config_to_dict
 from tooluse_cli.executors import LocalExecutor
+from tooluse_cli.motor import GatedPrimitives
 from tooluse_cli.phases.intrinsic import Exploration, FreePlay
 from tooluse_cli.phases.rollouts import name_code, repeated_jobs, run_dmp
 from tooluse_cli.phases.routes import route_rates
@@ -145,7 +146,7 @@ def learn_alone(
         if not kept["found"]:
             return kept
         out = {k: v for k, v in kept.items() if k != at}
-        theta = np.array(kept["theta"])
+        theta = parameters_of(kept)
     else:
         t0 = time.perf_counter()
         explored = Exploration(play).replay(log)
@@ -159,7 +160,7 @@ def learn_alone(
             "trials": play.trials,
             "wall_s": round(time.perf_counter() - t0, 1),
             "searches": play.searches.get(name, []),
-            "theta": np.asarray(theta).tolist(),
+            **parameters_entry(theta),
         }
     out[at] = ends(cfg, play, name, theta, runs, where)
     if r is not None:
@@ -173,6 +174,47 @@ def learn_alone(
     return out
 
 
+def parameters_entry(theta) -> dict:
+    """A skill's parameters as a result's entry: "theta", or for gated primitives "gate" (the
+    practice postures and each one's DMP)."""
+    if isinstance(theta, GatedPrimitives):
+        return {"gate": {"postures": theta.postures.tolist(), "thetas": theta.thetas.tolist()}}
+    return {"theta": np.asarray(theta).tolist()}
+
+
+def parameters_of(entry: dict):
+    """The parameters `parameters_entry` wrote."""
+    if "gate" in entry:
+        gate = entry["gate"]
+        return GatedPrimitives(np.array(gate["postures"]), np.array(gate["thetas"]))
+    return np.array(entry["theta"])
+
+
+def focus_curve(searches: list[dict], attempt: int = 0) -> list[float]:
+    """The event share before the updates and at each update of one focus: its one search's,
+    or over its gated primitives' searches, each weighed by its practice runs a sample (so
+    that it is the share of the focus's runs, as the ungated search's is)."""
+    own = [s for s in searches if s["attempt"] == attempt]
+    if not own:
+        return []
+    if own[0].get("primitive") is None:
+        return [own[0]["start_share"], *own[0]["shares"]]
+    n = min(len(s["shares"]) for s in own) + 1
+    curves = np.array([[s["start_share"], *s["shares"]][:n] for s in own])
+    weights = np.array([s["runs"] for s in own], float)
+    return (weights @ curves / weights.sum()).tolist()
+
+
+def primitive_curves(rows: list[dict]) -> dict[str, list[float]]:
+    """The mean first-focus curve of each gated primitive, by its condition."""
+    by: dict[str, list] = {}
+    for r in rows:
+        for s in r["searches"]:
+            if s["attempt"] == 0 and s.get("primitive"):
+                by.setdefault(s["primitive"], []).append([s["start_share"], *s["shares"]])
+    return {c: np.round(np.mean(v, axis=0), 3).tolist() for c, v in by.items()}
+
+
 def ends_key(cfg, where: str) -> str:
     """A result's key for what skills leave from `where`: "far" for the lab's far posture."""
     return "far" if where == cfg.lab_far_condition else where
@@ -183,10 +225,8 @@ def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
     for name in skills:
         rows = [v[name] for v in infants.values() if v[name]["found"]]
         pairs = [r[at]["then_R"] for r in rows if "then_R" in r[at]]
-        firsts = [r["searches"][0] for r in rows if r["searches"]]
-        curve = (
-            np.mean([[s["start_share"], *s["shares"]] for s in firsts], axis=0) if firsts else []
-        )
+        firsts = [focus_curve(r["searches"]) for r in rows if r["searches"]]
+        curve = np.mean(firsts, axis=0) if firsts else []
         out[name] = {
             "found": len(rows),
             "competent_0.8": sum((r["competence"] or 0) >= 0.8 for r in rows),
@@ -195,6 +235,7 @@ def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
             "mean_trials": round(float(np.mean([r["trials"] for r in rows])), 1) if rows else 0,
             "then_R_0.7": sum(p >= 0.7 for p in pairs) if pairs else None,
             "first_focus_curve": np.round(curve, 3).tolist(),
+            "first_focus_curve_by_primitive": primitive_curves(rows),
         }
     return out
 

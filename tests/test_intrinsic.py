@@ -229,23 +229,31 @@ def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     assert only_t.event_log == [{**both, "events": ["T"], "novel": ["T"], "competence": {"T": 1.0}}]
 
 
-def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(tiny_cfg, tiny_library):
+@pytest.mark.parametrize("only", ["S", "T"])
+def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(
+    tiny_cfg, tiny_library, only
+):
     """Free play is separable by event class: what the study relies on to grow an H2 infant
-    (more detectors with age) without relearning the skills it had."""
+    (more detectors with age) without relearning the skills it had. Each gated primitive of
+    the one-skill infant's skill is the full infant's."""
     with SerialExecutor(tiny_cfg) as ex:
-        young = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, ["T"]), ex).run()
-    derived = tiny_library.for_detectors(["T"])
-    assert set(young.skills) == set(derived.skills) == {"P", "R", "T"}
-    assert young.detectors == derived.detectors == ["T"]
+        young = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, [only]), ex).run()
+    derived = tiny_library.for_detectors([only])
+    assert set(young.skills) == set(derived.skills) == {"P", "R", only}
+    assert young.detectors == derived.detectors == [only]
+    assert young.skills[only].gate is not None
     for name, a in young.skills.items():
         b = derived.skills[name]
         np.testing.assert_array_equal(a.theta, b.theta)
+        for part in ("postures", "thetas") if a.gate is not None else ():
+            np.testing.assert_array_equal(getattr(a.gate, part), getattr(b.gate, part))
+        assert a.competence == b.competence
         assert (a.success, a.afforded, a.sources) == (b.success, b.afforded, b.sources)
         np.testing.assert_array_equal(a.affordance.targets, b.affordance.targets)
         np.testing.assert_array_equal(a.forward_model.inputs, b.forward_model.inputs)
         np.testing.assert_array_equal(a.forward_model.targets, b.forward_model.targets)
-    # and it really is smaller: S's executions no longer teach T's forward model
-    assert len(derived.skills["T"].sources) < len(tiny_library.skills["T"].sources)
+    # and it really is smaller: the other skill's executions no longer teach its forward model
+    assert len(derived.skills[only].sources) < len(tiny_library.skills[only].sources)
     with pytest.raises(UserError, match="not learned with detector 'N'"):
         tiny_library.for_detectors(["N"])
 
@@ -364,8 +372,74 @@ def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cf
         for name in tiny_cfg.hooked_starts
     }
     assert len(set(hooked.values())) == 1 and r.theta.tobytes() not in hooked.values()
-    assert all(s.gate is None for n, s in tiny_library.skills.items() if n != "R")
+    assert tiny_library.skills["P"].gate is None
     assert list(tiny_library.skills).count("R") == 1 and r.affordance is not None
+
+
+def test_an_event_skill_runs_the_primitive_of_the_nearest_condition(tiny_library, tiny_cfg):
+    """learning.focus.gated (the default): an event skill is one skill (one affordance, one
+    forward model) holding one DMP per initial condition; an execution from a condition runs
+    that condition's DMP, and from any other posture the DMP of the condition nearest it."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.phases.rollouts import skill_job
+
+    postures = {c: condition_state(tiny_cfg, c).posture for c in tiny_cfg.conditions}
+    for name in TINY_DETECTORS:
+        s = tiny_library.skills[name]
+        assert s.gate is not None and len(s.gate.postures) == len(postures)
+        assert s.affordance is not None and s.forward_model is not None
+        assert s.gate.primitives > 1  # the conditions' searches differ (seed and config fix it)
+        rows = {c: i for i, c in enumerate(postures)}
+        for c, q in postures.items():
+            start = condition_state(tiny_cfg, c)
+            theta, *_ = skill_job(name, s.parameters, start, q, None, tiny_cfg.learning, False)
+            np.testing.assert_array_equal(theta, s.gate.thetas[rows[c]])
+            # postures on the way from this condition to another: the nearest condition's
+            for other, q2 in postures.items():
+                for f in (0.1, 0.45, 0.9):
+                    at = q + f * (q2 - q)
+                    near = min(postures, key=lambda k: np.linalg.norm(postures[k] - at))
+                    np.testing.assert_array_equal(
+                        s.gate.at(at), s.gate.thetas[rows[near]], err_msg=(c, other, f)
+                    )
+        np.testing.assert_array_equal(s.theta, s.gate.thetas[0])  # theta: the first's
+
+
+def test_a_gated_primitive_is_searched_on_its_own_conditions_runs(tiny_library, tiny_cfg):
+    """A focus of a gated event skill searches one primitive per condition: every run a
+    primitive's search (its start, its updates, its final choice) makes starts from its
+    condition, with `learning.focus.repeats` more a sample where the event was seen, and its
+    costs are those runs' alone (each search's curve is the share of its own runs)."""
+    from tooluse_cli.phases.intrinsic import Exploration
+
+    class Recording(SerialExecutor):
+        def map(self, fn, items):
+            items = list(items)
+            self.batches.append([start.posture.tobytes() for _, start, _ in items])
+            return super().map(fn, items)
+
+    L = tiny_cfg.learning
+    with Recording(tiny_cfg) as ex:
+        ex.batches = []
+        play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, ["S"]), ex)
+        explored = Exploration(play)
+        theta = tiny_library.skills["S"].gate.thetas[0]
+        explored.producers["S"] = [(1, theta, "far_side")]
+        explored.focus_primitives("S", [(theta, "far_side")], 0)
+    where = {st.posture.tobytes(): c for c, st in play.states.items()}
+    conds = list(play.states)
+    searches = play.searches["S"]
+    assert [s["primitive"] for s in searches] == conds
+    per_search = 1 + L.search.updates + L.final.repeats  # the start, the updates, the final
+    search_batches = ex.batches[: per_search * len(conds)]
+    for i, c in enumerate(conds):
+        own = search_batches[i * per_search : (i + 1) * per_search]
+        assert {where[p] for batch in own for p in batch} == {c}, c
+        runs = 1 + L.focus.repeats * (c == "far_side")
+        assert searches[i]["runs"] == runs
+        assert [len(b) for b in own] == [runs] + [L.search.samples * runs] * L.search.updates + [
+            (L.final.candidates + 1) * runs
+        ] * L.final.repeats
 
 
 def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg):
@@ -468,8 +542,8 @@ def test_a_replayed_focus_is_the_skill_the_infant_learned(tiny_library, tiny_cfg
         with SerialExecutor(tiny_cfg) as ex:
             play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, [name]), ex)
             replayed = Exploration(play).replay(tiny_library.event_log)
-        theta, _, competence = replayed.learned[name]
-        np.testing.assert_array_equal(theta, tiny_library.skills[name].theta)
+        gate, _, competence = replayed.learned[name]
+        np.testing.assert_array_equal(gate.thetas, tiny_library.skills[name].gate.thetas)
         assert competence == tiny_library.skills[name].competence
         assert not any(k.startswith("explore") for k in play.spent)  # no exploratory trial
         focus_parts = {

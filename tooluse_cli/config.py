@@ -267,6 +267,12 @@ class FocusConfig(_Section):
     # Each PI^BB sample runs once from every condition and this many times more from the one
     # where its start produced the event (0: every condition alike).
     repeats: Annotated[int, Field(ge=0, le=50)] = 2
+    # An event skill as gated primitives, one DMP per initial condition (the paper's Fig. 5:
+    # "four sets of trajectories related to different initial postures"): each searched on its
+    # own condition's runs of the focus, with that condition's cost alone; an execution runs
+    # the primitive whose condition's posture is nearest the arm's (motor/gated.py, as R's).
+    # false: one DMP for every condition, its cost the mean over them.
+    gated: bool = True
 
 
 class CompetenceConfig(_Section):

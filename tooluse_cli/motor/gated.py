@@ -1,10 +1,13 @@
 """A skill's motor primitives gated by where it starts (a mixture of DMPs;
-docs/model.md, R and P).
+docs/model.md, Motor skills and R and P).
 
-R practises from two kinds of start, `close` and the hooked starts a hooking skill leaves, and one
-DMP for both only traded one for the other (docs/model.md, R). So R keeps one DMP per kind of
-start, and an execution runs the one whose practice start posture is nearest the arm's current
-posture. The lab, the store and the plugins still see one skill R."""
+One DMP goes from wherever it starts to one goal, its weights bending the path relative to the
+start, so one parameter vector serves distant starts badly. R practises from two kinds of start,
+`close` and the hooked starts a hooking skill leaves, and one DMP for both only traded one for
+the other; an event skill must produce its event from four initial postures (the paper's Fig. 5
+shows "four sets of trajectories related to different initial postures"). So such a skill keeps
+one DMP per kind of start, and an execution runs the one whose practice start posture is nearest
+the arm's current posture. The lab, the store and the plugins still see one skill."""
 
 from __future__ import annotations
 
@@ -26,6 +29,14 @@ class GatedPrimitives:
         space, rad; the first on a tie)."""
         d = np.linalg.norm(self.postures - np.asarray(posture, float), axis=1)
         return self.thetas[int(np.argmin(d))]
+
+    @classmethod
+    def of(cls, practised: list[tuple[np.ndarray, np.ndarray]]) -> "GatedPrimitives":
+        """From (practice start posture, the DMP it practised) pairs, one a practice start."""
+        return cls(
+            np.array([np.asarray(p, float) for p, _ in practised]),
+            np.array([np.asarray(th, float) for _, th in practised]),
+        )
 
     @property
     def primitives(self) -> int:

@@ -111,12 +111,15 @@ class FreePlay:
         rng: np.random.Generator,
         part: str = "search",
         shares: list[float] | None = None,
+        expand: bool = True,
     ) -> np.ndarray:
         """Mean cost of each theta over the conditions, a list that may name one several times
         (practised with motor noise, drawn from `rng`; with `learning.search.common_noise` every
         theta meets the same draw in each practice run). `shares`, if given, gets the share of
-        the runs that succeeded (a learning curve's point)."""
-        if len(conditions) == 1:
+        the runs that succeeded (a learning curve's point). A single condition is run
+        `learning.practice.single_condition_repeats` times, unless `expand` is false (an event
+        primitive, whose focus spends the runs of one condition of the ungated focus)."""
+        if len(conditions) == 1 and expand:
             conditions = conditions * self.L.practice.single_condition_repeats
         thetas = np.asarray(thetas, float)
         n, runs, dims = len(thetas), len(conditions), thetas.shape[1]
@@ -166,6 +169,7 @@ class FreePlay:
         samples: int | None = None,
         draw: tuple[list[str], int] | None = None,
         event: bool = False,
+        primitive: str | None = None,
     ) -> np.ndarray:
         """Search `task`'s parameters from the best of `starts` (phases/skill_search.py), with
         the optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new
@@ -175,9 +179,12 @@ class FreePlay:
         then practise the chosen start's condition `learning.focus.repeats` more times a sample.
         draw: (pool, k): each update practises `conditions` and k of `pool`.
         event: an event skill's focus, searched in `learning.search.shape_directions`' subspace
-        where set (R and P, with twenty updates, search every parameter)."""
+        where set (R and P, with twenty updates, search every parameter).
+        primitive: the condition of an event skill's gated primitive (`learning.focus.gated`):
+        its streams are its own, and `conditions` are practised as given."""
         code, L = name_code(task.name), self.L
-        noise = self._stream(0x5C1, code, attempt)
+        key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
+        noise = self._stream(0x5C1, *key)
         factory = self.optimiser()
         sigma = param_sigma(L, L.search.weight_sigma, L.search.goal_sigma)
         k = samples or L.search.samples
@@ -185,11 +192,11 @@ class FreePlay:
 
         def evaluate(thetas, conds, part):
             curve = shares if part == "search" else None
-            return self._evaluate(task, thetas, conds, noise, part, curve)
+            return self._evaluate(task, thetas, conds, noise, part, curve, primitive is None)
 
         directions = L.search.shape_directions if event else None
         theta, trace = search_skill(
-            lambda x0, s: factory.create(x0, s, self._stream(0x5EA, code, attempt), k, self.cfg),
+            lambda x0, s: factory.create(x0, s, self._stream(0x5EA, *key), k, self.cfg),
             evaluate,
             starts,
             conditions,
@@ -199,7 +206,7 @@ class FreePlay:
             candidates=L.final.candidates,
             repeats=L.final.repeats,
             focus=(seen_in, L.focus.repeats) if seen_in is not None else None,
-            draw=(*draw, self._stream(0xD7A, code, attempt)) if draw else None,
+            draw=(*draw, self._stream(0xD7A, *key)) if draw else None,
             patience=L.search.patience,
             on_update=lambda u: self.progress(
                 events.SearchUpdate(task.name, u + 1, updates, self.trials)
@@ -208,6 +215,9 @@ class FreePlay:
         self.searches.setdefault(task.name, []).append(
             {
                 "attempt": attempt,
+                "primitive": primitive,
+                # practice runs of each sample: what weighs this curve's points in a focus's
+                "runs": len(conditions) if primitive else None,
                 "start_share": shares[0],
                 "shares": shares[1:],
                 "costs": trace.update_costs,
@@ -215,19 +225,27 @@ class FreePlay:
         )
         return theta
 
-    def competence(self, task, theta: np.ndarray, attempt: int) -> dict[str, float]:
+    def competence(
+        self, task, theta, attempt: int, conditions: list[str] | None = None
+    ) -> dict[str, float]:
         """How reliably a just-learned skill produces its event: its success rate from each
         condition over `learning.competence.runs` runs with motor noise (own streams per attempt).
         In `learning.competence.rounds` rounds, a condition stops once the threshold is settled for
         it (too many failures to reach it, or enough successes): the decision to inhibit is
         the full check's, a rate below the threshold is then measured on fewer runs."""
-        return {c: float(np.mean(h)) for c, h in self.check_hits(task, theta, attempt).items()}
+        hits = self.check_hits(task, theta, attempt, conditions)
+        return {c: float(np.mean(h)) for c, h in hits.items()}
 
-    def check_hits(self, task, theta: np.ndarray, attempt: int) -> dict[str, list[bool]]:
-        """The competence check's outcomes, run by run, per condition (see `competence`)."""
+    def check_hits(
+        self, task, theta, attempt: int, conditions: list[str] | None = None
+    ) -> dict[str, list[bool]]:
+        """The competence check's outcomes, run by run, per condition (see `competence`), of
+        every condition or those named (a refocus of some of a skill's gated primitives)."""
         n, L = self.L.competence.runs, self.L
         key = (self.seed, 0xC0E, name_code(task.name), attempt)
-        hits: dict[str, list[bool]] = {c: [] for c in self.states}
+        hits: dict[str, list[bool]] = {
+            c: [] for c in (self.states if conditions is None else conditions)
+        }
         rounds = L.competence.check_rounds
         for r in range(rounds):
             upto = n * (r + 1) // rounds
@@ -304,9 +322,12 @@ class FreePlay:
             for i, (fixed, pool, k) in enumerate(kinds.values())
         ]
         practised = [fixed + pool for fixed, pool, _ in kinds.values()]
-        return GatedPrimitives(
-            np.array([self.practice_states[c].posture for starts_ in practised for c in starts_]),
-            np.array([theta for theta, starts_ in zip(primitives, practised) for _ in starts_]),
+        return GatedPrimitives.of(
+            [
+                (self.practice_states[c].posture, theta)
+                for theta, starts_ in zip(primitives, practised)
+                for c in starts_
+            ]
         )
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
@@ -447,6 +468,9 @@ class Exploration:
         ] = {}  # (trial, theta, condition)
         self.inhibited: set[str] = set()
         self.focuses: dict[str, list[dict[str, float]]] = {}  # each focus's competence by condition
+        # Gated event skills (`learning.focus.gated`): the primitive kept for each condition,
+        # with its check rate there.
+        self.primitives: dict[str, dict[str, tuple[np.ndarray, float]]] = {}
         self.log: list[dict] = []
         self.tips: dict[str, list] = {c: [] for c in play.states}
         self.extrinsic_start: dict[str, list] = {"R": [], "P": []}
@@ -534,10 +558,7 @@ class Exploration:
                 self.play.progress(events.Focus(name, self.explored, self.play.trials))
             self.producers.setdefault(name, []).append((self.explored, theta, c))
             if name in self.learned:  # not yet competent: practise again, from the better of
-                rates = self.kept_rates(name)  # the kept skill and this new action
-                competence = self.focus(
-                    name, [self.learned[name][0], theta], [max(rates, key=rates.get), c]
-                )
+                competence = self.focus(name, [(theta, c)])  # the kept skill and this action
             elif len(self.producers[name]) == self.L.focus.starts:
                 competence = self.first_focus(name)
             else:
@@ -550,15 +571,21 @@ class Exploration:
         return max(self.focuses[name], key=self.play.competence_score)
 
     def first_focus(self, name: str) -> float | None:
-        return self.focus(
-            name, [th for _, th, _ in self.producers[name]], [c for *_, c in self.producers[name]]
-        )
+        return self.focus(name, [(th, c) for _, th, c in self.producers[name]])
 
-    def focus(self, name: str, starts: list[np.ndarray], seen_in: list[str]) -> float | None:
-        """Learn `name`'s skill; -> its competence (None when not measured). The skill kept is
-        the most competent of its focuses."""
+    def focus(self, name: str, actions: list[tuple[np.ndarray, str]]) -> float | None:
+        """Learn `name`'s skill from the actions that produced its event, (theta, condition),
+        and the skill kept so far (a refocus); -> its competence (None when not measured). The
+        skill kept is the most competent of its focuses."""
         play = self.play
         attempt = len(self.focuses.setdefault(name, []))
+        if self.L.focus.gated:
+            return self.focus_primitives(name, actions, attempt)
+        starts, seen_in = [th for th, _ in actions], [c for _, c in actions]
+        if name in self.learned:  # the kept skill, from where its check went best
+            rates = self.kept_rates(name)
+            starts = [self.learned[name][0], *starts]
+            seen_in = [max(rates, key=rates.get), *seen_in]
         theta = play.learn(
             play.tasks[name],
             starts,
@@ -580,6 +607,53 @@ class Exploration:
         if best >= self.L.competence.threshold or attempt >= self.L.competence.refocus_limit:
             self.inhibited.add(name)
         return best
+
+    def focus_primitives(
+        self, name: str, actions: list[tuple[np.ndarray, str]], attempt: int
+    ) -> float | None:
+        """A focus of a gated event skill: one primitive per condition, each searched on its
+        own condition's runs with that condition's cost alone, the runs the ungated focus
+        spends there (one a sample, and `learning.focus.repeats` more where an action produced
+        the event). Primitive c starts from the better of the one kept for c (a refocus) and
+        the actions that produced the event from c, or, where none did, every action. A
+        refocus searches only the conditions whose primitive is not yet competent; each
+        condition keeps its most competent primitive. Competence: as `focus`, on the rates of
+        the primitives kept (the best far condition's, `learning.competence.over`)."""
+        play, L = self.play, self.L
+        task, kept = play.tasks[name], self.primitives.setdefault(name, {})
+        todo = [c for c in play.states if c not in kept or kept[c][1] < L.competence.threshold]
+        new = {}
+        for c in todo:
+            own = [th for th, seen in actions if seen == c]
+            starts = ([kept[c][0]] if c in kept else []) + (own or [th for th, _ in actions])
+            runs = [c] * (1 + (L.focus.repeats if own else 0))
+            new[c] = play.learn(
+                task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
+            )
+        gate = self.gate({**{c: th for c, (th, _) in kept.items()}, **new})
+        if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
+            self.learned[name] = (gate, self.producers[name][0][0], None)
+            self.inhibited.add(name)
+            return None
+        rates = play.competence(task, gate, attempt, todo)
+        for c, theta in new.items():
+            if c not in kept or rates[c] > kept[c][1]:
+                kept[c] = (theta, rates[c])
+        now = {c: kept[c][1] for c in play.states}
+        best = play.competence_score(now)
+        self.learned[name] = (
+            self.gate({c: th for c, (th, _) in kept.items()}),
+            self.producers[name][0][0],
+            best,
+        )
+        self.focuses[name].append(now)
+        if best >= L.competence.threshold or attempt >= L.competence.refocus_limit:
+            self.inhibited.add(name)
+        return best
+
+    def gate(self, thetas: dict[str, np.ndarray]) -> GatedPrimitives:
+        """An event skill's primitives, one per condition, gated by the conditions' postures."""
+        return GatedPrimitives.of([(st.posture, thetas[c]) for c, st in self.play.states.items()])
 
 
 def check_settled(hits: list[bool], runs: int, threshold: float) -> bool:
