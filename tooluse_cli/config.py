@@ -288,8 +288,9 @@ class CompetenceConfig(_Section):
     rounds: Count = 4
     # The success rate (of `over`) at which the event is inhibited.
     threshold: Annotated[float, Field(gt=0, le=1)] = 0.8
-    # Whose rate: the best condition's ("best") or the best far condition's ("far").
-    over: Literal["best", "far"] = "far"
+    # Whose rate: the best condition's ("best"), the best far condition's ("far") or the
+    # worst far condition's ("every_far": each far posture must be competent).
+    over: Literal["best", "far", "every_far"] = "far"
 
     @property
     def check_rounds(self) -> int:

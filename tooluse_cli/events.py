@@ -61,6 +61,15 @@ class StudyStarted:
 
 
 @dataclass(frozen=True)
+class ShippedLibraries:
+    """Infants a study takes from the shipped libraries (study/shipped.py), and those the
+    shipped set holds under other settings (learned here instead)."""
+
+    taken: tuple[int, ...]
+    stale: tuple[int, ...]
+
+
+@dataclass(frozen=True)
 class TrialsRunning:
     """The trials the infants still learning have run so far (read from their workers' notes,
     runner.TrialNotes), besides the finished units."""
@@ -101,6 +110,7 @@ Event = Union[
     SearchUpdate,
     Affordances,
     StudyStarted,
+    ShippedLibraries,
     TrialsRunning,
     LibraryLearned,
     JobDone,

@@ -106,6 +106,9 @@ def free_play_progress(console: Console, budget: int, label: str = "free play"):
                 case events.Focus(skill=skill, trials=trials):
                     text = f"focus on {skill} | {trials} trials"
                     bar.update(task, status=text)
+                case events.ShippedLibraries(taken=taken, stale=stale):
+                    say(shipped_line(taken, stale), console, lines)
+                    return
                 case events.Affordances(trials=trials):
                     text = f"affordances and forward models | {trials} trials"
                     bar.update(task, completed=budget, status=text)
@@ -156,6 +159,9 @@ def study_progress(console: Console, label: str):
                         f"to do: {weight} expected trials for {n - done} of {n} infants",
                         True,
                     )
+                case events.ShippedLibraries(taken=taken, stale=stale):
+                    say(shipped_line(taken, stale), console, lines)
+                    return
                 case events.TrialsRunning(trials=trials, infants=k):
                     count["running"] = trials
                     bar.update(task, completed=count["done"] + trials)
@@ -204,6 +210,37 @@ def study_progress(console: Console, label: str):
                 )
 
         yield update
+
+
+def shipped_line(taken: tuple[int, ...], stale: tuple[int, ...]) -> str:
+    """One line on the infants a study takes from the shipped libraries (study/shipped.py)."""
+    parts = []
+    if taken:
+        parts.append(
+            f"{len(taken)} infant{'s' * (len(taken) > 1)} ({_seeds(taken)}) from the shipped "
+            "libraries; `--relearn` learns them afresh (about 4 min an infant on 2 cores)"
+        )
+    if stale:
+        parts.append(
+            f"the shipped libraries of {_seeds(stale)} were learned under other settings: "
+            "learning them here"
+        )
+    return "; ".join(parts)
+
+
+def _seeds(seeds: tuple[int, ...]) -> str:
+    """0-9, or 0, 2, 5."""
+    if len(seeds) > 2 and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"seeds {seeds[0]}-{seeds[-1]}"
+    return f"seed{'s' * (len(seeds) > 1)} {', '.join(map(str, seeds))}"
+
+
+def say(text: str, console: Console, lines: "_Lines | None") -> None:
+    """A line that must be seen on a terminal too (above the bar), and in a log."""
+    if lines is not None:
+        lines.say(text, milestone=True)
+    else:
+        console.print(text, highlight=False, soft_wrap=True)
 
 
 def _time_left(lines: _Lines, done: int, weight: int) -> str:

@@ -204,6 +204,8 @@ def explore_summary(library) -> dict:
         "trials_by_part": library.trials_by_part,
         "wall_s": library.wall_s,
         "events": len(library.event_log),
+        # every learned array, hashed: equal only for bit-identical libraries
+        "fingerprint": library.fingerprint(),
         "provenance": library.provenance,  # how the library was made (free play's config)
     }
 
@@ -215,7 +217,7 @@ def number(x) -> str:
 
 
 def explore_tables(
-    library, summary: dict, conditions: list[str], reused: bool, reliability_runs: int
+    library, summary: dict, conditions: list[str], reused: str, reliability_runs: int
 ) -> list:
     """What `explore` prints: the skills (discovery, competence, success per condition,
     afforded) and the notes under them."""
@@ -223,7 +225,7 @@ def explore_tables(
     table = Table(
         title=f"Infant {library.seed}: skills ({library.trials} trials{void}, "
         f"{library.wall_s:.0f} s"
-        f"{', from the store' if reused else ''})"
+        f"{', from the ' + ('shipped set' if reused == 'shipped' else 'store') if reused else ''})"
     )
     for col in ("skill", "discovered at", "competence (focuses)", *conditions):
         table.add_column(col)

@@ -31,6 +31,7 @@ for command in (study.longitudinal, study.compare, study.sweep, inspect.replay, 
     app.command()(command)
 inspect.store_app.command("check")(inspect.store_check)
 inspect.store_app.command("forget")(inspect.store_forget)
+inspect.store_app.command("ship")(inspect.store_ship)
 app.add_typer(inspect.store_app, name="store")
 
 

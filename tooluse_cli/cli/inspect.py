@@ -200,7 +200,8 @@ def _short(x) -> str:
 
 
 store_app = typer.Typer(
-    no_args_is_help=True, help="Check the run store, or remove an entry from it."
+    no_args_is_help=True,
+    help="Check the run store, remove an entry from it, or re-make the shipped paper infants.",
 )
 
 
@@ -238,3 +239,39 @@ def store_forget(
     if not removed:
         raise UserError(f"run store {store} has no entry {key!r}")
     console.print(f"removed from {store}: {', '.join(removed)}", soft_wrap=True)
+
+
+def store_ship(
+    store: StoreOpt = Path("tooluse-runs"),
+    workers: WorkersOpt = None,
+) -> None:
+    """Re-make the shipped paper infants (the libraries a study takes instead of learning them)
+    from the paper profile's defaults: seeds 0-9, every detector, learned here or taken from
+    the store (never from the shipped set itself), written into this checkout's package data.
+    Run it when a change alters what free play learns (the test that the shipped keys match
+    today's defaults fails until then), and commit the result."""
+    from tooluse_cli.config import load_config
+    from tooluse_cli.plugins import resolve_detectors
+    from tooluse_cli.progress import study_progress
+    from tooluse_cli.provenance import provenance
+    from tooluse_cli.store import RunStore, library_key
+    from tooluse_cli.study import shipped
+    from tooluse_cli.study.runner import ensure_libraries
+
+    cfg = load_config(shipped.PROFILE)
+    detectors = resolve_detectors(cfg, None)
+    names = sorted(detectors)
+    seeds = list(shipped.SEEDS)
+    with study_progress(Console(stderr=True), "ship") as progress:
+        libraries = ensure_libraries(
+            cfg, seeds, RunStore(store), executor_factory(cfg, workers), detectors, progress, False
+        )
+    shipped.ship(
+        {seed: (library_key(cfg, seed, names), lib) for seed, lib in libraries.items()},
+        provenance(cfg),
+    )
+    console.print(
+        f"shipped {len(libraries)} paper infants (seeds {seeds[0]}-{seeds[-1]}) in "
+        f"{shipped.ROOT}: commit them",
+        soft_wrap=True,
+    )

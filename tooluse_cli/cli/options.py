@@ -92,3 +92,11 @@ InfantsOpt = Annotated[
     Optional[int],
     typer.Option("--infants", min=1, max=1000, help="Infants per age (default: study.infants)."),
 ]
+RelearnOpt = Annotated[
+    bool,
+    typer.Option(
+        "--relearn",
+        help="Learn the infants the store lacks instead of taking them from the shipped paper "
+        "infants (used only under their exact key: docs/model.md, The study).",
+    ),
+]

@@ -29,6 +29,7 @@ from tooluse_cli.cli.options import (
     LibrarySeedOpt,
     MeshcatOpt,
     ProfileOpt,
+    RelearnOpt,
     SetOpt,
     StoreOpt,
     WorkersOpt,
@@ -109,6 +110,7 @@ def explore(
     store: StoreOpt = Path("tooluse-runs"),
     workers: WorkersOpt = None,
     meshcat: MeshcatOpt = False,
+    relearn: RelearnOpt = False,
     profile: ProfileOpt = None,
     config: ConfigOpt = None,
     set_: SetOpt = None,
@@ -140,6 +142,7 @@ def explore(
                 run_store,
                 executor_factory(cfg, workers, True) if meshcat else pool,
                 progress,
+                shipped=not relearn,
             )
         summary = explore_summary(library)
         if reliability_runs:
@@ -148,7 +151,7 @@ def explore(
             with pool() as ex:
                 rates = success_rates(cfg, library, chosen, ex, reliability_runs)
             summary["reliability"] = {"runs": reliability_runs, "success": rates}
-    if reused:
+    if reused == "store":
         err.print(f"infant {seed}: skill library reused from the store ({store})")
     if out_dir is not None:
         (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")

@@ -27,6 +27,7 @@ from tooluse_cli.cli.options import (
     InfantsOpt,
     JsonOpt,
     ProfileOpt,
+    RelearnOpt,
     SchedulerOpt,
     SetOpt,
     StoreOpt,
@@ -49,6 +50,7 @@ def longitudinal(
     workers: WorkersOpt = None,
     executor: ExecutorOpt = "local",
     scheduler: SchedulerOpt = None,
+    relearn: RelearnOpt = False,
     profile: ProfileOpt = None,
     config: ConfigOpt = None,
     set_: SetOpt = None,
@@ -67,7 +69,7 @@ def longitudinal(
     make = study_executor(cfg, executor, scheduler, workers)
     with study_progress(Console(stderr=True), f"{hypothesis}-{strategy}") as progress:
         summary = run_longitudinal(
-            cfg, hypothesis, strategy, first_seed, RunStore(store), make, progress
+            cfg, hypothesis, strategy, first_seed, RunStore(store), make, progress, not relearn
         )
     write_json(out_dir / "summary.json", summary)
     longitudinal_figure(summary, out_dir)
@@ -101,6 +103,7 @@ def compare(
             "settings.",
         ),
     ] = False,
+    relearn: RelearnOpt = False,
     profile: ProfileOpt = None,
     config: ConfigOpt = None,
     set_: SetOpt = None,
@@ -121,7 +124,7 @@ def compare(
     out_dir = output_dir(out)
     make = study_executor(cfg, executor, scheduler, workers)
     with study_progress(Console(stderr=True), "compare") as progress:
-        summary = run_compare(cfg, first_seed, points, RunStore(store), make, progress)
+        summary = run_compare(cfg, first_seed, points, RunStore(store), make, progress, not relearn)
     write_json(out_dir / "summary.json", summary)
     compare_figures(summary, out_dir)
     (out_dir / "report.md").write_text(report_markdown(summary))

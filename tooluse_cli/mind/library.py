@@ -6,6 +6,7 @@ validates both, so a corrupt or foreign file is an error that says what is wrong
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
 import uuid
@@ -148,10 +149,9 @@ class SkillLibrary:
         )
 
     # ------------------------------------------------------------------- I/O --
-    def save(self, directory: Path) -> None:
-        directory.mkdir(parents=True, exist_ok=True)
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Everything learned that is an array, by name: what `arrays.npz` holds."""
         arrays: dict[str, np.ndarray] = {}
-        skills = {}
         for name, s in self.skills.items():
             arrays[f"theta/{name}"] = s.theta
             if s.gate is not None:
@@ -161,6 +161,28 @@ class SkillLibrary:
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
                     arrays[f"{kind}/{name}/targets"] = model.targets
+        for c, img in self.condition_images.items():
+            arrays[f"condition_image/{c}"] = img
+        for c, tips in self.exploration_tips.items():
+            arrays[f"exploration_tips/{c}"] = tips
+        return arrays
+
+    def fingerprint(self) -> str:
+        """sha256 over every array learned (names, dtypes, shapes, bytes): two libraries with
+        the same fingerprint hold the same parameters, affordances and forward models bit for
+        bit (what `tooluse verify` compares between two explore summaries)."""
+        h = hashlib.sha256()
+        for name, a in sorted(self.arrays().items()):
+            a = np.ascontiguousarray(a)
+            h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+            h.update(a.tobytes())
+        return h.hexdigest()
+
+    def save(self, directory: Path) -> None:
+        directory.mkdir(parents=True, exist_ok=True)
+        arrays = self.arrays()
+        skills = {}
+        for name, s in self.skills.items():
             skills[name] = {
                 "origin": s.origin,
                 "discovered_at_trial": s.discovered_at_trial,
@@ -170,10 +192,6 @@ class SkillLibrary:
                 "sources": s.sources,
                 "competence": s.competence,
             }
-        for c, img in self.condition_images.items():
-            arrays[f"condition_image/{c}"] = img
-        for c, tips in self.exploration_tips.items():
-            arrays[f"exploration_tips/{c}"] = tips
         meta = {
             "schema": SCHEMA,
             "seed": self.seed,

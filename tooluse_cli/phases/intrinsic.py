@@ -268,9 +268,12 @@ class FreePlay:
 
     def competence_score(self, rates: dict[str, float]) -> float:
         """One number for a skill's check rates (`learning.competence.over`): the best
-        condition's, or the best far condition's (the far postures afford every event skill,
-        so it must work from them, not only from `close`)."""
-        return max(v for c, v in rates.items() if self.L.competence.over == "best" or c != "close")
+        condition's, the best far condition's (the far postures afford every event skill,
+        so it must work from them, not only from `close`), or the worst far condition's (a
+        gated skill then refocuses until each far posture's primitive is competent)."""
+        over = self.L.competence.over
+        far = [v for c, v in rates.items() if over == "best" or c != "close"]
+        return min(far) if over == "every_far" else max(far)
 
     # ------------------------------------------------------------------ phases --
     def explore(self) -> "Exploration":

@@ -25,12 +25,13 @@ def longitudinal(
     store,
     make_executor,
     progress=None,
+    shipped: bool = True,
 ) -> dict:
     hyps, strategies, detectors = _plugins(cfg)
     design = parse_designs([f"{hypothesis}:{strategy}"], hyps, strategies)[0]
     seeds = longitudinal_seeds(cfg, first_seed)
     need = cells(cfg, [design], hyps, list(detectors), {a: seeds for a in cfg.study.ages})
-    results = run_study(cfg, need, store, make_executor, detectors, progress)
+    results = run_study(cfg, need, store, make_executor, detectors, progress, shipped)
     by_seed = analysis.curves(need, results)[design.name]
     by, summary = analysis.suddenness_by_design(cfg, {design.name: by_seed}, first_seed)
     sudden = by[design.name]
@@ -49,7 +50,13 @@ def longitudinal(
 
 
 def compare(
-    cfg: Config, first_seed: int, infant_points, store, make_executor, progress=None
+    cfg: Config,
+    first_seed: int,
+    infant_points,
+    store,
+    make_executor,
+    progress=None,
+    shipped: bool = True,
 ) -> dict:
     from tooluse_cli.study.infant_data import group_curve, reference
 
@@ -60,7 +67,9 @@ def compare(
     long_seeds = longitudinal_seeds(cfg, first_seed)
     cross_cells = cells(cfg, designs, hyps, events, cross_seeds)
     long_cells = cells(cfg, designs, hyps, events, {a: long_seeds for a in cfg.study.ages})
-    results = run_study(cfg, cross_cells + long_cells, store, make_executor, detectors, progress)
+    results = run_study(
+        cfg, cross_cells + long_cells, store, make_executor, detectors, progress, shipped
+    )
 
     ages = list(cfg.study.ages)
     cross = {

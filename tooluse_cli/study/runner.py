@@ -208,10 +208,12 @@ def run_study(
     make_executor,
     detectors: dict,
     progress: events.Progress | None = None,
+    shipped: bool = True,
 ) -> dict[tuple[int, str], dict]:
-    """Runs what the store does not hold yet: first the missing libraries, then the missing
-    lab jobs (many small tasks keep every worker busy; the longest, trial and error, go
-    first). -> {(seed, job key): result} for every cell."""
+    """Runs what the store does not hold yet: first the missing libraries (from the shipped
+    set where it holds them under the same key, with `shipped`), then the missing lab jobs
+    (many small tasks keep every worker busy; the longest, trial and error, go first).
+    -> {(seed, job key): result} for every cell."""
     progress = progress or events.ignore
     names = tuple(sorted(detectors))
     data = cfg.model_dump(mode="json")
@@ -230,7 +232,9 @@ def run_study(
         for seed, jobs in sorted(jobs_by_seed.items())
     }
     pending = {seed: jobs for seed, jobs in pending.items() if jobs}
-    libraries = {seed: store.get_library(lib_keys[seed]) for seed in pending}
+    libraries = known_libraries(
+        store, {seed: lib_keys[seed] for seed in pending}, shipped, progress
+    )
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
     per_library = free_play_trials(cfg, len(names))
     weight = len(to_learn) * per_library + sum(
@@ -297,6 +301,24 @@ def _learn(
     return out_libs
 
 
+def known_libraries(
+    store: RunStore, keys: dict[int, str], shipped: bool, progress: events.Progress
+) -> dict[int, SkillLibrary | None]:
+    """{seed: library key} -> the libraries the store holds and, with `shipped`, those the
+    shipped set holds under the same key (study/shipped.py; reported, with the seeds it holds
+    under other keys, which are learned); None for the rest."""
+    from tooluse_cli.study import shipped as ship
+
+    libraries = {seed: store.get_library(key) for seed, key in keys.items()}
+    if shipped:
+        missing = {seed: keys[seed] for seed, lib in libraries.items() if lib is None}
+        found, stale = ship.lookup(missing)
+        libraries.update(found)
+        if found or stale:
+            progress(events.ShippedLibraries(tuple(sorted(found)), tuple(sorted(stale))))
+    return libraries
+
+
 def ensure_libraries(
     cfg: Config,
     seeds: list[int],
@@ -304,12 +326,14 @@ def ensure_libraries(
     make_executor,
     detectors: dict,
     progress: events.Progress | None = None,
+    shipped: bool = True,
 ) -> dict[int, SkillLibrary]:
-    """The infants' libraries: from the store, the missing ones learned whole, side by side on
-    the workers. -> {seed: library}"""
+    """The infants' libraries: from the store or the shipped set (`known_libraries`), the
+    missing ones learned whole, side by side on the workers. -> {seed: library}"""
     progress = progress or events.ignore
     names = tuple(sorted(detectors))
-    libraries = {seed: store.get_library(library_key(cfg, seed, names)) for seed in seeds}
+    keys = {seed: library_key(cfg, seed, names) for seed in seeds}
+    libraries = known_libraries(store, keys, shipped, progress)
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
     progress(
         events.StudyStarted(
@@ -332,15 +356,17 @@ def ensure_library(
     store: RunStore,
     make_executor,
     progress: events.Progress | None = None,
+    shipped: bool = True,
 ) -> tuple[SkillLibrary, bool]:
-    """One infant's library: from the store, else learned here, its trials spread over the
-    workers (free play's own progress), and stored. -> (library, reused)"""
+    """One infant's library: from the store or the shipped set (`known_libraries`), else
+    learned here, its trials spread over the workers (free play's own progress), and stored.
+    -> (library, where it came from: "store", "shipped", or "" when learned here)"""
     from tooluse_cli.phases.intrinsic import FreePlay
 
     key = library_key(cfg, seed, detectors)
-    found = store.get_library(key)
+    found = known_libraries(store, {seed: key}, shipped, progress or events.ignore)[seed]
     if found is not None:
-        return found, True
+        return found, "shipped" if store.get_library(key) is None else "store"
     with make_executor() as ex:
         library = FreePlay(cfg, seed, detectors, ex, progress).run()
-    return store.keep_library(key, library), False
+    return store.keep_library(key, library), ""
