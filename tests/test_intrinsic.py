@@ -744,3 +744,12 @@ def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter
     asked = theta + seen.asked[0] @ B.T  # each sample in theta space
     noise = runs.reshape(len(asked), conds, -1) - asked[:, None]
     assert np.allclose(noise[0], noise[1])  # the samples' runs differ by the asked shapes alone
+
+
+def test_competence_is_the_best_far_the_best_or_the_worst_far_condition():
+    """learning.competence.over: whose check rate decides inhibition."""
+    rates = {"close": 1.0, "far_near_above": 0.2, "far_above": 0.9, "far_side": 0.5}
+    expected = {"far": 0.9, "best": 1.0, "every_far": 0.2}
+    for over, score in expected.items():
+        _, play = _play([f"learning.competence.over={over}"])
+        assert play.competence_score(rates) == score, over
