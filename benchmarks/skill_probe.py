@@ -248,7 +248,15 @@ def plot(files: list[Path], figure: Path) -> None:
 
     results = [json.loads(f.read_text()) for f in files]
     skills = sorted({s for r in results for s in r["summary"]})
-    fig, axes = plt.subplots(1, len(skills), figsize=(4.6 * len(skills), 4.6), squeeze=False)
+    gated = [
+        (f, r)
+        for f, r in zip(files, results)
+        if any(r["summary"][n].get("first_focus_curve_by_primitive") for n in r["summary"])
+    ]
+    rows = 1 + len(gated)  # the focus curves, then each gated result's curves by primitive
+    fig, axes = plt.subplots(
+        rows, len(skills), figsize=(4.6 * len(skills), 4.2 * rows + 1.2), squeeze=False
+    )
     for ax, name in zip(axes[0], skills):
         for f, r in zip(files, results):
             curve = r["summary"].get(name, {}).get("first_focus_curve", [])
@@ -256,10 +264,26 @@ def plot(files: list[Path], figure: Path) -> None:
                 s = r["summary"][name]
                 label = f"{r.get('label') or f.stem} (competent {s['competent_0.8']}/{s['found']})"
                 ax.plot(range(len(curve)), curve, marker="o", label=label)
-        ax.set(title=f"{name}: first focus", xlabel="update (0: the start)", ylabel="event share")
+        ax.set(
+            title=f"{name}: first focus, all its runs",
+            xlabel="update (0: the start)",
+            ylabel="event share",
+        )
         ax.set_ylim(0, None)  # event shares of a focus are small: scale to them
         # the legend below the axes, off the curves
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16))
+    for row, (f, r) in enumerate(gated, start=1):
+        for ax, name in zip(axes[row], skills):
+            by = r["summary"].get(name, {}).get("first_focus_curve_by_primitive", {})
+            for condition, curve in by.items():
+                ax.plot(range(len(curve)), curve, marker=".", label=condition)
+            ax.set(
+                title=f"{name}, {r.get('label') or f.stem}: by primitive",
+                xlabel="update (0: the start)",
+                ylabel="event share of its runs",
+            )
+            ax.set_ylim(0, None)
+            ax.legend(fontsize=7)
     fig.tight_layout()
     figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure, dpi=120)

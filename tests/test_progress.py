@@ -61,6 +61,21 @@ def test_the_trials_of_infants_still_learning_move_the_lines_and_the_time_left(m
     assert "trials 650 of ~1000 expected" in learned  # its weight and the other's notes
 
 
+def test_a_finished_library_counts_its_real_trials_and_the_total_follows(monkeypatch):
+    """An infant's free play is weighed by an estimate (runner.free_play_trials) until it
+    finishes; then its real trials replace the estimate in what is done and in the total, so
+    the lab's share of the time left is what the work has really cost so far."""
+    monkeypatch.setattr(progress, "LINE_EVERY_S", 0.0)
+    out = Console(file=io.StringIO(), force_terminal=False, width=200)
+    with progress.study_progress(out, "compare") as update:
+        update(events.StudyStarted(3, 2, 0, 1100))  # two infants of 500 expected, a job of 100
+        update(events.LibraryLearned(0, 5.0, 500, 600))
+        update(events.LibraryLearned(1, 5.0, 500, 450))
+    lines = out.file.getvalue().splitlines()
+    assert any("trials 600 of ~1200 expected" in line for line in lines), lines
+    assert any("trials 1050 of ~1150 expected" in line for line in lines), lines
+
+
 def test_workers_notes_add_up_and_are_gone_when_the_study_is(tmp_path, monkeypatch):
     from tooluse_cli.study import runner
 

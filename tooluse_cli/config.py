@@ -425,8 +425,12 @@ class MotorNoiseConfig(_Section):
     """The infant's motor noise: theta + N(0, sigma) on the DMP weights and on the goal (rad),
     in the executions that train affordances and forward models, in practice and in the lab."""
 
-    weight: Annotated[float, Field(ge=0, le=10)] = 0.05
-    goal: Annotated[float, Field(ge=0, le=10)] = 0.03
+    # A third of the first, uncalibrated setting (0.05, 0.03: about 2.3 cm of blade across and
+    # in height at the far postures, against a 1.5 cm event margin): with gated event skills W
+    # competent from a far posture in 8 of 10 infants against 3, S in 5 either way
+    # (docs/model.md, Motor skills).
+    weight: Annotated[float, Field(ge=0, le=10)] = 0.017
+    goal: Annotated[float, Field(ge=0, le=10)] = 0.01
 
 
 class AffordanceConfig(_Section):

@@ -82,7 +82,8 @@ class TrialsRunning:
 class LibraryLearned:
     seed: int
     wall_s: float
-    weight: int
+    weight: int  # the trials the study's total expected of it (runner.free_play_trials)
+    trials: int | None = None  # the trials it took (None: as expected)
 
 
 @dataclass(frozen=True)

@@ -166,7 +166,12 @@ def study_progress(console: Console, label: str):
                     count["running"] = trials
                     bar.update(task, completed=count["done"] + trials)
                     text, milestone = f"{k} infants in free play", False
-                case events.LibraryLearned(seed=seed, wall_s=wall, weight=w):
+                case events.LibraryLearned(seed=seed, wall_s=wall, weight=expected, trials=n):
+                    # its real trials count, and the total follows: the time left in the lab
+                    # is then its weight at the rate the work has really gone
+                    w = expected if n is None else n
+                    count["weight"] += w - expected
+                    bar.update(task, total=count["weight"])
                     count["libraries"] += 1
                     count["done"] += w
                     status = (

@@ -295,7 +295,7 @@ def _learn(
             out_libs[out.seed] = store.keep_library(library_key(cfg, out.seed, names), out.library)
             notes.finished(out.seed)  # its trials now count in the library's weight
             progress(events.TrialsRunning(*notes.running()))
-            progress(events.LibraryLearned(out.seed, out.wall_s, weight))
+            progress(events.LibraryLearned(out.seed, out.wall_s, weight, out.library.trials))
     finally:
         notes.close()
     return out_libs
