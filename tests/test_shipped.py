@@ -44,7 +44,9 @@ def test_a_study_takes_a_shipped_infant_only_under_its_exact_key(
     got = known_libraries(store, {TINY_SEED: key}, True, seen.append)[TINY_SEED]
     assert got.fingerprint() == tiny_library.fingerprint()
     assert seen == [events.ShippedLibraries((TINY_SEED,), ())]
-    assert "1 infant (seed 4) from the shipped libraries; `--relearn`" in shipped_line((4,), ())
+    line = shipped_line((4,), ())
+    assert "1 infant (seed 4) from the shipped libraries; `--relearn` learns them afresh" in line
+    assert "(about 4 min on 2 cores)" in line
     # --relearn: not taken; another setting's key: not taken, and said so
     assert known_libraries(store, {TINY_SEED: key}, False, seen.append)[TINY_SEED] is None
     other = load_config(overrides=TINY + ["learning.search.decay=0.8"])

@@ -19,6 +19,8 @@ from rich.progress import (
 
 from tooluse_cli import events
 
+# A paper infant's free play on a 2-core host, two side by side (benchmarks/README.md).
+MIN_AN_INFANT = 4
 LINE_EVERY_S = 30.0  # without a terminal: at most one line this often, besides milestones
 HEARTBEAT_S = 60.0  # ... and at least one this often, while the work goes on between events
 
@@ -223,7 +225,8 @@ def shipped_line(taken: tuple[int, ...], stale: tuple[int, ...]) -> str:
     if taken:
         parts.append(
             f"{len(taken)} infant{'s' * (len(taken) > 1)} ({_seeds(taken)}) from the shipped "
-            "libraries; `--relearn` learns them afresh (about 4 min an infant on 2 cores)"
+            f"libraries; `--relearn` learns them afresh (about {MIN_AN_INFANT * len(taken)} "
+            "min on 2 cores)"
         )
     if stale:
         parts.append(
