@@ -100,6 +100,7 @@ def test_an_unknown_allocator_is_one_clear_error(monkeypatch, tmp_path):
         "explore",
         "--seed",
         "0",
+        "--relearn",  # learned here, on workers (seed 0's shipped infant would need none)
         "--store",
         str(tmp_path / "store"),
         env={allocator.ENV: "jemalloc"},

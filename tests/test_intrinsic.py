@@ -200,7 +200,15 @@ def test_an_event_is_focused_on_at_its_kth_occurrence(tiny_library, tiny_cfg):
 def test_an_event_not_yet_produced_reliably_is_focused_on_again(tiny_library):
     """Competence-based inhibition: a skill whose check falls short of the threshold leaves its
     event novel, and the event's next occurrence makes the infant learn again."""
-    cfg, again = _learn(["learning.competence.refocus_limit=2", "learning.competence.runs=4"])
+    # every far posture's primitive must pass (every_far): TINY's one-update primitives
+    # seldom all do, so some event refocuses
+    cfg, again = _learn(
+        [
+            "learning.competence.refocus_limit=2",
+            "learning.competence.runs=4",
+            "learning.competence.over=every_far",
+        ]
+    )
     _check_focus(again, cfg.learning)
     assert _occurrences(again) == _occurrences(tiny_library)
     focuses = {

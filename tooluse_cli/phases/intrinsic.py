@@ -192,7 +192,9 @@ class FreePlay:
 
         def evaluate(thetas, conds, part):
             curve = shares if part == "search" else None
-            return self._evaluate(task, thetas, conds, noise, part, curve, primitive is None)
+            if primitive is None:
+                return self._evaluate(task, thetas, conds, noise, part, curve)
+            return self._evaluate(task, thetas, conds, noise, part, curve, expand=False)
 
         directions = L.search.shape_directions if event else None
         theta, trace = search_skill(
@@ -649,7 +651,7 @@ class Exploration:
             self.producers[name][0][0],
             best,
         )
-        self.focuses[name].append(now)
+        self.focuses.setdefault(name, []).append(now)
         if best >= L.competence.threshold or attempt >= L.competence.refocus_limit:
             self.inhibited.add(name)
         return best
