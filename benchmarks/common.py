@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import json
 import sys
 from pathlib import Path
 
@@ -66,3 +67,11 @@ def result_path(args: argparse.Namespace, name: str, variant: str = "") -> Path:
     if args.set:
         variant += "_set-" + hashlib.sha256("\n".join(sorted(args.set)).encode()).hexdigest()[:8]
     return RESULTS / "variants" / f"{name}{variant}.json" if variant else RESULTS / f"{name}.json"
+
+
+def write_result(path: Path, result: dict) -> None:
+    """Write a benchmark's result (indented JSON) and print it without its provenance."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(result, indent=1))
+    print(json.dumps({k: v for k, v in result.items() if k != "provenance"}, indent=1))
+    print(f"wrote {path}")

@@ -26,12 +26,11 @@ import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before nu
 # isort: split
 import argparse
 import itertools
-import json
 import time
 
 import numpy as np
 
-from common import add_variant_args, config, result_path
+from common import add_variant_args, config, result_path, write_result
 from tooluse_cli.bodies.state import ToyPose, WorldState
 from tooluse_cli.provenance import provenance
 
@@ -156,10 +155,7 @@ def main() -> None:
         "provenance": provenance(cfg),
     }
     path = result_path(args, "step_split")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=1))
-    print(json.dumps({k: v for k, v in out.items() if k != "provenance"}, indent=1))
-    print(f"wrote {path}")
+    write_result(path, out)
 
 
 if __name__ == "__main__":

@@ -21,13 +21,12 @@ import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before nu
 
 # isort: split
 import argparse
-import json
 import pickle
 import time
 
 import numpy as np
 
-from common import add_variant_args, config, result_path
+from common import add_variant_args, config, result_path, write_result
 from tooluse_cli.executors import LocalExecutor, worker_world
 from tooluse_cli.phases.intrinsic import FreePlay
 from tooluse_cli.phases.rollouts import dmp_of, rollout_of, run_dmp, with_motor_noise
@@ -133,10 +132,7 @@ def main() -> None:
         "provenance": provenance(cfg),
     }
     out = result_path(args, "trial_profile")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=1))
-    print(json.dumps({k: v for k, v in result.items() if k != "provenance"}, indent=1))
-    print(f"wrote {out}")
+    write_result(out, result)
 
 
 if __name__ == "__main__":

@@ -601,10 +601,10 @@ def test_R_hooked_primitive_practises_k_of_its_starts_an_update(tiny_cfg):
         practised: list[list[str]] = []
         real = play._evaluate
 
-        def evaluate(task, thetas, conditions, rng, part="search", shares=None):
+        def evaluate(task, thetas, conditions, rng, part="search", shares=None, **kw):
             if part == "search" and task.name == "R":
                 practised.append(list(conditions))
-            return real(task, thetas, conditions, rng, part, shares)
+            return real(task, thetas, conditions, rng, part, shares, **kw)
 
         play._evaluate = evaluate
         explored = play.explore()

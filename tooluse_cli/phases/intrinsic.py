@@ -192,9 +192,7 @@ class FreePlay:
 
         def evaluate(thetas, conds, part):
             curve = shares if part == "search" else None
-            if primitive is None:
-                return self._evaluate(task, thetas, conds, noise, part, curve)
-            return self._evaluate(task, thetas, conds, noise, part, curve, expand=False)
+            return self._evaluate(task, thetas, conds, noise, part, curve, expand=primitive is None)
 
         directions = L.search.shape_directions if event else None
         theta, trace = search_skill(

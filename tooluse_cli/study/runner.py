@@ -20,6 +20,7 @@ from tooluse_cli import events
 from tooluse_cli.config import Config
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.store import RunStore, lab_result_key, library_key
+from tooluse_cli.study import shipped as ship
 from tooluse_cli.study.designs import Cell, LabJob
 
 
@@ -301,21 +302,24 @@ def _learn(
     return out_libs
 
 
+def shipped_libraries(keys: dict[int, str], progress: events.Progress) -> dict[int, SkillLibrary]:
+    """{seed: library key} -> those the shipped set holds under the same key
+    (study/shipped.py), reported with the seeds it holds under other keys (learned instead)."""
+    found, stale = ship.lookup(keys)
+    if found or stale:
+        progress(events.ShippedLibraries(tuple(sorted(found)), tuple(sorted(stale))))
+    return found
+
+
 def known_libraries(
     store: RunStore, keys: dict[int, str], shipped: bool, progress: events.Progress
 ) -> dict[int, SkillLibrary | None]:
     """{seed: library key} -> the libraries the store holds and, with `shipped`, those the
-    shipped set holds under the same key (study/shipped.py; reported, with the seeds it holds
-    under other keys, which are learned); None for the rest."""
-    from tooluse_cli.study import shipped as ship
-
+    shipped set holds (`shipped_libraries`); None for the rest."""
     libraries = {seed: store.get_library(key) for seed, key in keys.items()}
     if shipped:
         missing = {seed: keys[seed] for seed, lib in libraries.items() if lib is None}
-        found, stale = ship.lookup(missing)
-        libraries.update(found)
-        if found or stale:
-            progress(events.ShippedLibraries(tuple(sorted(found)), tuple(sorted(stale))))
+        libraries.update(shipped_libraries(missing, progress))
     return libraries
 
 
@@ -357,16 +361,20 @@ def ensure_library(
     make_executor,
     progress: events.Progress | None = None,
     shipped: bool = True,
-) -> tuple[SkillLibrary, bool]:
-    """One infant's library: from the store or the shipped set (`known_libraries`), else
+) -> tuple[SkillLibrary, str]:
+    """One infant's library: from the store or the shipped set (`shipped_libraries`), else
     learned here, its trials spread over the workers (free play's own progress), and stored.
     -> (library, where it came from: "store", "shipped", or "" when learned here)"""
     from tooluse_cli.phases.intrinsic import FreePlay
 
     key = library_key(cfg, seed, detectors)
-    found = known_libraries(store, {seed: key}, shipped, progress or events.ignore)[seed]
+    found = store.get_library(key)
     if found is not None:
-        return found, "shipped" if store.get_library(key) is None else "store"
+        return found, "store"
+    if shipped:
+        found = shipped_libraries({seed: key}, progress or events.ignore).get(seed)
+        if found is not None:
+            return found, "shipped"
     with make_executor() as ex:
         library = FreePlay(cfg, seed, detectors, ex, progress).run()
     return store.keep_library(key, library), ""
