@@ -69,7 +69,7 @@ def probe_task(args) -> dict:
     cfg_data, source, runs, starts, before = args
     cfg = ensure_world(cfg_data).cfg
     ex = InWorker()
-    gate, trials = learn_r(cfg, source.seed, starts, ex)
+    gate, trials, searches = learn_r(cfg, source.seed, starts, ex)
     old = source.skills["R"]
     spliced = dataclasses.replace(
         source,
@@ -86,6 +86,12 @@ def probe_task(args) -> dict:
         "same_R_as_stored": bool(same),
         **{k: new[k] for k in KEYS},
         "R_from_practice_starts": practice_rates(cfg, source.seed, gate, ex, runs),
+        # each primitive's learning curve: the share of its practice runs that retrieved,
+        # before its updates and at each (attempt 0 `close`, 1 the hooked starts, 2 the moved)
+        "R_curves": [
+            {"attempt": s["attempt"], "start_share": s["start_share"], "shares": s["shares"]}
+            for s in searches
+        ],
         "source": before,
     }
 
@@ -150,6 +156,15 @@ def main() -> None:
         ],
         "mean_R_trials": round(float(np.mean([r["R_trials"] for r in rows]))),
     }
+    moved = cfg.learning.retrieve.moved_from or list(cfg.moved_starts)
+    summary["R_from_moved_mean"] = round(
+        float(np.mean([r["R_from_practice_starts"][m] for r in rows for m in moved])), 3
+    )
+    curves = [c for r in rows for c in r["R_curves"] if c["attempt"] == 2]
+    if curves:  # the moved primitive's mean learning curve over the infants
+        points = [[c["start_share"], *c["shares"]] for c in curves]
+        n = min(map(len, points))  # a search that stopped early: the points all of them have
+        summary["moved_curve_mean"] = np.round(np.mean([p[:n] for p in points], 0), 3).tolist()
     for seed, r in per_seed.items():
         print(
             seed,

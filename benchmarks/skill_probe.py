@@ -85,11 +85,11 @@ def exploration_log(
 
 def learn_r(cfg, seed: int, starts: dict, ex):
     """R as free play learns it (from exploration's best random actions; the same whatever
-    event skills the infant has)."""
+    event skills the infant has). -> (its parameters, trials, its primitives' searches)"""
     play = FreePlay(cfg, seed, resolve_detectors(cfg, []), ex)
     explored = Exploration(play)
     explored.extrinsic_start = starts
-    return play.learn_extrinsic(explored, "R"), play.trials
+    return play.learn_extrinsic(explored, "R"), play.trials, play.searches["R"]
 
 
 def stored_rs(args, seeds: list[int]) -> dict:
@@ -178,7 +178,12 @@ def parameters_entry(theta) -> dict:
     """A skill's parameters as a result's entry: "theta", or for gated primitives "gate" (the
     practice postures and each one's DMP)."""
     if isinstance(theta, GatedPrimitives):
-        return {"gate": {"postures": theta.postures.tolist(), "thetas": theta.thetas.tolist()}}
+        gate = {"postures": theta.postures.tolist(), "thetas": theta.thetas.tolist()}
+        if theta.views is not None:  # NaN (a start keyed by posture) written as null
+            rows = theta.views.tolist()
+            gate["views"] = [[None if np.isnan(v) else v for v in row] for row in rows]
+            gate["radius"] = theta.radius
+        return {"gate": gate}
     return {"theta": np.asarray(theta).tolist()}
 
 
@@ -186,7 +191,13 @@ def parameters_of(entry: dict):
     """The parameters `parameters_entry` wrote."""
     if "gate" in entry:
         gate = entry["gate"]
-        return GatedPrimitives(np.array(gate["postures"]), np.array(gate["thetas"]))
+        views = gate.get("views")
+        return GatedPrimitives(
+            np.array(gate["postures"]),
+            np.array(gate["thetas"]),
+            None if views is None else np.array(views, dtype=float),
+            gate.get("radius", 0.0),
+        )
     return np.array(entry["theta"])
 
 
@@ -361,7 +372,7 @@ def main() -> None:
             log, starts = exploration_log(cfg, seed, ex, args.store, args.then_r)
             r = stored.get(seed)
             if args.then_r:
-                r, r_trials = learn_r(cfg, seed, starts, ex)
+                r, r_trials, _ = learn_r(cfg, seed, starts, ex)
             kept = reused.get(str(seed), {})
             infants[seed] = {
                 name: learn_alone(cfg, seed, name, log, ex, args.runs, r, kept.get(name), where)

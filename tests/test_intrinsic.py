@@ -761,3 +761,65 @@ def test_competence_is_the_best_far_the_best_or_the_worst_far_condition():
     for over, score in expected.items():
         _, play = _play([f"learning.competence.over={over}"])
         assert play.competence_score(rates) == score, over
+
+
+MOVED_PRIMITIVE = [
+    "learning.retrieve.moved_per_update=4",
+    "learning.retrieve.moved_with='moved'",
+    "learning.retrieve.moved_from=['w_2', 'w_4', 'e_2', 'e_4']",
+    "learning.retrieve.moved_updates=1",
+    "learning.retrieve.view_radius=0.04",
+]
+
+
+@pytest.mark.sim
+def test_R_moved_primitive_runs_where_the_eye_sees_the_toy_beside_the_blade(ik):
+    """R's primitive for the moved toy (`learning.retrieve.view_radius`) is keyed by where the
+    eye sees the toy against the blade: it runs after a scripted sideways push from `close`
+    (a push of a depth no practice start has), while `close` runs the `close` primitive and the
+    state a scripted hook leaves from `far_side` (the blade behind the toy, the arm's posture
+    like the moved starts') a primitive keyed by posture, as without it: the moved primitive
+    does not take the far route's hooks."""
+    from tooluse_cli.bodies.state import WorldState, condition_state, toy_rest_pose
+    from tooluse_cli.phases.rollouts import eye_view
+    from tooluse_cli.sim import scripted
+    from tooluse_cli.sim.world import World
+
+    cfg = load_config(overrides=TINY + MOVED_PRIMITIVE)
+    with SerialExecutor(cfg) as ex:
+        play = FreePlay(cfg, TINY_SEED, {}, ex)
+        gate = play.learn_extrinsic(play.explore(), "R")
+    assert gate.needs_view and len(play.searches["R"]) == 3
+    practised = ["close", *cfg.hooked_starts, *cfg.learning.retrieve.moved_from]
+    assert len(gate.postures) == len(practised)
+    moved = {i for i, c in enumerate(practised) if c in cfg.learning.retrieve.moved_from}
+
+    world = World(cfg)
+
+    def runs(state) -> str:
+        """The practice start whose primitive the gate runs from `state`."""
+        return practised[gate.index(state.posture, eye_view(world, state))]
+
+    close = world.condition_state("close")
+    xy = cfg.conditions["close"].toy_xy
+    for direction in ("W", "E"):
+        push = scripted.path_around(ik, close.posture, xy, scripted.moved_push(direction, 0.05))
+        end = world.run_trial(push, close, images=False).end
+        assert runs(end) in cfg.learning.retrieve.moved_from, (direction, runs(end))
+    assert runs(close) == "close"
+    side = world.condition_state("far_side")
+    hook = scripted.path_around(
+        ik, side.posture, cfg.conditions["far_side"].toy_xy, [(0.04, 0, 0.09), (0.037, 0, 0.02)]
+    )
+    hooked = world.run_trial(hook, side, images=False).end
+    assert runs(hooked) not in cfg.learning.retrieve.moved_from, runs(hooked)
+    # A moved start's posture with the toy behind the blade, as at `close`: by posture alone
+    # the moved primitive; as the eye sees it, the blade is behind the toy.
+    w_2 = condition_state(cfg, "w_2")
+    tip = world.tip_position(w_2.posture)[:2]
+    behind = WorldState(w_2.posture, toy_rest_pose(tip + (-0.042, 0.0)))
+    assert min(world.clearance(behind).values()) > 0
+    assert runs(behind) not in cfg.learning.retrieve.moved_from, runs(behind)
+    # the moved starts keyed by the eye, the others by posture
+    assert np.isfinite(gate.views[sorted(moved)]).all()
+    assert np.isnan(gate.views[[i for i in range(len(practised)) if i not in moved]]).all()

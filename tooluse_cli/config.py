@@ -410,6 +410,15 @@ class RetrieveConfig(_Section):
     # or one of their own ("moved").
     moved_per_update: Annotated[int, Field(ge=0, le=20)] = 0
     moved_with: Literal["close", "hooked", "moved"] = "moved"
+    # R's primitive for the moved toy (`moved_with = "moved"`): the moved starts it practises
+    # (unset: all of them; after a push north no posture puts the blade behind the toy,
+    # tests/test_physics.py), its own PI^BB updates (unset: `learning.extrinsic.updates`), and
+    # its gate: it runs where the eye sees the toy against the blade within `view_radius` (m)
+    # of where it lies at one of its practice starts (unset: the arm's posture gates it as it
+    # gates the others; motor/gated.py).
+    moved_from: Optional[list[str]] = None
+    moved_updates: Optional[Annotated[int, Field(ge=0, le=500)]] = None
+    view_radius: Optional[Annotated[float, Field(gt=0, le=0.5)]] = None
 
 
 class PracticeConfig(_Section):
@@ -724,6 +733,12 @@ class Config(_Section):
                         f"{TABLE_CENTRE_XY[0] + half[0]:.3f}, y {TABLE_CENTRE_XY[1] - half[1]:.3f} "
                         f"to {TABLE_CENTRE_XY[1] + half[1]:.3f})"
                     )
+        unknown = sorted(set(self.learning.retrieve.moved_from or ()) - set(self.moved_starts))
+        if unknown:
+            raise ConfigError(
+                f"config: `learning.retrieve.moved_from` names {', '.join(unknown)}, not a moved "
+                f"start ({', '.join(self.moved_starts) or 'none'})"
+            )
         duration = self.trial.duration
         if duration < self.physics.time_step:
             raise ConfigError(

@@ -15,9 +15,8 @@ import numpy as np
 
 from tooluse_cli.bodies.state import WorldState, condition_state
 from tooluse_cli.config import Config
-from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
-from tooluse_cli.motor import parameters_at
-from tooluse_cli.phases.rollouts import name_code, run_job, with_motor_noise
+from tooluse_cli.mind.tasks import make_tasks
+from tooluse_cli.phases.rollouts import name_code, run_job, skill_job
 
 
 @dataclass(frozen=True)
@@ -71,16 +70,20 @@ def record_skill(
     from tooluse_cli.sim.world import World
 
     start = condition_state(cfg, condition)
-    theta = parameters_at(library.skills[skill].parameters, start.posture)
-    if noise_run is not None:
-        rng = np.random.default_rng(
-            [library.seed, 0x5E7A, name_code(skill), name_code(condition), noise_run]
-        )
-        theta = with_motor_noise(theta, rng, cfg.learning)
-    world = World(cfg)
-    rollout, states = run_job(
-        world, (theta, start, start.posture if skill in EXTRINSIC else None), frames=True
+    rng = np.random.default_rng(
+        [library.seed, 0x5E7A, name_code(skill), name_code(condition), noise_run or 0]
     )
+    job = skill_job(
+        skill,
+        library.skills[skill].parameters,
+        start,
+        start.posture,
+        rng,
+        cfg.learning,
+        noise=noise_run is not None,
+    )
+    world = World(cfg)
+    rollout, states = run_job(world, job, frames=True)
     tasks = make_tasks(cfg, {n: d for n, d in detectors.items() if n in library.skills})
     events = [n for n, d in detectors.items() if d.detect(rollout.change)]
     return _replay(

@@ -56,6 +56,18 @@ class Skill:
             self.sources = [""] * len(self.affordance.inputs)
 
 
+def _gate(arrays: dict, name: str) -> GatedPrimitives:
+    """A skill's stored gated primitives (keyed by the eye too where views were stored)."""
+    key = f"gate/{name}/views"
+    views = arrays[key] if key in arrays else None
+    return GatedPrimitives(
+        arrays[f"gate/{name}/postures"],
+        arrays[f"gate/{name}/thetas"],
+        views,
+        float(arrays[f"gate/{name}/radius"]) if views is not None else 0.0,
+    )
+
+
 @dataclass
 class SkillLibrary:
     seed: int
@@ -157,6 +169,9 @@ class SkillLibrary:
             if s.gate is not None:
                 arrays[f"gate/{name}/postures"] = s.gate.postures
                 arrays[f"gate/{name}/thetas"] = s.gate.thetas
+                if s.gate.views is not None:  # keyed by the eye too (R's moved primitive)
+                    arrays[f"gate/{name}/views"] = s.gate.views
+                    arrays[f"gate/{name}/radius"] = np.array(s.gate.radius)
             for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
@@ -300,6 +315,17 @@ class SkillLibrary:
                     and s.gate.thetas.shape[1] == s.theta.size,
                     f"gate of {name} (shapes)",
                 )
+                views = s.gate.views
+                check(
+                    views is None
+                    or (
+                        views.shape == (len(s.gate.postures), 2)
+                        and not np.isinf(views).any()
+                        and np.isfinite(s.gate.radius)
+                        and s.gate.radius >= 0
+                    ),
+                    f"gate views of {name} (one place a start, a radius)",
+                )
             check(
                 set(s.success) == conds
                 and all(
@@ -361,9 +387,7 @@ class SkillLibrary:
                 forward_model=model("forward_model", name, bw),
                 sources=list(s["sources"]),
                 competence=s.get("competence"),
-                gate=GatedPrimitives(arrays[f"gate/{name}/postures"], arrays[f"gate/{name}/thetas"])
-                if f"gate/{name}/postures" in arrays
-                else None,
+                gate=_gate(arrays, name) if f"gate/{name}/postures" in arrays else None,
             )
             rows = len(skills[name].affordance.inputs) if skills[name].affordance else 0
             if len(skills[name].sources) != rows:

@@ -45,19 +45,30 @@ def grid_cells_to_table(cam: CameraConfig, shape: tuple[int, int], height: float
     )
 
 
-def grid_to_table(cam: CameraConfig, image: np.ndarray, height: float) -> np.ndarray | None:
-    """Where on the table (z = height) the toy channel of an abstraction (2, rows, cols) puts
-    the toy: its centroid back-projected; None when the image holds no toy."""
-    toy = np.asarray(image)[0]
-    total = toy.sum()
-    if total < 0.5:  # less than half a cell of toy: nothing to see
+def grid_to_table(
+    cam: CameraConfig, image: np.ndarray, height: float, channel: int = 0
+) -> np.ndarray | None:
+    """Where on the table (z = height) a channel of an abstraction (2, rows, cols; 0 the toy, 1
+    the tool tip) puts its object: the channel's centroid back-projected; None when the image
+    holds none of it."""
+    mass = np.asarray(image)[channel]
+    total = mass.sum()
+    if total < 0.5:  # less than half a cell of it: nothing to see
         return None
-    rows, cols = toy.shape
+    rows, cols = mass.shape
     ys, xs = np.mgrid[0:rows, 0:cols]
-    cy, cx = (ys * toy).sum() / total, (xs * toy).sum() / total
+    cy, cx = (ys * mass).sum() / total, (xs * mass).sum() / total
     u = (cx + 0.5) * cam.width / cols - 0.5
     v = (cy + 0.5) * cam.height / rows - 0.5
     return pixel_to_table(cam, np.array([u, v]), height)
+
+
+def toy_from_tip(cam: CameraConfig, image: np.ndarray, height: float) -> np.ndarray | None:
+    """Where the toy lies against the tool tip as the eye sees it: the toy's place on the table
+    minus the tip's (x north, y west, m), both read from the abstraction at `height`; None when
+    the eye sees no toy or no tip (what gates R's primitive for the moved toy, motor/gated.py)."""
+    toy, tip = grid_to_table(cam, image, height, 0), grid_to_table(cam, image, height, 1)
+    return None if toy is None or tip is None else toy - tip
 
 
 def pixels_to_table(cam: CameraConfig, uv: np.ndarray, height: float) -> np.ndarray:

@@ -21,6 +21,7 @@ import numpy as np
 from tooluse_cli import events
 from tooluse_cli.bodies.state import condition_state
 from tooluse_cli.config import Config
+from tooluse_cli.errors import ConfigError
 from tooluse_cli.mind.kernel import KernelRegressor
 from tooluse_cli.mind.library import Skill, SkillLibrary
 from tooluse_cli.mind.tasks import EXTRINSIC, make_tasks
@@ -32,6 +33,7 @@ from tooluse_cli.phases.rollouts import (
     repeated_jobs,
     run_dmp,
     skill_job,
+    start_view,
     with_motor_noise,
 )
 from tooluse_cli.phases.skill_search import search_skill
@@ -307,31 +309,49 @@ class FreePlay:
             "close": (["close"], [], 0),
             "hooked": (hooked, [], 0) if kh is None or kh >= len(hooked) else ([], hooked, kh),
         }
-        moved, k = list(self.cfg.moved_starts), L.retrieve.moved_per_update
-        if k:
-            where = L.retrieve.moved_with
-            fixed, pool, drawn = kinds.get(where, ([], [], 0))
+        moved, k = L.retrieve.moved_from or list(self.cfg.moved_starts), L.retrieve.moved_per_update
+        where = L.retrieve.moved_with
+        if k and where == "moved":  # its own primitive: all its starts an update, or k drawn
+            kinds["moved"] = (moved, [], 0) if k >= len(moved) else ([], moved, k)
+        elif k:
+            fixed, pool, drawn = kinds[where]
             kinds[where] = (fixed, pool + moved, drawn + k)
+        own = L.retrieve.moved_updates
         primitives = [
             self.learn(
                 task,
                 starts,
                 fixed,
-                L.extrinsic.updates,
+                own if kind == "moved" and own is not None else L.extrinsic.updates,
                 attempt=i,
                 samples=L.extrinsic.samples,
                 draw=(pool, k) if pool else None,
             )
-            for i, (fixed, pool, k) in enumerate(kinds.values())
+            for i, (kind, (fixed, pool, k)) in enumerate(kinds.items())
         ]
-        practised = [fixed + pool for fixed, pool, _ in kinds.values()]
+        # The moved primitive keyed by the eye's view of its starts (with `view_radius`).
+        radius = L.retrieve.view_radius if "moved" in kinds else None
+        seen = self.start_views(moved) if radius else {}
         return GatedPrimitives.of(
             [
-                (self.practice_states[c].posture, theta)
-                for theta, starts_ in zip(primitives, practised)
-                for c in starts_
-            ]
+                (self.practice_states[c].posture, theta, seen.get(c) if kind == "moved" else None)
+                for theta, (kind, (fixed, pool, _)) in zip(primitives, kinds.items())
+                for c in fixed + pool
+            ],
+            radius=radius or 0.0,
         )
+
+    def start_views(self, names: list[str]) -> dict[str, np.ndarray]:
+        """The eye's view of practice starts: where the toy lies against the tool tip there
+        (phases/rollouts.eye_view; rendered in the workers, no trial run)."""
+        views = self.ex.map(start_view, [self.practice_states[c] for c in names])
+        missing = [c for c, v in zip(names, views) if v is None]
+        if missing:
+            raise ConfigError(
+                f"config: the eye sees no toy or no tool tip at moved start {', '.join(missing)}: "
+                "`learning.retrieve.view_radius` cannot key R's moved primitive there"
+            )
+        return dict(zip(names, views))
 
     def affordance_data(self, thetas: dict[str, np.ndarray]):
         """Noisy executions of every skill from every condition, and from the states the
