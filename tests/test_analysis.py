@@ -108,3 +108,32 @@ def test_pearson_r_is_numpys():
     r = analysis.pearson_against(group, infants)
     assert r == pytest.approx(np.corrcoef(RAMP[:5], list(infants.values()))[0, 1], abs=1e-4)
     assert np.isnan(pearson_r([0.5] * 4, [0.1, 0.2, 0.3, 0.4]))  # a constant curve
+
+
+def test_the_close_line_says_what_the_failed_tests_began_with():
+    """Each planning design's lowest close: what its failed test sequences began with, counted
+    over its infants, from the tests' record (absent in a result from before it: no counts)."""
+    cells, results = synthetic({"h1-planning": {s: RAMP for s in range(3)}}, close=0.5)
+    for c in cells:
+        if c.condition == "close" and c.age == 14:  # per infant: T fails twice, R wins once
+            results[(c.seed, c.job.key())]["tests"] = [
+                {"skills": ["T", "R"], "retrieved": False},
+                {"skills": ["T"], "retrieved": False},
+                {"skills": ["R"], "retrieved": True},
+                {"skills": ["W", "R", "P"], "retrieved": False},
+            ]
+    firsts = analysis.first_skills(cells, results, "h1-planning", 14, "close")
+    assert firsts == {"T": [6, 0], "R": [3, 3], "W": [3, 0]}
+    assert analysis.first_skills(cells, results, "h1-planning", 16, "close") is None
+    cfg = load_config()
+    cross = {
+        "h1-planning": analysis.group_means(analysis.curves(cells, results)["h1-planning"], AGES)
+    }
+    line = analysis.claims(cfg, cross, {}, {"h1-planning": (14, firsts)})
+    because = line["close_high_at_every_age"]["because"]
+    assert (
+        "h1-planning lowest close 0.50 (at 14, the 9 failed tests began with T 6, W 3)" in because
+    )
+    assert (
+        "failed tests" not in analysis.claims(cfg, cross, {})["close_high_at_every_age"]["because"]
+    )

@@ -22,6 +22,23 @@ def curves(cells: list[Cell], results: dict) -> dict[str, dict[int, dict[int, di
     return out
 
 
+def first_skills(cells: list[Cell], results: dict, design: str, age: int, condition: str):
+    """What a design's test sequences at one age and condition began with, over its infants:
+    {first skill: [tests, retrieved]}, most tests first; None when a result predates the
+    tests' record."""
+    counts: dict[str, list[int]] = {}
+    for c in cells:
+        if (c.design, c.age, c.condition) != (design, age, condition):
+            continue
+        tests = results[(c.seed, c.job.key())].get("tests")
+        if tests is None:
+            return None
+        for t in tests:
+            n = counts.setdefault(t["skills"][0] if t["skills"] else "-", [0, 0])
+            n[0], n[1] = n[0] + 1, n[1] + bool(t["retrieved"])
+    return dict(sorted(counts.items(), key=lambda kv: (-kv[1][0], kv[0])))
+
+
 def group_means(
     by_seed: dict[int, dict[int, dict[str, float]]], ages, conditions=("close", "far")
 ) -> dict:
@@ -80,13 +97,15 @@ def json_number(x: float) -> float | None:
     return None if x is None or not np.isfinite(x) else round(float(x), 4)
 
 
-def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
+def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -> dict[str, dict]:
     """The paper's claims as tests on the results, with the thresholds of `cfg.claims`:
     {name: {verdict, holds, because}}. The verdict is "holds", "fails" or "cannot judge": a
     claim about how far curves rise, judged on curves that hardly rise, says nothing. Suddenness
     needs at least `claims.min_rising_share` of each design's infants rising by `study.min_rise`;
     trial and error against planning needs H2-planning's group far curve to rise by
-    `study.min_rise`. `holds` is true only for "holds" (what `compare --check` asks)."""
+    `study.min_rise`. `holds` is true only for "holds" (what `compare --check` asks).
+    firsts: {design: (age, first_skills at its lowest close)}: the close line then says what
+    the tests that failed there began with."""
     c = cfg.claims
     t = {
         "close": c.close_min,
@@ -112,10 +131,22 @@ def claims(cfg: Config, cross: dict, sudden: dict) -> dict[str, dict]:
 
     hyps = [d for d in cross if d.endswith("-planning")]
     close_min = {d: min(cross[d][a]["close"]["mean"] for a in ages) for d in hyps}
+
+    def lowest(d):
+        line = f"{d} lowest close {close_min[d]:.2f}"
+        age, counts = (firsts or {}).get(d, (None, None))
+        failed = {k: n - r for k, (n, r) in (counts or {}).items() if n > r}
+        if failed:
+            line += (
+                f" (at {age}, the {sum(failed.values())} failed tests began with "
+                + ", ".join(f"{k} {n}" for k, n in sorted(failed.items(), key=lambda kv: -kv[1]))
+                + ")"
+            )
+        return line
+
     out["close_high_at_every_age"] = verdict(
         all(v >= t["close"] for v in close_min.values()),
-        ", ".join(f"{d} lowest close {v:.2f}" for d, v in close_min.items())
-        + f" (need >= {t['close']})",
+        ", ".join(lowest(d) for d in close_min) + f" (need >= {t['close']})",
     )
     out["far_rises_with_age"] = verdict(
         all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in hyps),

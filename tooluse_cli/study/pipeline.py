@@ -79,7 +79,16 @@ def compare(
     sudden_by, sudden = analysis.suddenness_by_design(cfg, long_curves, first_seed)
     infant_far = group_curve(infant_points, "far") if infant_points else None
     r = {d: analysis.pearson_against(g, infant_far) for d, g in cross.items()}
-    verdicts = analysis.claims(cfg, cross, sudden)
+    lowest = {  # each planning design's age of lowest close, and what its tests began with
+        d: min(ages, key=lambda a: (g[a]["close"]["mean"], a))
+        for d, g in cross.items()
+        if d.endswith("-planning")
+    }
+    firsts = {
+        d: (a, analysis.first_skills(cross_cells, results, d, a, "close"))
+        for d, a in lowest.items()
+    }
+    verdicts = analysis.claims(cfg, cross, sudden, firsts)
     return {
         "first_seed": first_seed,
         "ages": ages,

@@ -158,6 +158,12 @@ def run_task(task: Task) -> Learned | Ran:
         "success": res["success"],
         "mean_actions_to_success": res["mean_actions_to_success"],
         "example_trace": res["traces"][0] if res["traces"] else [],
+        # every test sequence's skills and outcome: what the close claim's line reads (which
+        # first skills leave the toy where no sequence retrieves it; study/analysis.py)
+        "tests": [
+            {"skills": [s["chosen"] for s in t], "retrieved": bool(t and t[-1]["reward"] > 0)}
+            for t in res["traces"]
+        ],
         "wall_s": wall,
     }
     return Ran(task.seed, job.key(), result, wall)
