@@ -3,7 +3,10 @@ and with P, R, T only (paper Sections III-A, III-B), and the lab's targets (`cla
 study/measures.py); wall time per lab job.
 
     python benchmarks/lab.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
-        [--set KEY=VALUE ...] [--out FILE]
+        [--settings planning_0,...] [--set KEY=VALUE ...] [--out FILE]
+
+`--settings` runs only those settings (the targets then are not judged), e.g. a lab parameter's
+calibration at planning 0.
 
 Skill libraries come from the run store (learned first where absent). Every lab job runs as a
 whole on a worker, side by side (the study's runner), and is stored: a rerun reads it back,
@@ -29,7 +32,14 @@ from tooluse_cli.study.measures import lab_measure, lab_settings, lab_targets
 
 
 def main() -> None:
-    args, seeds = study_args(__doc__)
+    def extra(ap):
+        ap.add_argument("--settings", help="comma-separated names of lab_settings (default all)")
+
+    args, seeds = study_args(__doc__, extra)
+    names = args.settings.split(",") if args.settings else None
+    unknown = sorted(set(names or ()) - set(lab_settings()))
+    if unknown:
+        raise SystemExit(f"unknown lab settings {', '.join(unknown)}: {', '.join(lab_settings())}")
     cfg = config(args)
     t0 = time.perf_counter()
     measured = lab_measure(
@@ -38,6 +48,7 @@ def main() -> None:
         RunStore(args.store),
         lambda: LocalExecutor(cfg, args.workers),
         resolve_detectors(cfg, None),
+        names=names,
     )
     per_seed, means = measured["per_seed"], measured["mean_success"]
     for seed, res in per_seed.items():
@@ -62,6 +73,7 @@ def main() -> None:
             2,
         )
         for name in lab_settings()
+        if names is None or name in names
     }
     result = {
         "benchmark": "lab",
@@ -69,7 +81,8 @@ def main() -> None:
         "seeds": seeds,
         "tests": cfg.lab.tests,
         "mean_success": means,
-        "claims": lab_targets(cfg, means),
+        "settings": names or list(lab_settings()),
+        "claims": lab_targets(cfg, means) if names is None else None,
         "wall_s": round(time.perf_counter() - t0, 1),
         "wall_s_per_job": walls,
         "per_seed": per_seed,

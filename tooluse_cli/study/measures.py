@@ -109,12 +109,17 @@ def lab_settings() -> dict[str, tuple[str, int, tuple[str, ...] | None]]:
     return out
 
 
-def lab_cells(seeds: list[int], skills_of) -> dict[tuple[int, str, str], Cell]:
-    """Every (seed, setting, condition) as a study cell, so that the lab runs through the study's
-    runner: whole lab jobs side by side on the workers, stored and resumed like the study's."""
+def lab_cells(
+    seeds: list[int], skills_of, names: list[str] | None = None
+) -> dict[tuple[int, str, str], Cell]:
+    """Every (seed, setting, condition) as a study cell (of the settings `names`, unset: all),
+    so that the lab runs through the study's runner: whole lab jobs side by side on the
+    workers, stored and resumed like the study's."""
     out = {}
     for seed in seeds:
         for name, (strategy, sequences, skills) in lab_settings().items():
+            if names is not None and name not in names:
+                continue
             chosen = tuple(sorted(skills or skills_of(seed)))
             for condition in ("close", "far"):
                 job = LabJob(seed, chosen, strategy, sequences, condition)
@@ -123,13 +128,20 @@ def lab_cells(seeds: list[int], skills_of) -> dict[tuple[int, str, str], Cell]:
 
 
 def lab_measure(
-    cfg: Config, seeds: list[int], store, make_executor, detectors, progress=None
+    cfg: Config,
+    seeds: list[int],
+    store,
+    make_executor,
+    detectors,
+    progress=None,
+    names: list[str] | None = None,
 ) -> dict:
-    """Every lab setting for every infant (`lab_settings`): per seed its success rates, means."""
+    """Every lab setting (`lab_settings`, or those `names`) for every infant: per seed its
+    success rates, means."""
     from tooluse_cli.study.runner import run_study
 
     every = sorted({"P", "R", *detectors})
-    cells = lab_cells(seeds, lambda seed: every)
+    cells = lab_cells(seeds, lambda seed: every, names)
     results = run_study(cfg, list(cells.values()), store, make_executor, detectors, progress)
     per_seed: dict[str, dict] = {}
     for (seed, name, condition), cell in cells.items():
@@ -145,6 +157,7 @@ def lab_measure(
             for c in ("close", "far")
         }
         for name in lab_settings()
+        if names is None or name in names
     }
     return {"per_seed": per_seed, "mean_success": means}
 
