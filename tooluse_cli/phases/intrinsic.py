@@ -293,7 +293,9 @@ class FreePlay:
         from the hooked starts (`learning.retrieve.hooked_per_update` of them each update) and,
         with `learning.retrieve.moved_per_update`, the moved starts (that many of them each
         update, by the primitive `moved_with` names), gated by the start (motor/gated.py; each
-        on its own stream); else one DMP for `close` and the hooked starts."""
+        on its own stream; a primitive of the moved starts' own, with `view_radius`, by where
+        the eye sees the toy against the blade); else one DMP for `close` and the hooked
+        starts."""
         task, L = self.tasks["R"], self.L
         if not (L.retrieve.gated and L.retrieve.from_hooked):
             return self.learn(
