@@ -59,9 +59,12 @@ class DMP:
         forcing = gain[:, None, None] * np.einsum("kjb,sb->skj", w, basis)
         out = np.empty((*g.shape, self.samples))
         out[..., 0] = y
+        lo, hi = kin.Q_MIN, kin.Q_MAX
         for k in range(n_steps):
             z += ds * (self.alpha_z * (beta_z * (g - y) - z) + forcing[k])
-            y = np.clip(y + ds * z, kin.Q_MIN, kin.Q_MAX)
+            # np.clip's elementwise max-then-min without its Python wrapper (a quarter of the
+            # loop's time); NaN propagates as with np.clip.
+            y = np.minimum(np.maximum(y + ds * z, lo), hi)
             if (k + 1) % self.substeps == 0:
                 out[..., (k + 1) // self.substeps] = y
         return out[0] if single else out

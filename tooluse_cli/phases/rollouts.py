@@ -165,14 +165,17 @@ def run_job(world, job, frames: bool = False) -> tuple[Rollout, list | None]:
     (what a replay shows). -> (rollout, states or None)"""
     theta, start, return_to = job
     theta = _chosen(world, theta, start)  # the eye's view is rendered (and kept) before the trial
+    # After a return the eye's after-picture is of the returned arm (rollout_of), not rendered
+    # at the acted end.
+    shown = dict(frames=frames, end_eye=return_to is None)
     try:
-        out = world.run_trial(dmp_of(world.cfg).rollout(theta, start.posture), start, frames=frames)
+        out = world.run_trial(dmp_of(world.cfg).rollout(theta, start.posture), start, **shown)
     except SimulationError:
         # A contact the physics step could not resolve (about one trial in tens of thousands).
         # The action is void: the arm holds still for the trial, nothing happens, and the
         # rollout says so, so that learners count it instead of a run ending on it.
         hold = np.tile(np.asarray(start.posture, float)[:, None], (1, 2))
-        out = world.run_trial(hold, start, frames=frames)
+        out = world.run_trial(hold, start, **shown)
         return dataclasses.replace(rollout_of(world, out, return_to), diverged=True), out.frames
     return rollout_of(world, out, return_to), out.frames
 

@@ -25,10 +25,11 @@ from tooluse_cli.sim.scene import add_scene
 
 @dataclass(frozen=True)
 class TrialImages:
-    """RGB images (H x W x 3, uint8): the full view, and the change view without arm and rake."""
+    """RGB images (H x W x 3, uint8): the full view, and the change view without arm and rake.
+    `after` is None when the trial was asked not to render it (run_trial's end_eye)."""
 
     before: np.ndarray
-    after: np.ndarray
+    after: np.ndarray | None
     change_before: np.ndarray
     change_after: np.ndarray
 
@@ -159,14 +160,17 @@ class World:
         *,
         images: bool = True,
         frames: bool = False,
+        end_eye: bool = True,
     ) -> TrialOutcome:
         """Track `trajectory` (7 x T, rad, spanning the trial's duration) from `start`; with
-        `frames`, also keep the state at every record period (what a replay draws)."""
+        `frames`, also keep the state at every record period (what a replay draws). With
+        end_eye=False the eye's picture of the end is not rendered (a caller that shows
+        another end: the arm's return after P and R, rollouts.rollout_of)."""
         q = np.asarray(trajectory, float)
         if q.ndim != 2 or q.shape[0] != 7 or q.shape[1] < 2:
             raise ValueError(f"trajectory must be 7 x T with T >= 2, got {q.shape}")
         try:
-            return self._track(kin.clip_to_range(q), start, images, frames)
+            return self._track(kin.clip_to_range(q), start, images, frames, end_eye)
         except RuntimeError as exc:
             if "non-finite" not in str(exc):
                 raise
@@ -178,7 +182,12 @@ class World:
             ) from None
 
     def _track(
-        self, q: np.ndarray, start: WorldState, images: bool, frames: bool = False
+        self,
+        q: np.ndarray,
+        start: WorldState,
+        images: bool,
+        frames: bool = False,
+        end_eye: bool = True,
     ) -> TrialOutcome:
         plant, pc = self.scene.plant, self._plant_context
         self.context.SetTimeStateAndParametersFrom(self._default)
@@ -202,8 +211,10 @@ class World:
         if times[-1] < self._duration:
             self.simulator.AdvanceTo(self._duration)
         end = self.current_state()
-        after = self._pictures(end) if images else None
-        imgs = TrialImages(before[0], after[0], before[1], after[1]) if images else None
+        imgs = None
+        if images:
+            eye = self.cameras.eye(end) if end_eye else None
+            imgs = TrialImages(before[0], eye, before[1], self.cameras.change(end))
         return TrialOutcome(
             start, end, np.array(tips), np.array(toys), imgs, states if frames else None
         )
