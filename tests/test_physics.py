@@ -133,6 +133,9 @@ def test_outcome_reports_paths_and_images(outcomes, cfg):
     out = outcomes["S"]
     k = int(round(cfg.trial.duration / cfg.physics.record_period)) + 1
     assert out.tip_path.shape == (k, 3) and out.toy_path.shape == (k, 3)
+    # the paths run from this trial's start to its end (the logged states, World._paths)
+    assert np.array_equal(out.toy_path[0], out.start.toy.xyz)
+    assert np.array_equal(out.toy_path[-1], out.end.toy.xyz)
     for img in (
         out.images.before,
         out.images.after,

@@ -12,7 +12,7 @@ import numpy as np
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import TrajectorySource
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from tooluse_cli.bodies import kinematics as kin
@@ -131,11 +131,18 @@ class World:
         builder.Connect(
             self._source.get_output_port(), plant.get_desired_state_input_port(self.scene.arm)
         )
+        # The plant's state every record period, logged inside the step loop: the paths are
+        # read from it after the trial rather than by stopping the simulator at each record
+        # time from Python (the same states bit for bit; ~0.94x a trial's physics time).
+        self._log = LogVectorOutput(
+            plant.get_state_output_port(), builder, cfg.physics.record_period
+        )
         self.diagram = builder.Build()
         self.simulator = Simulator(self.diagram)
         self.context = self.simulator.get_mutable_context()
         self._plant_context = plant.GetMyMutableContextFromRoot(self.context)
         self._default = self.diagram.CreateDefaultContext()
+        self._recorded = plant.CreateDefaultContext()  # a logged state is put here to be read
         self.cameras = Cameras(cfg)
 
     # ------------------------------------------------------------------ states --
@@ -197,27 +204,30 @@ class World:
         plant.SetFreeBodyPose(pc, self.scene.toy, start.toy.as_transform())
         plant.SetFreeBodySpatialVelocity(pc, self.scene.toy, SpatialVelocity.Zero())
         before = self._pictures(start) if images else None
-        self.simulator.Initialize()
-        period = self.cfg.physics.record_period
-        times = np.arange(0.0, self._duration + 1e-9, period)
-        tips, toys, states = [], [], []
-        for t in times:
-            if t > 0:
-                self.simulator.AdvanceTo(t)
-            tips.append(self.scene.tip_frame.CalcPoseInWorld(pc).translation())
-            toys.append(plant.EvalBodyPoseInWorld(pc, self.scene.toy).translation())
-            if frames:
-                states.append(self.current_state())
-        if times[-1] < self._duration:
-            self.simulator.AdvanceTo(self._duration)
+        self._log.FindMutableLog(self.context).Clear()
+        self.simulator.Initialize()  # logs the start
+        self.simulator.AdvanceTo(self._duration)
+        tips, toys, states = self._paths(frames)
         end = self.current_state()
         imgs = None
         if images:
             eye = self.cameras.eye(end) if end_eye else None
             imgs = TrialImages(before[0], eye, before[1], self.cameras.change(end))
-        return TrialOutcome(
-            start, end, np.array(tips), np.array(toys), imgs, states if frames else None
-        )
+        return TrialOutcome(start, end, tips, toys, imgs, states)
+
+    def _paths(self, frames: bool) -> tuple[np.ndarray, np.ndarray, list[WorldState] | None]:
+        """The tool-tip and toy paths of the trial just run, from the logged states (every
+        record period from the start); with `frames`, those states too."""
+        plant, pc = self.scene.plant, self._recorded
+        logged = self._log.FindLog(self.context).data()[: plant.num_positions()]
+        tips, toys, states = [], [], []
+        for q in logged.T:
+            plant.SetPositions(pc, q)
+            tips.append(self.scene.tip_frame.CalcPoseInWorld(pc).translation())
+            toys.append(plant.EvalBodyPoseInWorld(pc, self.scene.toy).translation())
+            if frames:
+                states.append(self._state_in(pc))
+        return np.array(tips), np.array(toys), states if frames else None
 
     def clearance(self, state: WorldState) -> dict[str, float]:
         """Smallest signed distance (m) from the robot (hand, rake) to the toy and to the table
@@ -226,7 +236,11 @@ class World:
         return robot_clearance(self.scene, self.context, state)
 
     def current_state(self) -> WorldState:
-        plant, pc = self.scene.plant, self._plant_context
+        return self._state_in(self._plant_context)
+
+    def _state_in(self, pc) -> WorldState:
+        """The WorldState a plant context holds."""
+        plant = self.scene.plant
         X = plant.EvalBodyPoseInWorld(pc, self.scene.toy)
         toy = ToyPose(X.translation().copy(), X.rotation().ToQuaternion().wxyz())
         return WorldState(plant.GetPositions(pc, self.scene.arm).copy(), toy)
