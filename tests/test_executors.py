@@ -9,7 +9,7 @@ import pytest
 
 from tooluse_cli import allocator
 from tooluse_cli.errors import UserError
-from tooluse_cli.executors import LocalExecutor, SerialExecutor, worker_world
+from tooluse_cli.executors import LocalExecutor, Remembered, SerialExecutor, worker_world
 
 pytestmark = pytest.mark.sim  # every test here runs Drake or the CLI (tests/conftest.py)
 
@@ -128,3 +128,31 @@ def test_a_command_starts_its_workers_once_and_only_when_needed(cfg):
 
 def _pid(_):
     return os.getpid()
+
+
+class _Counting:
+    """An executor that counts the jobs it runs."""
+
+    workers = 1
+
+    def __init__(self):
+        self.ran = 0
+
+    def map(self, fn, items):
+        items = list(items)
+        self.ran += len(items)
+        return [fn(item) for item in items]
+
+
+def test_remembered_runs_each_distinct_job_once_and_hands_out_copies(cfg):
+    SerialExecutor(cfg)  # this process's World
+    a, b = _jobs(cfg)
+    inner = _Counting()
+    ex = Remembered(inner)
+    first = ex.map(_trial, [a, b, a])
+    assert first == [_trial(a), _trial(b), _trial(a)]
+    assert (inner.ran, ex.hits) == (2, 1)
+    first[0]["toy"].append("changed by its caller")
+    again = ex.map(_trial, [b, a])
+    assert again == [first[1], _trial(a)] and "changed by its caller" not in again[1]["toy"]
+    assert (inner.ran, ex.hits) == (2, 3)

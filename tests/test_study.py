@@ -341,6 +341,45 @@ def test_a_study_killed_or_interrupted_resumes_to_the_same_numbers(study, tmp_pa
 
 
 @pytest.mark.sim
+def test_a_bundle_of_lab_jobs_gives_each_job_what_it_gives_alone(study):
+    """The lab jobs that share a test stream run in turn on one worker, the actions they have
+    in common run once (runner.bundles, executors.Remembered): each job's result is the one it
+    gives alone. Trial and error and planning with no learning sequences learn nothing, so
+    their tests are the same actions: all of the second's are shared."""
+    from tooluse_cli.executors import InWorker, Remembered, ensure_world
+    from tooluse_cli.store import RunStore
+    from tooluse_cli.study.designs import LabJob
+    from tooluse_cli.study.runner import _run_job, bundles, lab_job_trials
+
+    root, _ = study
+    cfg = load_config(overrides=STUDY)
+    ensure_world(cfg.model_dump(mode="json"))
+    key = _rows(root / "store", "libraries")[0][0]
+    library = RunStore(root / "store").get_library(key)
+    skills = tuple(sorted(library.skills))
+    jobs = [
+        LabJob(library.seed, skills, strategy, n, "close")
+        for strategy, n in (("planning", 3), ("planning", 0), ("trial-and-error", 0))
+    ]
+    [bundle] = bundles(jobs, library, lambda j: lab_job_trials(cfg, j))
+    assert [(j.strategy, j.sequences) for j in bundle] == [
+        ("trial-and-error", 0),
+        ("planning", 3),
+        ("planning", 0),
+    ]
+    shared = Remembered(InWorker())
+    together = [_run_job(cfg, library.seed, library, j, shared) for j in bundle]
+    alone = [_run_job(cfg, library.seed, library, j, InWorker()) for j in bundle]
+
+    def without_wall(ran):
+        return {k: v for k, v in ran.result.items() if k != "wall_s"}
+
+    assert [without_wall(r) for r in together] == [without_wall(r) for r in alone]
+    untaught = sum(len(t["skills"]) for t in together[0].result["tests"])
+    assert shared.hits >= untaught >= cfg.lab.tests
+
+
+@pytest.mark.sim
 def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
     """On Dask: one infant's free play (the other's library is stored) and every lab job."""
     distributed = pytest.importorskip("distributed")

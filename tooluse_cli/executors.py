@@ -138,6 +138,33 @@ class InWorker:
         return [fn(item) for item in items]
 
 
+class Remembered:
+    """An executor over another that runs each distinct job once while it lives: a result is
+    remembered under the function and the job's exact bytes (its pickle), and a job met again
+    gets it back. Only for functions whose result is the job's alone on one World, as
+    phases/rollouts.run_dmp's is (the world is reset between trials: a rerun is the same bit
+    for bit): the lab's test sequences, which every strategy and amount of planning of one
+    setting draws from one stream (phases/lab.lab_test_rng), repeat many of the same actions.
+    Results are kept pickled and handed out as fresh copies, as a worker pool's are, so that
+    no caller sees what another did to its copy."""
+
+    def __init__(self, inner):
+        self.inner, self.workers = inner, inner.workers
+        self._known: dict[tuple, bytes] = {}
+        self.hits = 0  # jobs answered from memory
+
+    def map(self, fn: Callable, items: Iterable) -> list:
+        import pickle
+
+        items = list(items)
+        keys = [(fn, pickle.dumps(item, protocol=5)) for item in items]
+        todo = {k: item for k, item in zip(keys, items) if k not in self._known}
+        for k, out in zip(todo, self.inner.map(fn, list(todo.values()))):
+            self._known[k] = pickle.dumps(out, protocol=5)
+        self.hits += len(items) - len(todo)
+        return [pickle.loads(self._known[k]) for k in keys]
+
+
 class DaskExecutor:
     """Whole tasks on a Dask cluster (`--executor dask --scheduler ADDR`; the `dask` extra).
     Workers build their World on first use; they need tooluse and its plugins installed."""

@@ -26,13 +26,13 @@ from tooluse_cli.study.designs import Cell, LabJob
 
 @dataclass(frozen=True)
 class Task:
-    """Learn an infant's library (`library` None, no job), or run one lab job on it."""
+    """Learn an infant's library (no jobs), or run lab jobs on it, in turn (`bundles`)."""
 
     cfg_data: dict
     seed: int
     detectors: tuple[str, ...]
     library: SkillLibrary | None = None
-    job: LabJob | None = None
+    jobs: tuple[LabJob, ...] = ()
     note: str | None = None  # where free play notes its trials so far (TrialNotes)
 
 
@@ -122,23 +122,52 @@ class Ran:
     wall_s: float
 
 
-def run_task(task: Task) -> Learned | Ran:
-    """In a worker: free play with all detectors, or one lab job on the given library."""
-    from tooluse_cli.executors import InWorker, ensure_world
+def run_task(task: Task) -> Learned | list[Ran]:
+    """In a worker: free play with all detectors, or lab jobs on the given library, in turn,
+    each action they share run once (`bundles`)."""
+    from tooluse_cli.executors import InWorker, Remembered, ensure_world
     from tooluse_cli.phases.intrinsic import FreePlay
-    from tooluse_cli.phases.lab import lab_condition, run_infant_lab
-    from tooluse_cli.plugins import lab_strategies, resolve_detectors
+    from tooluse_cli.plugins import resolve_detectors
 
     t0 = time.perf_counter()
     cfg = ensure_world(task.cfg_data).cfg
-    ex = InWorker()
-    if task.job is None:
+    if not task.jobs:
         noted = _NoteTrials(task.note) if task.note else None
         detectors = resolve_detectors(cfg, list(task.detectors))
-        library = FreePlay(cfg, task.seed, detectors, ex, noted).run()
+        library = FreePlay(cfg, task.seed, detectors, InWorker(), noted).run()
         return Learned(task.seed, library, round(time.perf_counter() - t0, 2))
-    job, library = task.job, task.library
-    skills = [s for s in job.skills if s in library.skills]  # events it never found are absent
+    ex = Remembered(InWorker())
+    return [_run_job(cfg, task.seed, task.library, job, ex) for job in task.jobs]
+
+
+def _available(job: LabJob, library: SkillLibrary) -> list[str]:
+    """The job's skills the library has (events it never found are absent)."""
+    return [s for s in job.skills if s in library.skills]
+
+
+def bundles(jobs: list[LabJob], library: SkillLibrary, weight) -> list[tuple[LabJob, ...]]:
+    """One infant's lab jobs in bundles of those that share a test stream (the same skills and
+    condition: phases/lab.lab_test_rng), run in turn on one worker so that the test actions
+    they have in common run once (executors.Remembered); every job's result is the same as
+    alone. Trial and error first in a bundle, then planning by sequences, most first; the
+    bundles heaviest first by `weight` (a job's expected trials), so that no long one is last."""
+    groups: dict[tuple, list[LabJob]] = {}
+    for job in jobs:
+        groups.setdefault((tuple(_available(job, library)), job.condition), []).append(job)
+    out = [
+        tuple(sorted(g, key=lambda j: (j.strategy == "planning", -j.sequences, j.key())))
+        for g in groups.values()
+    ]
+    return sorted(out, key=lambda b: -sum(map(weight, b)))
+
+
+def _run_job(cfg: Config, seed: int, library: SkillLibrary, job: LabJob, ex) -> Ran:
+    """One lab job on `library` with executor `ex`."""
+    from tooluse_cli.phases.lab import lab_condition, run_infant_lab
+    from tooluse_cli.plugins import lab_strategies
+
+    t0 = time.perf_counter()
+    skills = _available(job, library)
     res = run_infant_lab(
         cfg,
         library,
@@ -153,7 +182,7 @@ def run_task(task: Task) -> Learned | Ran:
     # wall_s is kept with the result (what the study benchmark breaks its time down by); no
     # analysis reads it, so a resumed study's numbers do not depend on it.
     result = {
-        "seed": task.seed,
+        "seed": seed,
         "skills": skills,
         "success": res["success"],
         "mean_actions_to_success": res["mean_actions_to_success"],
@@ -166,7 +195,7 @@ def run_task(task: Task) -> Learned | Ran:
         ],
         "wall_s": wall,
     }
-    return Ran(task.seed, job.key(), result, wall)
+    return Ran(seed, job.key(), result, wall)
 
 
 def free_play_trials(cfg: Config, events_: int) -> int:
@@ -260,27 +289,33 @@ def run_study(
     left = {seed: len(jobs) for seed, jobs in pending.items()}
     with make_executor() as ex:
         libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
-        tasks = [
-            Task(data, seed, names, libraries[seed], job)
-            for seed, jobs in pending.items()
-            for job in jobs
-        ]
-        tasks.sort(key=lambda t: (t.job.strategy == "planning", -t.job.sequences))
-        for out in ex.imap_unordered(run_task, tasks):
-            store.put_infant(
-                lib_keys[out.seed], None, {result_keys[(out.seed, out.job)]: (out.job, out.result)}
-            )
-            stored[result_keys[(out.seed, out.job)]] = out.result
-            left[out.seed] -= 1
-            progress(
-                events.JobDone(
-                    out.seed,
-                    out.job,
-                    out.wall_s,
-                    left[out.seed] == 0,
-                    lab_job_trials(cfg, jobs_by_seed[out.seed][out.job]),
+
+        def weight(job: LabJob) -> int:
+            return lab_job_trials(cfg, job)
+
+        tasks = sorted(
+            (
+                Task(data, seed, names, libraries[seed], bundle)
+                for seed, jobs in pending.items()
+                for bundle in bundles(jobs, libraries[seed], weight)
+            ),
+            key=lambda t: -sum(map(weight, t.jobs)),
+        )
+        for ran in ex.imap_unordered(run_task, tasks):
+            for out in ran:
+                key = result_keys[(out.seed, out.job)]
+                store.put_infant(lib_keys[out.seed], None, {key: (out.job, out.result)})
+                stored[key] = out.result
+                left[out.seed] -= 1
+                progress(
+                    events.JobDone(
+                        out.seed,
+                        out.job,
+                        out.wall_s,
+                        left[out.seed] == 0,
+                        weight(jobs_by_seed[out.seed][out.job]),
+                    )
                 )
-            )
     return {key: stored[rk] for key, rk in result_keys.items()}
 
 
