@@ -349,7 +349,7 @@ def test_a_bundle_of_lab_jobs_gives_each_job_what_it_gives_alone(study):
     from tooluse_cli.executors import InWorker, Remembered, ensure_world
     from tooluse_cli.store import RunStore
     from tooluse_cli.study.designs import LabJob
-    from tooluse_cli.study.runner import _run_job, bundles, lab_job_trials
+    from tooluse_cli.study.runner import _run_job, bundle_trials, bundles
 
     root, _ = study
     cfg = load_config(overrides=STUDY)
@@ -361,12 +361,14 @@ def test_a_bundle_of_lab_jobs_gives_each_job_what_it_gives_alone(study):
         LabJob(library.seed, skills, strategy, n, "close")
         for strategy, n in (("planning", 3), ("planning", 0), ("trial-and-error", 0))
     ]
-    [bundle] = bundles(jobs, library, lambda j: lab_job_trials(cfg, j))
+    [bundle] = bundles(jobs, library)
     assert [(j.strategy, j.sequences) for j in bundle] == [
         ("trial-and-error", 0),
         ("planning", 3),
         ("planning", 0),
     ]
+    first, *after = bundle_trials(cfg, bundle).values()  # later jobs' tests partly shared
+    assert all(0 < w < first for w in after)
     shared = Remembered(InWorker())
     together = [_run_job(cfg, library.seed, library, j, shared) for j in bundle]
     alone = [_run_job(cfg, library.seed, library, j, InWorker()) for j in bundle]

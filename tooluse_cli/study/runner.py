@@ -1,7 +1,8 @@
 """Running a study: every infant's free play and lab jobs, resumable, on any executor.
 
 The units of work are an infant's skill library (free play with all detectors; a younger H2
-infant is that library restricted, never relearned) and each lab job the designs need from it.
+infant is that library restricted, never relearned) and the lab jobs the designs need from it,
+in bundles of those that share a test stream (`bundles`: what they do alike is done once).
 Workers return plain results; only this process writes the store, one transaction per unit,
 so a study killed at any moment keeps everything finished and, started again, computes only
 the rest. Every job is
@@ -140,25 +141,24 @@ def run_task(task: Task) -> Learned | list[Ran]:
     return [_run_job(cfg, task.seed, task.library, job, ex) for job in task.jobs]
 
 
-def _available(job: LabJob, library: SkillLibrary) -> list[str]:
-    """The job's skills the library has (events it never found are absent)."""
-    return [s for s in job.skills if s in library.skills]
+def _available(job: LabJob, library: SkillLibrary | None) -> list[str]:
+    """The job's skills the library has (events it never found are absent; all of them for an
+    infant still to learn)."""
+    return [s for s in job.skills if library is None or s in library.skills]
 
 
-def bundles(jobs: list[LabJob], library: SkillLibrary, weight) -> list[tuple[LabJob, ...]]:
+def bundles(jobs: list[LabJob], library: SkillLibrary | None) -> list[tuple[LabJob, ...]]:
     """One infant's lab jobs in bundles of those that share a test stream (the same skills and
     condition: phases/lab.lab_test_rng), run in turn on one worker so that the test actions
     they have in common run once (executors.Remembered); every job's result is the same as
-    alone. Trial and error first in a bundle, then planning by sequences, most first; the
-    bundles heaviest first by `weight` (a job's expected trials), so that no long one is last."""
+    alone. In a bundle trial and error first, then planning by sequences, most first."""
     groups: dict[tuple, list[LabJob]] = {}
     for job in jobs:
         groups.setdefault((tuple(_available(job, library)), job.condition), []).append(job)
-    out = [
+    return [
         tuple(sorted(g, key=lambda j: (j.strategy == "planning", -j.sequences, j.key())))
         for g in groups.values()
     ]
-    return sorted(out, key=lambda b: -sum(map(weight, b)))
 
 
 def _run_job(cfg: Config, seed: int, library: SkillLibrary, job: LabJob, ex) -> Ran:
@@ -231,10 +231,24 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     )
 
 
-def lab_job_trials(cfg: Config, job: LabJob) -> int:
-    """About how many real actions a lab job runs (its tests, and trial and error's sequences)."""
-    real = cfg.lab.tests + (job.sequences if job.strategy != "planning" else 0)
-    return max(1, real * cfg.lab.max_actions // 2)
+# The share of a job's test actions that are its own when another job of its bundle ran
+# before it (the rest that one's already did): on the paper infants seeds 0 and 3, all skills,
+# close and far, a third (385 of the 1,155 actions of trial and error and planning 0-50 were
+# repeats).
+OWN_TESTS_AFTER_ANOTHER = 1 / 3
+
+
+def lab_job_trials(cfg: Config, job: LabJob, after_another: bool = False) -> float:
+    """About how many real actions a lab job runs: its tests (with `after_another`, the share
+    of them another job of its bundle has not already run) and trial and error's sequences."""
+    tests = cfg.lab.tests * (OWN_TESTS_AFTER_ANOTHER if after_another else 1.0)
+    learning = job.sequences if job.strategy != "planning" else 0
+    return max(1.0, (tests + learning) * cfg.lab.max_actions / 2)
+
+
+def bundle_trials(cfg: Config, bundle: tuple[LabJob, ...]) -> dict[str, int]:
+    """{job key: its expected trials} for a bundle's jobs, run in their order."""
+    return {j.key(): round(lab_job_trials(cfg, j, i > 0)) for i, j in enumerate(bundle)}
 
 
 def run_study(
@@ -247,8 +261,8 @@ def run_study(
     shipped: bool = True,
 ) -> dict[tuple[int, str], dict]:
     """Runs what the store does not hold yet: first the missing libraries (from the shipped
-    set where it holds them under the same key, with `shipped`), then the missing lab jobs
-    (many small tasks keep every worker busy; the longest, trial and error, go first).
+    set where it holds them under the same key, with `shipped`), then the missing lab jobs in
+    their bundles (`bundles`: many small tasks keep every worker busy; the heaviest go first).
     -> {(seed, job key): result} for every cell."""
     progress = progress or events.ignore
     names = tuple(sorted(detectors))
@@ -273,9 +287,15 @@ def run_study(
     )
     to_learn = [seed for seed, lib in libraries.items() if lib is None]
     per_library = free_play_trials(cfg, len(names))
-    weight = len(to_learn) * per_library + sum(
-        lab_job_trials(cfg, j) for js in pending.values() for j in js
-    )
+    # each lab job's expected trials, in the bundle it will run in (for an infant still to
+    # learn, as if it found every event)
+    expected = {
+        (seed, key): w
+        for seed, jobs in pending.items()
+        for bundle in bundles(jobs, libraries[seed])
+        for key, w in bundle_trials(cfg, bundle).items()
+    }
+    weight = len(to_learn) * per_library + sum(expected.values())
     progress(
         events.StudyStarted(
             len(to_learn) + sum(map(len, pending.values())),
@@ -290,16 +310,13 @@ def run_study(
     with make_executor() as ex:
         libraries.update(_learn(cfg, to_learn, store, ex, names, progress))
 
-        def weight(job: LabJob) -> int:
-            return lab_job_trials(cfg, job)
-
-        tasks = sorted(
+        tasks = sorted(  # the heaviest first, so that no long one is last
             (
                 Task(data, seed, names, libraries[seed], bundle)
                 for seed, jobs in pending.items()
-                for bundle in bundles(jobs, libraries[seed], weight)
+                for bundle in bundles(jobs, libraries[seed])
             ),
-            key=lambda t: -sum(map(weight, t.jobs)),
+            key=lambda t: -sum(bundle_trials(cfg, t.jobs).values()),
         )
         for ran in ex.imap_unordered(run_task, tasks):
             for out in ran:
@@ -313,7 +330,7 @@ def run_study(
                         out.job,
                         out.wall_s,
                         left[out.seed] == 0,
-                        weight(jobs_by_seed[out.seed][out.job]),
+                        expected.get((out.seed, out.job), 0),
                     )
                 )
     return {key: stored[rk] for key, rk in result_keys.items()}
