@@ -72,8 +72,7 @@ def main() -> None:
             ),
             2,
         )
-        for name in lab_settings()
-        if names is None or name in names
+        for name in lab_settings(names)
     }
     result = {
         "benchmark": "lab",
@@ -81,7 +80,7 @@ def main() -> None:
         "seeds": seeds,
         "tests": cfg.lab.tests,
         "mean_success": means,
-        "settings": names or list(lab_settings()),
+        "settings": list(lab_settings(names)),
         "claims": lab_targets(cfg, means) if names is None else None,
         "wall_s": round(time.perf_counter() - t0, 1),
         "wall_s_per_job": walls,

@@ -129,7 +129,7 @@ def test_the_close_line_says_what_the_failed_tests_began_with():
     cross = {
         "h1-planning": analysis.group_means(analysis.curves(cells, results)["h1-planning"], AGES)
     }
-    line = analysis.claims(cfg, cross, {}, {"h1-planning": (14, firsts)})
+    line = analysis.claims(cfg, cross, {}, {"h1-planning": firsts})
     because = line["close_high_at_every_age"]["because"]
     assert (
         "h1-planning lowest close 0.50 (at 14, the 9 failed tests began with T 6, W 3)" in because

@@ -39,6 +39,13 @@ def first_skills(cells: list[Cell], results: dict, design: str, age: int, condit
     return dict(sorted(counts.items(), key=lambda kv: (-kv[1][0], kv[0])))
 
 
+def lowest_close(group: dict, ages) -> tuple[int, float]:
+    """A design's group curve -> the age of its lowest mean `close` (the youngest of equals) and
+    that mean."""
+    age = min(ages, key=lambda a: (group[a]["close"]["mean"], a))
+    return age, group[age]["close"]["mean"]
+
+
 def group_means(
     by_seed: dict[int, dict[int, dict[str, float]]], ages, conditions=("close", "far")
 ) -> dict:
@@ -104,8 +111,8 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
     needs at least `claims.min_rising_share` of each design's infants rising by `study.min_rise`;
     trial and error against planning needs H2-planning's group far curve to rise by
     `study.min_rise`. `holds` is true only for "holds" (what `compare --check` asks).
-    firsts: {design: (age, first_skills at its lowest close)}: the close line then says what
-    the tests that failed there began with."""
+    firsts: {design: first_skills at its lowest close (`lowest_close`)}: the close line then
+    says what the tests that failed there began with."""
     c = cfg.claims
     t = {
         "close": c.close_min,
@@ -130,12 +137,12 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
         return {"verdict": "holds" if holds else "fails", "holds": bool(holds), "because": because}
 
     hyps = [d for d in cross if d.endswith("-planning")]
-    close_min = {d: min(cross[d][a]["close"]["mean"] for a in ages) for d in hyps}
+    lows = {d: lowest_close(cross[d], ages) for d in hyps}  # (age, mean)
 
     def lowest(d):
-        line = f"{d} lowest close {close_min[d]:.2f}"
-        age, counts = (firsts or {}).get(d, (None, None))
-        failed = {k: n - r for k, (n, r) in (counts or {}).items() if n > r}
+        age, mean = lows[d]
+        line = f"{d} lowest close {mean:.2f}"
+        failed = {k: n - r for k, (n, r) in ((firsts or {}).get(d) or {}).items() if n > r}
         if failed:
             line += (
                 f" (at {age}, the {sum(failed.values())} failed tests began with "
@@ -145,8 +152,8 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
         return line
 
     out["close_high_at_every_age"] = verdict(
-        all(v >= t["close"] for v in close_min.values()),
-        ", ".join(lowest(d) for d in close_min) + f" (need >= {t['close']})",
+        all(mean >= t["close"] for _, mean in lows.values()),
+        ", ".join(lowest(d) for d in lows) + f" (need >= {t['close']})",
     )
     out["far_rises_with_age"] = verdict(
         all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in hyps),

@@ -101,12 +101,15 @@ def route_targets(cfg: Config, per_seed: dict) -> dict:
 
 
 # ------------------------------------------------------------------------------ lab --
-def lab_settings() -> dict[str, tuple[str, int, tuple[str, ...] | None]]:
-    """The lab's settings: name -> (strategy, sequences, skills or None for all)."""
+def lab_settings(
+    names: list[str] | None = None,
+) -> dict[str, tuple[str, int, tuple[str, ...] | None]]:
+    """The lab's settings (those `names`, unset: all): name -> (strategy, sequences, skills or
+    None for all)."""
     out = {f"planning_{n}": ("planning", n, None) for n in PLANNING_LEVELS}
     out["trial_and_error_50"] = ("trial-and-error", 50, None)
     out["planning_50_PRT"] = ("planning", 50, ("P", "R", "T"))
-    return out
+    return out if names is None else {n: s for n, s in out.items() if n in names}
 
 
 def lab_cells(
@@ -117,9 +120,7 @@ def lab_cells(
     workers, stored and resumed like the study's."""
     out = {}
     for seed in seeds:
-        for name, (strategy, sequences, skills) in lab_settings().items():
-            if names is not None and name not in names:
-                continue
+        for name, (strategy, sequences, skills) in lab_settings(names).items():
             chosen = tuple(sorted(skills or skills_of(seed)))
             for condition in ("close", "far"):
                 job = LabJob(seed, chosen, strategy, sequences, condition)
@@ -156,8 +157,7 @@ def lab_measure(
             c: round(float(np.mean([v[name][c]["success"] for v in per_seed.values()])), 3)
             for c in ("close", "far")
         }
-        for name in lab_settings()
-        if names is None or name in names
+        for name in lab_settings(names)
     }
     return {"per_seed": per_seed, "mean_success": means}
 

@@ -79,14 +79,12 @@ def compare(
     sudden_by, sudden = analysis.suddenness_by_design(cfg, long_curves, first_seed)
     infant_far = group_curve(infant_points, "far") if infant_points else None
     r = {d: analysis.pearson_against(g, infant_far) for d, g in cross.items()}
-    lowest = {  # each planning design's age of lowest close, and what its tests began with
-        d: min(ages, key=lambda a: (g[a]["close"]["mean"], a))
+    firsts = {  # what each planning design's tests began with at its lowest close
+        d: analysis.first_skills(
+            cross_cells, results, d, analysis.lowest_close(g, ages)[0], "close"
+        )
         for d, g in cross.items()
         if d.endswith("-planning")
-    }
-    firsts = {
-        d: (a, analysis.first_skills(cross_cells, results, d, a, "close"))
-        for d, a in lowest.items()
     }
     verdicts = analysis.claims(cfg, cross, sudden, firsts)
     return {

@@ -318,11 +318,11 @@ def run_study(
             ),
             key=lambda t: -sum(bundle_trials(cfg, t.jobs).values()),
         )
-        for ran in ex.imap_unordered(run_task, tasks):
+        for ran in ex.imap_unordered(run_task, tasks):  # one bundle: one infant's jobs
+            done = {result_keys[(out.seed, out.job)]: (out.job, out.result) for out in ran}
+            store.put_infant(lib_keys[ran[0].seed], None, done)
+            stored.update({key: result for key, (_, result) in done.items()})
             for out in ran:
-                key = result_keys[(out.seed, out.job)]
-                store.put_infant(lib_keys[out.seed], None, {key: (out.job, out.result)})
-                stored[key] = out.result
                 left[out.seed] -= 1
                 progress(
                     events.JobDone(
@@ -330,7 +330,7 @@ def run_study(
                         out.job,
                         out.wall_s,
                         left[out.seed] == 0,
-                        expected.get((out.seed, out.job), 0),
+                        expected[(out.seed, out.job)],
                     )
                 )
     return {key: stored[rk] for key, rk in result_keys.items()}
