@@ -1,5 +1,5 @@
 """One event skill's learning under a changed cost, without relearning the infant: its focuses
-replayed from a stored infant's logged exploration (phases/intrinsic.Exploration.replay: free
+replayed from a stored infant's logged exploration (free_play.Exploration.replay: free
 play is separable by event class, so an S-only infant learns exactly the full infant's S), then
 its routes from the lab's far posture with the stored infant's R (S alone, S then R), on
 `--runs` noisy runs each.
@@ -88,7 +88,7 @@ class Landscape:
 def probe_task(args) -> dict:
     """In a worker: one infant's event skill `name` replayed under `cfg_data`, then its routes."""
     from tooluse_cli.executors import InWorker, ensure_world
-    from tooluse_cli.phases.intrinsic import Exploration, FreePlay
+    from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.phases.routes import route_rates
     from tooluse_cli.plugins import resolve_detectors
 

@@ -73,7 +73,7 @@ def child(out: Path) -> None:
     from tooluse_cli import kernels
     from tooluse_cli.config import load_config
     from tooluse_cli.executors import SerialExecutor
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.phases.lab import run_infant_lab
     from tooluse_cli.plugins import lab_strategies, resolve_detectors
 

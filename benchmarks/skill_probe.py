@@ -1,7 +1,7 @@
 """How well free play's search learns event skills, for a candidate setting, without learning
 whole infants: each infant's exploration is run once with every detector watching (its log
 kept under the store), then each event skill is learned alone from that log
-(phases/intrinsic.Exploration.replay: free play is separable by event class, so a one-skill
+(free_play.Exploration.replay: free play is separable by event class, so a one-skill
 infant learns exactly the full infant's skill; no R, P or affordances). Per skill and infant:
 
 - the learning curve: the share of practice runs producing the event before the updates and
@@ -41,7 +41,8 @@ from tooluse_cli.bodies.tool import footprint_gap
 from tooluse_cli.config import config_to_dict
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.motor import GatedPrimitives
-from tooluse_cli.phases.intrinsic import Exploration, FreePlay
+from tooluse_cli.phases.free_play import Exploration, FreePlay
+from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
 from tooluse_cli.phases.rollouts import name_code, repeated_jobs, run_dmp
 from tooluse_cli.phases.routes import route_rates
 from tooluse_cli.plugins import resolve_detectors
@@ -89,7 +90,7 @@ def learn_r(cfg, seed: int, starts: dict, ex):
     play = FreePlay(cfg, seed, resolve_detectors(cfg, []), ex)
     explored = Exploration(play)
     explored.extrinsic_start = starts
-    return play.learn_extrinsic(explored, "R"), play.trials, play.searches["R"]
+    return learn_extrinsic(play, explored, "R"), play.trials, play.searches["R"]
 
 
 def stored_rs(args, seeds: list[int]) -> dict:

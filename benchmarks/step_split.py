@@ -113,7 +113,7 @@ def main() -> None:
     add_variant_args(ap)
     args = ap.parse_args()
     cfg = config(args)
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.phases.rollouts import dmp_of
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.sim import scripted
@@ -129,7 +129,7 @@ def main() -> None:
     play = FreePlay(cfg, 0, resolve_detectors(cfg, None), None)
     rng = np.random.default_rng(3)
     while True:
-        theta, _ = play._random_action(rng)
+        theta, _ = play.random_action(rng)
         moving = dmp_of(cfg).rollout(theta, close.posture)
         out = world.run_trial(moving, close, images=False)
         if np.linalg.norm(out.toy_displacement) < 1e-4:

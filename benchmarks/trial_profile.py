@@ -28,7 +28,7 @@ import numpy as np
 
 from common import add_variant_args, config, result_path, write_result
 from tooluse_cli.executors import LocalExecutor, worker_world
-from tooluse_cli.phases.intrinsic import FreePlay
+from tooluse_cli.phases.free_play import FreePlay
 from tooluse_cli.phases.rollouts import dmp_of, rollout_of, run_dmp, with_motor_noise
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.provenance import provenance
@@ -40,7 +40,7 @@ def paper_jobs(cfg, n: int) -> list[tuple]:
     rng = np.random.default_rng(7)
     jobs = []
     while len(jobs) < n:
-        theta, c = play._random_action(rng)
+        theta, c = play.random_action(rng)
         jobs.append((theta, play.states[c], None))
         for name, st in play.states.items():
             jobs.append((with_motor_noise(theta, rng, cfg.learning), st, None))

@@ -86,7 +86,7 @@ def tiny_library(tiny_cfg, tmp_path_factory):
     from tests.settings import TINY_DETECTORS, TINY_SEED
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.mind.library import SkillLibrary
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.plugins import resolve_detectors
 
     def learn():

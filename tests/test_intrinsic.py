@@ -13,8 +13,10 @@ from tests.test_cli import tooluse
 from tooluse_cli.config import load_config
 from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
-from tooluse_cli.phases.intrinsic import FreePlay
-from tooluse_cli.phases.skill_search import choose
+from tooluse_cli.phases.free_play import FreePlay
+from tooluse_cli.phases.free_play.competence import check_hits, competence_score
+from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
+from tooluse_cli.phases.free_play.search import choose, learn
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.report import explore_summary
 
@@ -293,7 +295,7 @@ def test_the_skill_kept_is_checked_on_fresh_runs(tiny_cfg):
 
         def kept(play):
             F = play.L.final
-            evaluate = lambda th, conds, part: play._evaluate(task, th, conds, rng, part)  # noqa: E731
+            evaluate = lambda th, conds, part: play.evaluate(task, th, conds, rng, part)  # noqa: E731
             return choose(evaluate, lucky, works, conditions, F.candidates, F.repeats)
 
         assert np.array_equal(kept(fp), works)
@@ -418,7 +420,7 @@ def test_a_gated_primitive_is_searched_on_its_own_conditions_runs(tiny_library, 
     primitive's search (its start, its updates, its final choice) makes starts from its
     condition, with `learning.focus.repeats` more a sample where the event was seen, and its
     costs are those runs' alone (each search's curve is the share of its own runs)."""
-    from tooluse_cli.phases.intrinsic import Exploration
+    from tooluse_cli.phases.free_play import Exploration
 
     class Recording(SerialExecutor):
         def map(self, fn, items):
@@ -488,7 +490,7 @@ def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_l
         with play.ex:
             task = play.tasks["T"]
             checks[rounds] = (
-                play.check_hits(task, tiny_library.skills["T"].theta, attempt=0),
+                check_hits(play, task, tiny_library.skills["T"].theta, attempt=0),
                 play.trials,
             )
     (full, full_trials), (short, short_trials) = checks[1], checks[4]
@@ -524,7 +526,7 @@ def test_the_search_stops_early_once_its_mean_cost_stops_falling(tiny_library):
 
     conds = list(play.states)
     with play.ex:
-        play.learn(Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.search.updates)
+        learn(play, Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.search.updates)
     per_update = cfg.learning.search.samples * len(conds)
     final = (cfg.learning.final.candidates + 1) * cfg.learning.final.repeats * len(conds)
     updates = (len(seen) - len(conds) - final) // per_update
@@ -544,7 +546,7 @@ def test_a_replayed_focus_is_the_skill_the_infant_learned(tiny_library, tiny_cfg
     """Exploration.replay: one event's focuses from the infant's logged exploration (no
     exploratory trials run) give exactly the skill its free play learned, its check rates and
     its trials, as free play is separable by event class."""
-    from tooluse_cli.phases.intrinsic import Exploration
+    from tooluse_cli.phases.free_play import Exploration
 
     for name in TINY_DETECTORS:
         with SerialExecutor(tiny_cfg) as ex:
@@ -567,7 +569,7 @@ def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
     with SerialExecutor(cfg) as ex:
         play = FreePlay(cfg, TINY_SEED, {}, ex)
         explored = play.explore()
-        gate = play.learn_extrinsic(explored, "R")
+        gate = learn_extrinsic(play, explored, "R")
     # three searches, one a kind of start (each may keep its start unchanged: two kinds can
     # then hold equal parameters, so the kinds are told apart by what the gate runs where)
     assert len(play.searches["R"]) == 3
@@ -599,16 +601,16 @@ def test_R_hooked_primitive_practises_k_of_its_starts_an_update(tiny_cfg):
     with SerialExecutor(cfg) as ex:
         play = FreePlay(cfg, TINY_SEED, {}, ex)
         practised: list[list[str]] = []
-        real = play._evaluate
+        real = play.evaluate
 
         def evaluate(task, thetas, conditions, rng, part="search", shares=None, **kw):
             if part == "search" and task.name == "R":
                 practised.append(list(conditions))
             return real(task, thetas, conditions, rng, part, shares, **kw)
 
-        play._evaluate = evaluate
+        play.evaluate = evaluate
         explored = play.explore()
-        gate = play.learn_extrinsic(explored, "R")
+        gate = learn_extrinsic(play, explored, "R")
     hooked = list(cfg.hooked_starts)
     assert len(hooked) > k
     # per primitive: the start choice, then its updates (close first, then the hooked one)
@@ -655,7 +657,7 @@ def _search_T(overrides, theta, updates=2):
     cfg, play = _play([*overrides, f"learning.search.updates={updates}"])
     seen = Recorded(play)
     with play.ex:
-        play.learn(play.tasks["T"], [theta], list(play.states), updates)
+        learn(play, play.tasks["T"], [theta], list(play.states), updates)
     return play, seen
 
 
@@ -711,7 +713,7 @@ def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_librar
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
         seen = Recorded(play)
         with ex:
-            play.learn(play.tasks[skill], [theta], list(play.states), 1)
+            learn(play, play.tasks[skill], [theta], list(play.states), 1)
         conds = len(play.states)
         # the jobs: the start's runs, then the update's (sample-major), then the final's
         update = np.array(ex.thetas[conds : conds + len(seen.asked[0]) * conds])
@@ -731,7 +733,7 @@ def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter
         cfg, play = _play([f"learning.search.shape_directions={directions}"])
         seen = Recorded(play)
         with play.ex:
-            play.learn(play.tasks["T"], [theta], list(play.states), 1, event=event)
+            learn(play, play.tasks["T"], [theta], list(play.states), 1, event=event)
         assert seen.asked[0].shape[1] == dims, (directions, event)
     B = shape_basis(cfg.learning.dmp.n_basis, 2)
     _, play = _play([])
@@ -746,7 +748,7 @@ def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter
     play.ex = Jobs(play.cfg)
     play.ex.thetas = []
     with play.ex:
-        play.learn(play.tasks["T"], [theta], list(play.states), 1, event=True)
+        learn(play, play.tasks["T"], [theta], list(play.states), 1, event=True)
     conds = len(play.states)
     runs = np.array(play.ex.thetas[conds : conds + seen.asked[0].shape[0] * conds])
     asked = theta + seen.asked[0] @ B.T  # each sample in theta space
@@ -760,7 +762,7 @@ def test_competence_is_the_best_far_the_best_or_the_worst_far_condition():
     expected = {"far": 0.9, "best": 1.0, "every_far": 0.2}
     for over, score in expected.items():
         _, play = _play([f"learning.competence.over={over}"])
-        assert play.competence_score(rates) == score, over
+        assert competence_score(play.L, rates) == score, over
 
 
 MOVED_PRIMITIVE = [
@@ -788,7 +790,7 @@ def test_R_moved_primitive_runs_where_the_eye_sees_the_toy_beside_the_blade(ik):
     cfg = load_config(overrides=TINY + MOVED_PRIMITIVE)
     with SerialExecutor(cfg) as ex:
         play = FreePlay(cfg, TINY_SEED, {}, ex)
-        gate = play.learn_extrinsic(play.explore(), "R")
+        gate = learn_extrinsic(play, play.explore(), "R")
     assert gate.needs_view and len(play.searches["R"]) == 3
     practised = ["close", *cfg.hooked_starts, *cfg.learning.retrieve.moved_from]
     assert len(gate.postures) == len(practised)

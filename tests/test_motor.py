@@ -118,7 +118,7 @@ def test_a_subspace_search_keeps_the_start_and_moves_only_in_its_span():
     lies in the span."""
     from tooluse_cli.motor.optimisers import PibbFactory
     from tooluse_cli.motor.subspace import shape_basis
-    from tooluse_cli.phases.skill_search import search_skill
+    from tooluse_cli.phases.free_play.search import search_skill
 
     cfg = load_config()
     B = shape_basis(10, 2)

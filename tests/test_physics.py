@@ -179,7 +179,7 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(tiny_cfg,
     says `void`."""
     from tests.settings import TINY_DETECTORS, TINY_SEED
     from tooluse_cli.executors import SerialExecutor, worker_world
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.phases.lab import Lab
     from tooluse_cli.plugins import resolve_detectors
 
@@ -188,14 +188,14 @@ def test_a_trial_whose_physics_diverges_is_void_not_the_end_of_the_run(tiny_cfg,
         broken = RaisesOnce(world, call=5)
         monkeypatch.setattr(world, "run_trial", broken)
         play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, TINY_DETECTORS), ex)
-        batches, run = [], play._map
+        batches, run = [], play.map
 
         def watched(jobs, part):  # what each batch asked for and how many of it were void
             rollouts = run(jobs, part)
             batches.append((part, len(jobs), sum(r.diverged for r in rollouts)))
             return rollouts
 
-        play._map = watched
+        play.map = watched
         library = play.run()
         assert broken.calls > 5 and library.diverged_trials == 1
         # The void trial is one trial of the part it was run for: counted there, not retried

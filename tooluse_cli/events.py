@@ -1,6 +1,6 @@
 """What long work reports while it runs: one small event type per thing that happened.
 
-Free play (`phases/intrinsic.FreePlay`) and the study runner (`study/runner.run_study`) call a
+Free play (`phases/free_play.FreePlay`) and the study runner (`study/runner.run_study`) call a
 `Progress` callable with these; the command line draws them (`progress.py`: rich bars on a
 terminal, a line now and then elsewhere), tests and benchmarks may collect them. No work
 depends on what a callback does with them."""

@@ -71,6 +71,6 @@ def tooluse_skill_optimisers(config):
     the start (the exploratory action that produced the event, or the kept skill), ``sigma``
     per-parameter exploration noise (``learning.search``), ``rng`` a random stream of its own
     (the motor noise has another, so two optimisers meet the same noise). Free play's loop
-    (`tooluse_cli.phases.skill_search`) runs ``learning.search.updates`` ask/tell rounds, then
+    (`tooluse_cli.phases.free_play.search`) runs ``learning.search.updates`` ask/tell rounds, then
     keeps the cheapest of the best evaluated and ``mean`` on fresh runs.
     """

@@ -40,7 +40,7 @@ class Skill:
     # from, "" for an initial condition (what `SkillLibrary.restricted` filters on).
     sources: list[str] = field(default_factory=list)
     # Event skills: the best condition's rate on the check that kept it (competence-based
-    # inhibition, phases/intrinsic.py); None when no check was run.
+    # inhibition, phases/free_play/focus.py); None when no check was run.
     competence: float | None = None
     # R: one DMP per kind of practice start, run by the start (motor/gated.py); theta is then
     # the first primitive's (from `close`). None: theta alone.
@@ -96,7 +96,7 @@ class SkillLibrary:
     def restricted(self, skills) -> "SkillLibrary":
         """This infant as if it had only `skills`: the same parameters, affordances and forward
         models learned only from the executions those skills produced (free play is separable
-        by event class, phases/intrinsic.py), detectors reduced to the kept event skills'."""
+        by event class, phases/free_play), detectors reduced to the kept event skills'."""
         keep = set(skills)
         unknown = sorted(keep - set(self.skills))
         if unknown:

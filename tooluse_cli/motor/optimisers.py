@@ -1,5 +1,5 @@
 """Skill optimisers: the one box of the paper's architecture that searches a skill's DMP
-parameters (docs/model.md, Motor skills). Free play's learning loop (phases/skill_search.py)
+parameters (docs/model.md, Motor skills). Free play's learning loop (phases/free_play/search.py)
 drives any optimiser through the same four things, so that a researcher's CMA-ES or goal
 explorer plugs in beside PI^BB (the `tooluse_skill_optimisers` hook, docs/plugins.md) and is
 compared with it on the same motor-noise draws.

@@ -127,7 +127,7 @@ def run_task(task: Task) -> Learned | list[Ran]:
     """In a worker: free play with all detectors, or lab jobs on the given library, in turn,
     each action they share run once (`bundles`)."""
     from tooluse_cli.executors import InWorker, Remembered, ensure_world
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.plugins import resolve_detectors
 
     t0 = time.perf_counter()
@@ -423,7 +423,7 @@ def ensure_library(
     """One infant's library: from the store or the shipped set (`shipped_libraries`), else
     learned here, its trials spread over the workers (free play's own progress), and stored.
     -> (library, where it came from: "store", "shipped", or "" when learned here)"""
-    from tooluse_cli.phases.intrinsic import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay
 
     key = library_key(cfg, seed, detectors)
     found = store.get_library(key)

@@ -1,7 +1,8 @@
-"""Free play's skill-learning loop, apart from what a trial is: the start choice, the
-optimiser's updates, the final choice (docs/model.md, Motor skills).
+"""Free play's skill search: `learn` ties a skill's practice (its streams, its runs) to the
+loop; the loop (`search_skill`), apart from what a trial is, makes the start choice, the
+optimiser's updates and the final choice (docs/model.md, Motor skills).
 
-The loop knows parameter vectors and costs. Free play hands it `evaluate(thetas, conditions,
+The loop knows parameter vectors and costs. `learn` hands it `evaluate(thetas, conditions,
 part) -> costs`: each theta's mean cost over practice runs from `conditions` (a list that may
 name one several times), `part` naming what the trials are for ("search": the start choice and
 the updates; "final": the candidates' repeats). The optimiser comes from a factory
@@ -11,12 +12,17 @@ skill meet the same motor noise."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from tooluse_cli import events
 from tooluse_cli.motor import Plateau
-from tooluse_cli.motor.subspace import subspace_sigma
+from tooluse_cli.motor.subspace import shape_basis, subspace_sigma
+from tooluse_cli.phases.rollouts import name_code, param_sigma
+
+if TYPE_CHECKING:
+    from tooluse_cli.phases.free_play.practice import Practice
 
 Evaluate = Callable[[np.ndarray, list[str], str], np.ndarray]
 
@@ -29,6 +35,74 @@ class SearchTrace:
     start_cost: float = np.inf
     update_costs: list[float] = field(default_factory=list)
     evaluated: list[tuple[float, np.ndarray]] = field(default_factory=list)
+
+
+def learn(
+    play: Practice,
+    task,
+    starts: list[np.ndarray],
+    conditions: list[str],
+    updates: int,
+    seen_in: list[str] | None = None,
+    attempt: int = 0,
+    samples: int | None = None,
+    draw: tuple[list[str], int] | None = None,
+    event: bool = False,
+    primitive: str | None = None,
+) -> np.ndarray:
+    """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
+    optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
+    its own streams, apart from other skills': the motor noise, the optimiser's and the draw of
+    practice starts, so two optimisers meet the same noise.
+    seen_in: the condition each start was run from when it produced the event; the updates
+    then practise the chosen start's condition `learning.focus.repeats` more times a sample.
+    draw: (pool, k): each update practises `conditions` and k of `pool`.
+    event: an event skill's focus, searched in `learning.search.shape_directions`' subspace
+    where set (R and P, with twenty updates, search every parameter).
+    primitive: the condition of an event skill's gated primitive (`learning.focus.gated`): its
+    streams are its own, and `conditions` are practised as given."""
+    code, L = name_code(task.name), play.L
+    key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
+    noise = play.stream(0x5C1, *key)
+    factory = play.optimiser()
+    sigma = param_sigma(L, L.search.weight_sigma, L.search.goal_sigma)
+    k = samples or L.search.samples
+    shares: list[float] = []
+
+    def evaluate(thetas, conds, part):
+        curve = shares if part == "search" else None
+        return play.evaluate(task, thetas, conds, noise, part, curve, expand=primitive is None)
+
+    directions = L.search.shape_directions if event else None
+    theta, trace = search_skill(
+        lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
+        evaluate,
+        starts,
+        conditions,
+        sigma=sigma,
+        basis=shape_basis(L.dmp.n_basis, directions) if directions else None,
+        updates=updates,
+        candidates=L.final.candidates,
+        repeats=L.final.repeats,
+        focus=(seen_in, L.focus.repeats) if seen_in is not None else None,
+        draw=(*draw, play.stream(0xD7A, *key)) if draw else None,
+        patience=L.search.patience,
+        on_update=lambda u: play.progress(
+            events.SearchUpdate(task.name, u + 1, updates, play.trials)
+        ),
+    )
+    play.searches.setdefault(task.name, []).append(
+        {
+            "attempt": attempt,
+            "primitive": primitive,
+            # practice runs of each sample: what weighs this curve's points in a focus's
+            "runs": len(conditions) if primitive else None,
+            "start_share": shares[0],
+            "shares": shares[1:],
+            "costs": trace.update_costs,
+        }
+    )
+    return theta
 
 
 def search_skill(

@@ -1,0 +1,152 @@
+"""The event focus: what free play does when a detector signals a novel event. It learns the
+event's skill from the actions that produced it (`focus`; with `learning.focus.gated`, one
+primitive per initial posture, `focus_primitives`), checks its competence, keeps the most
+competent, and inhibits the event once the skill produces it reliably or after
+`learning.competence.refocus_limit` further focuses (docs/model.md, Free play)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from tooluse_cli import events
+from tooluse_cli.motor import GatedPrimitives
+from tooluse_cli.phases.free_play.competence import competence, competence_score
+from tooluse_cli.phases.free_play.search import learn
+
+if TYPE_CHECKING:
+    from tooluse_cli.phases.free_play.practice import Practice
+
+
+class EventFocus:
+    """The focuses of one infant's event skills. A detected event that is still novel makes the
+    infant focus once it has occurred `learning.focus.starts` times (1: at its first occurrence):
+    PI^BB learns its skill from the best of the actions that produced it, from every condition
+    and most from the one where that action produced it. Then the event is inhibited, once the
+    skill produces it reliably (competence: `learning.competence.threshold`, scored by
+    `learning.competence.over`) or after `learning.competence.refocus_limit` further focuses:
+    until then each new occurrence makes the infant focus again, from the better of its skill
+    and the new action.
+
+    What it keeps: `learned` {event: (theta, trial first seen, competence or None)},
+    `producers` {event: [(trial, theta, condition)]}, `inhibited`, `focuses` (each focus's
+    check rates by condition) and, for gated skills, `primitives` {event: {condition: (theta,
+    its check rate)}}."""
+
+    def __init__(self, play: Practice):
+        self.play, self.L = play, play.L
+        self.learned: dict[str, tuple[np.ndarray, int, float | None]] = {}
+        self.producers: dict[str, list[tuple[int, np.ndarray, str]]] = {}
+        self.inhibited: set[str] = set()
+        self.focuses: dict[str, list[dict[str, float]]] = {}
+        self.primitives: dict[str, dict[str, tuple[np.ndarray, float]]] = {}
+
+    def produced(self, name: str, trial: int, theta: np.ndarray, c: str) -> float | None:
+        """A novel event `name` produced at `trial` by `theta` from `c`: focus on it if its time
+        has come; -> the competence measured (None when no focus ran or none was measured)."""
+        if name not in self.producers:
+            self.play.progress(events.Focus(name, trial, self.play.trials))
+        self.producers.setdefault(name, []).append((trial, theta, c))
+        if name in self.learned:  # not yet competent: practise again, from the better of
+            return self.focus(name, [(theta, c)])  # the kept skill and this action
+        if len(self.producers[name]) == self.L.focus.starts:
+            return self.first_focus(name)
+        return None
+
+    def learn_the_rest(self) -> None:
+        """After exploration: learn the events seen fewer than `learning.focus.starts` times
+        from what there is."""
+        for name in self.producers:
+            if name not in self.learned:
+                self.first_focus(name)
+
+    def kept_rates(self, name: str) -> dict[str, float]:
+        """The check rates of the skill kept: its first most competent focus."""
+        return max(self.focuses[name], key=lambda rates: competence_score(self.L, rates))
+
+    def first_focus(self, name: str) -> float | None:
+        return self.focus(name, [(th, c) for _, th, c in self.producers[name]])
+
+    def focus(self, name: str, actions: list[tuple[np.ndarray, str]]) -> float | None:
+        """Learn `name`'s skill from the actions that produced its event, (theta, condition),
+        and the skill kept so far (a refocus); -> its competence (None when not measured). The
+        skill kept is the most competent of its focuses."""
+        play = self.play
+        attempt = len(self.focuses.setdefault(name, []))
+        if self.L.focus.gated:
+            return self.focus_primitives(name, actions, attempt)
+        starts, seen_in = [th for th, _ in actions], [c for _, c in actions]
+        if name in self.learned:  # the kept skill, from where its check went best
+            rates = self.kept_rates(name)
+            starts = [self.learned[name][0], *starts]
+            seen_in = [max(rates, key=rates.get), *seen_in]
+        theta = learn(
+            play,
+            play.tasks[name],
+            starts,
+            list(play.states),
+            self.L.search.updates,
+            seen_in,
+            attempt,
+            event=True,
+        )
+        if self.L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
+            self.learned[name] = (theta, self.producers[name][0][0], None)
+            self.inhibited.add(name)
+            return None
+        rates = competence(play, play.tasks[name], theta, attempt)
+        best = competence_score(self.L, rates)
+        if not self.focuses[name] or best > competence_score(self.L, self.kept_rates(name)):
+            self.learned[name] = (theta, self.producers[name][0][0], best)
+        self.focuses[name].append(rates)
+        if best >= self.L.competence.threshold or attempt >= self.L.competence.refocus_limit:
+            self.inhibited.add(name)
+        return best
+
+    def focus_primitives(
+        self, name: str, actions: list[tuple[np.ndarray, str]], attempt: int
+    ) -> float | None:
+        """A focus of a gated event skill: one primitive per condition, each searched on its
+        own condition's runs with that condition's cost alone, the runs the ungated focus
+        spends there (one a sample, and `learning.focus.repeats` more where an action produced
+        the event). Primitive c starts from the better of the one kept for c (a refocus) and
+        the actions that produced the event from c, or, where none did, every action. A
+        refocus searches only the conditions whose primitive is not yet competent; each
+        condition keeps its most competent primitive. Competence: as `focus`, on the rates of
+        the primitives kept (the best far condition's, `learning.competence.over`)."""
+        play, L = self.play, self.L
+        task, kept = play.tasks[name], self.primitives.setdefault(name, {})
+        todo = [c for c in play.states if c not in kept or kept[c][1] < L.competence.threshold]
+        new = {}
+        for c in todo:
+            own = [th for th, seen in actions if seen == c]
+            starts = ([kept[c][0]] if c in kept else []) + (own or [th for th, _ in actions])
+            runs = [c] * (1 + (L.focus.repeats if own else 0))
+            new[c] = learn(
+                play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
+            )
+        gate = self.gate({**{c: th for c, (th, _) in kept.items()}, **new})
+        if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
+            self.learned[name] = (gate, self.producers[name][0][0], None)
+            self.inhibited.add(name)
+            return None
+        rates = competence(play, task, gate, attempt, todo)
+        for c, theta in new.items():
+            if c not in kept or rates[c] > kept[c][1]:
+                kept[c] = (theta, rates[c])
+        now = {c: kept[c][1] for c in play.states}
+        best = competence_score(L, now)
+        self.learned[name] = (
+            self.gate({c: th for c, (th, _) in kept.items()}),
+            self.producers[name][0][0],
+            best,
+        )
+        self.focuses.setdefault(name, []).append(now)
+        if best >= L.competence.threshold or attempt >= L.competence.refocus_limit:
+            self.inhibited.add(name)
+        return best
+
+    def gate(self, thetas: dict[str, np.ndarray]) -> GatedPrimitives:
+        """An event skill's primitives, one per condition, gated by the conditions' postures."""
+        return GatedPrimitives.of([(st.posture, thetas[c]) for c, st in self.play.states.items()])
