@@ -1,5 +1,6 @@
-"""What the study benchmarks share: their command line (profile, seeds, workers, store,
-overrides) and where their results go."""
+"""What the benchmarks share: their command line (profile, seeds, workers, store, overrides),
+the infants they measure (from the run store, learned where absent), and how their results are
+written."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import argparse
 import hashlib
 import json
 import sys
+import time
 from pathlib import Path
 
 from tooluse_cli.config import Config, load_config
@@ -29,7 +31,8 @@ def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
     add_variant_args(ap)
     args = ap.parse_args()
     lo, _, hi = args.seeds.partition("-")
-    return args, list(range(int(lo), int(hi or lo) + 1))
+    args.seed_list = list(range(int(lo), int(hi or lo) + 1))
+    return args, args.seed_list
 
 
 def add_variant_args(ap: argparse.ArgumentParser) -> None:
@@ -75,3 +78,51 @@ def write_result(path: Path, result: dict) -> None:
     path.write_text(json.dumps(result, indent=1))
     print(json.dumps({k: v for k, v in result.items() if k != "provenance"}, indent=1))
     print(f"wrote {path}")
+
+
+def executor(cfg: Config, args: argparse.Namespace):
+    """A factory of local executors with the benchmark's `--workers`."""
+    from tooluse_cli.executors import LocalExecutor
+
+    return lambda: LocalExecutor(cfg, args.workers)
+
+
+def infants(cfg: Config, args: argparse.Namespace, seeds: list[int]) -> dict:
+    """The infants of `seeds` with every detector, as `tooluse explore` keys them: from the run
+    store or the shipped set, the missing ones learned side by side. -> {seed: SkillLibrary}"""
+    from tooluse_cli.plugins import resolve_detectors
+    from tooluse_cli.store import RunStore
+    from tooluse_cli.study.runner import ensure_libraries
+
+    return ensure_libraries(
+        cfg, seeds, RunStore(args.store), executor(cfg, args), resolve_detectors(cfg, None)
+    )
+
+
+def finish(
+    args: argparse.Namespace,
+    cfg: Config,
+    name: str,
+    t0: float,
+    headline: str,
+    fields: dict,
+    suffix: str = "",
+) -> None:
+    """Write a probe's result, results/<name>_<profile><suffix>.json (or its variant's file): which
+    benchmark, profile and seeds, its `fields`, the wall time since `t0` and the provenance; then
+    print its `headline` field."""
+    from tooluse_cli.provenance import provenance
+
+    result = {
+        "benchmark": name,
+        "profile": args.profile,
+        "seeds": args.seed_list,
+        **fields,
+        "wall_s": round(time.perf_counter() - t0, 1),
+        **provenance(cfg),
+    }
+    out = result_path(args, f"{name}_{args.profile}{suffix}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps(result[headline], indent=1))
+    print(f"wrote {out}")

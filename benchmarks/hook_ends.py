@@ -16,20 +16,15 @@ from __future__ import annotations
 import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
 
 # isort: split
-import json
 import time
 
 import numpy as np
 
-from common import config, result_path, study_args
+from common import config, executor, finish, infants, study_args
 from tooluse_cli.bodies.state import condition_state
-from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.mind.tasks import make_tasks
 from tooluse_cli.phases.rollouts import name_code, run_dmp, skill_job
 from tooluse_cli.plugins import resolve_detectors
-from tooluse_cli.provenance import provenance
-from tooluse_cli.store import RunStore
-from tooluse_cli.study.runner import ensure_libraries
 
 
 def practice_starts(cfg) -> dict:
@@ -103,11 +98,8 @@ def main() -> None:
     cfg = config(args)
     condition = args.condition or cfg.lab_far_condition
     t0, per_seed = time.perf_counter(), {}
-    make = lambda: LocalExecutor(cfg, args.workers)  # noqa: E731
-    libraries = ensure_libraries(
-        cfg, seeds, RunStore(args.store), make, resolve_detectors(cfg, None)
-    )
-    with make() as ex:
+    libraries = infants(cfg, args, seeds)
+    with executor(cfg, args)() as ex:
         for seed, lib in libraries.items():
             per_seed[str(seed)] = {
                 n: ends(cfg, lib, n, condition, args.runs, ex)
@@ -122,21 +114,12 @@ def main() -> None:
                 },
                 flush=True,
             )
-    result = {
-        "benchmark": "hook_ends",
-        "profile": args.profile,
-        "condition": condition,
-        "seeds": seeds,
-        "runs": args.runs,
-        "reads": "per skill: (event share, then R share, median |blade across the push|, "
-        "median joint distance to R's nearest practice start)",
-        "wall_s": round(time.perf_counter() - t0, 1),
-        "per_seed": per_seed,
-        **provenance(cfg),
-    }
-    out = result_path(args, f"hook_ends_{args.profile}_{condition}")
-    out.write_text(json.dumps(result, indent=1) + "\n")
-    print(f"wrote {out}")
+    reads = (
+        "per skill: (event share, then R share, median |blade across the push|, "
+        "median joint distance to R's nearest practice start)"
+    )
+    fields = {"condition": condition, "runs": args.runs, "reads": reads, "per_seed": per_seed}
+    finish(args, cfg, "hook_ends", t0, "condition", fields, f"_{condition}")
 
 
 if __name__ == "__main__":

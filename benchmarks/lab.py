@@ -23,10 +23,8 @@ import time
 
 import numpy as np
 
-from common import config, result_path, study_args
-from tooluse_cli.executors import LocalExecutor
+from common import config, executor, finish, study_args
 from tooluse_cli.plugins import resolve_detectors
-from tooluse_cli.provenance import provenance
 from tooluse_cli.store import RunStore
 from tooluse_cli.study.measures import lab_measure, lab_settings, lab_targets
 
@@ -46,7 +44,7 @@ def main() -> None:
         cfg,
         seeds,
         RunStore(args.store),
-        lambda: LocalExecutor(cfg, args.workers),
+        executor(cfg, args),
         resolve_detectors(cfg, None),
         names=names,
     )
@@ -74,22 +72,11 @@ def main() -> None:
         )
         for name in lab_settings(names)
     }
-    result = {
-        "benchmark": "lab",
-        "profile": args.profile,
-        "seeds": seeds,
-        "tests": cfg.lab.tests,
-        "mean_success": means,
-        "settings": list(lab_settings(names)),
-        "claims": lab_targets(cfg, means) if names is None else None,
-        "wall_s": round(time.perf_counter() - t0, 1),
-        "wall_s_per_job": walls,
-        "per_seed": per_seed,
-        **provenance(cfg),
-    }
-    out = result_path(args, f"lab_{args.profile}")
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps({"mean_success": means, "claims": result["claims"]}, indent=1))
+    claims = lab_targets(cfg, means) if names is None else None
+    fields = {"tests": cfg.lab.tests, "mean_success": means, "settings": list(lab_settings(names))}
+    fields |= {"claims": claims, "wall_s_per_job": walls, "per_seed": per_seed}
+    finish(args, cfg, "lab", t0, "mean_success", fields)
+    print(json.dumps({"claims": claims}, indent=1))
 
 
 if __name__ == "__main__":

@@ -21,17 +21,11 @@ from __future__ import annotations
 import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before numpy loads)
 
 # isort: split
-import json
 import time
 
 import numpy as np
 
-from common import config, result_path, study_args
-from tooluse_cli.executors import LocalExecutor
-from tooluse_cli.plugins import resolve_detectors
-from tooluse_cli.provenance import provenance
-from tooluse_cli.store import RunStore
-from tooluse_cli.study.runner import ensure_libraries
+from common import config, executor, finish, infants, study_args
 
 
 def greedy_chain(lab, q, image) -> dict:
@@ -113,10 +107,8 @@ def main() -> None:
     args, seeds = study_args(__doc__, extra)
     cfg = config(args)
     levels = [int(n) for n in args.sequences.split(",")]
-    store, detectors = RunStore(args.store), resolve_detectors(cfg, None)
     t0 = time.perf_counter()
-    make = lambda: LocalExecutor(cfg, args.workers)  # noqa: E731
-    libraries = ensure_libraries(cfg, seeds, store, make, detectors)
+    make, libraries = executor(cfg, args), infants(cfg, args, seeds)
     data = cfg.model_dump(mode="json")
     tasks = [
         (data, libraries[s], args.condition, n, args.tests, args.imagined_runs)
@@ -148,21 +140,9 @@ def main() -> None:
         }
         for n in levels
     }
-    result = {
-        "benchmark": "planning_probe",
-        "profile": args.profile,
-        "seeds": seeds,
-        "condition": args.condition,
-        "tests": args.tests,
-        "imagined_runs": args.imagined_runs,
-        "means": means,
-        "wall_s": round(time.perf_counter() - t0, 1),
-        "per_seed": per_seed,
-        **provenance(cfg),
-    }
-    out = result_path(args, f"planning_probe_{args.profile}")
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps(means, indent=1))
+    fields = {"condition": args.condition, "tests": args.tests}
+    fields |= {"imagined_runs": args.imagined_runs, "means": means, "per_seed": per_seed}
+    finish(args, cfg, "planning_probe", t0, "means", fields)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ portable default (tooluse_cli/kernels.py). The variants emulate other CPUs on th
 its AVX2 (X86_V3) and AVX-512 (X86_V4) targets off, OpenBLAS forced to another core type,
 llvmpipe to another vector width, each under the portable kernels (they must not matter) and
 under `TOOLUSE_KERNELS=host` (where they may: the first diverging trial says where the last bit
-comes from). Writes results/portability.json.
+comes from). Writes results/speed/portability.json.
 
     python benchmarks/portability.py [--variants NAME,...] [--out FILE]
     python benchmarks/portability.py --child OUT.json      (one run: what the parent compares)
@@ -184,7 +184,7 @@ def main() -> None:
     )
     ap.add_argument("--child", type=Path)
     ap.add_argument("--variants", default=None, help="comma-separated names (default: all)")
-    ap.add_argument("--out", type=Path, default=HERE / "results" / "portability.json")
+    ap.add_argument("--out", type=Path, default=HERE / "results" / "speed" / "portability.json")
     args = ap.parse_args()
     if args.child:
         child(args.child)

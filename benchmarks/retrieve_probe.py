@@ -29,14 +29,12 @@ import numpy as np
 from hook_ends import practice_starts
 from skill_probe import exploration_log, learn_r
 
-from common import config, result_path, study_args
+from common import config, finish, infants, study_args
 from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.phases.rollouts import repeated_jobs, run_dmp
 from tooluse_cli.plugins import resolve_detectors
-from tooluse_cli.provenance import provenance
-from tooluse_cli.store import RunStore, library_key
-from tooluse_cli.study.runner import ensure_libraries
+from tooluse_cli.store import library_key
 
 KEYS = (
     "close_R",
@@ -115,13 +113,7 @@ def main() -> None:
     source_cfg = load_config(args.profile, overrides=args.source_set)
     t0 = time.perf_counter()
     detectors = resolve_detectors(source_cfg, None)
-    sources = ensure_libraries(
-        source_cfg,
-        seeds,
-        RunStore(args.store),
-        lambda: LocalExecutor(source_cfg, args.workers),
-        detectors,
-    )
+    sources = infants(source_cfg, args, seeds)
     data = cfg.model_dump(mode="json")
     keys = {s: library_key(source_cfg, s, detectors) for s in seeds}
     with LocalExecutor(cfg, args.workers) as ex:
@@ -178,21 +170,9 @@ def main() -> None:
             json.dumps(r["R_from_practice_starts"]),
             flush=True,
         )
-    result = {
-        "benchmark": "retrieve_probe",
-        "profile": args.profile,
-        "seeds": seeds,
-        "runs": args.runs,
-        "source_set": args.source_set,
-        "summary": summary,
-        "summary_reads": "[this R, the stored R]",
-        "wall_s": round(time.perf_counter() - t0, 1),
-        "per_seed": per_seed,
-        **provenance(cfg),
-    }
-    out = result_path(args, f"retrieve_probe_{args.profile}")
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps(summary, indent=1))
+    fields = {"runs": args.runs, "source_set": args.source_set, "summary": summary}
+    fields |= {"summary_reads": "[this R, the stored R]", "per_seed": per_seed}
+    finish(args, cfg, "retrieve_probe", t0, "summary", fields)
 
 
 if __name__ == "__main__":

@@ -36,7 +36,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from common import config, result_path, study_args
+from common import config, infants, result_path, study_args
 from tooluse_cli.bodies.tool import footprint_gap
 from tooluse_cli.config import config_to_dict
 from tooluse_cli.executors import LocalExecutor
@@ -97,17 +97,8 @@ def stored_rs(args, seeds: list[int]) -> dict:
     """The R of each of the profile's infants (its defaults), from the store (learned first where
     absent, as the route probe does). -> {seed: R's parameters}"""
     from tooluse_cli.config import load_config
-    from tooluse_cli.store import RunStore
-    from tooluse_cli.study.runner import ensure_libraries
 
-    cfg = load_config(args.profile)
-    libraries = ensure_libraries(
-        cfg,
-        seeds,
-        RunStore(args.store),
-        lambda: LocalExecutor(cfg, args.workers),
-        resolve_detectors(cfg, None),
-    )
+    libraries = infants(load_config(args.profile), args, seeds)
     return {seed: lib.skills["R"].parameters for seed, lib in libraries.items()}
 
 
@@ -161,6 +152,8 @@ def learn_alone(
             "trials": play.trials,
             "wall_s": round(time.perf_counter() - t0, 1),
             "searches": play.searches.get(name, []),
+            # the kept primitive's check rate from each condition (gated skills)
+            "primitive_rates": {c: r for c, (_, r) in explored.primitives.get(name, {}).items()},
             **parameters_entry(theta),
         }
     out[at] = ends(cfg, play, name, theta, runs, where)

@@ -96,7 +96,10 @@ def main() -> None:
         "by_size": out,
         "study_provenance": {k: v for k, v in summary["provenance"].items() if k != "config"},
     }
-    path = args.out or RESULTS / f"study_subsets_{args.summary.parent.name}.json"
+    # Beside the study's own results: results/seeds10-19/compare_paper -> results/seeds10-19/.
+    group, results = args.summary.resolve().parent.parent, RESULTS.resolve()
+    folder = group if results in [group, *group.parents] else RESULTS
+    path = args.out or folder / f"study_subsets_{args.summary.parent.name}.json"
     path.write_text(json.dumps(result, indent=1) + "\n")
     print(f"wrote {path}")
 

@@ -12,7 +12,7 @@ every condition, as the search evaluates it).
 
     python benchmarks/trial_profile.py [--trials 64] [--workers 2] [--set KEY=VALUE] [--out FILE]
 
-Writes benchmarks/results/trial_profile.json.
+Writes benchmarks/results/speed/trial_profile.json.
 """
 
 from __future__ import annotations
@@ -131,7 +131,7 @@ def main() -> None:
         },
         "provenance": provenance(cfg),
     }
-    out = result_path(args, "trial_profile")
+    out = result_path(args, "speed/trial_profile")
     write_result(out, result)
 
 

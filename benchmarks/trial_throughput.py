@@ -1,6 +1,6 @@
 """Trial throughput: a representative mix of 5 s trials (scripted pushes that move the toy and
 exploratory sweeps that mostly miss it, each with the before/after eye and change images), on
-1 and on 2 spawned worker processes. Writes benchmarks/results/trial_throughput.json.
+1 and on 2 spawned worker processes. Writes benchmarks/results/speed/trial_throughput.json.
 
     python benchmarks/trial_throughput.py [--trials 60] [--reps 3] [--set KEY=VALUE] [--out FILE]
 """
@@ -99,7 +99,7 @@ def main() -> None:
         "runs": runs,
         **provenance(cfg),
     }
-    out = result_path(args, "trial_throughput")
+    out = result_path(args, "speed/trial_throughput")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"trials/s: 1 worker {best[1]}, 2 workers {best[2]}, speed-up {result['speedup_2_vs_1']}")

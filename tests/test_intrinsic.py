@@ -16,7 +16,8 @@ from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.free_play import FreePlay
 from tooluse_cli.phases.free_play.competence import check_hits, competence_score
 from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
-from tooluse_cli.phases.free_play.search import choose, learn
+from tooluse_cli.phases.free_play.learn import learn
+from tooluse_cli.phases.free_play.search import choose
 from tooluse_cli.plugins import resolve_detectors
 from tooluse_cli.report import explore_summary
 
@@ -353,7 +354,8 @@ def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_librar
         with Recording(cfg) as ex:
             ex.starts = []
             fp = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
-            fp.learn(
+            learn(
+                fp,
                 fp.tasks["S"],
                 [serial_library.skills["S"].theta],
                 list(fp.states),

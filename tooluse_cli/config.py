@@ -324,6 +324,33 @@ class SearchConfig(_Section):
     # origin); the sigmas are per direction. 0: every parameter (7 x n_basis weights and the
     # goal). R and P, with `learning.extrinsic.updates`, search every parameter.
     shape_directions: Annotated[int, Field(ge=0, le=50)] = 2
+    # PI^BB as its authors run it (docs/model.md, Motor skills), each unset = off:
+    # `incumbent`: the first sample of every update is the optimiser's mean (dmpbbo's
+    # first_is_mean), and the start is a final candidate, so the skill kept is never worse than
+    # its start on the final choice's fresh runs.
+    incumbent: Optional[bool] = None
+    # `blade_cm`: an event primitive refines with its sigma scaled so that a sample moves the
+    # blade this much (cm, rms over the path, from the kinematics) instead of the sigmas above.
+    blade_cm: Optional[Annotated[float, Field(gt=0, le=50)]] = None
+    # Discovery, for a primitive whose condition has not produced its event: up to
+    # `discover_updates` updates of the wide search (the sigmas above) from its own condition,
+    # until a sample produces the event; that sample is then refined. With
+    # `discover_demo`, a demonstration joins its starts first: the event's primitive from a
+    # condition where the event was produced, reached from this posture in one movement (the
+    # DMP fitted to the joint path "to that posture, then its primitive"; motor/blade.py).
+    discover_updates: Optional[Annotated[int, Field(ge=1, le=500)]] = None
+    discover_demo: Optional[bool] = None
+    # The budget a primitive needs: with `check_every`, the mean is run `check_runs` times from
+    # its condition on fresh noise every `check_every` updates (the curve of the mean), and the
+    # search stops once it reaches `learning.competence.threshold` (unless `check_stops` is
+    # false); `updates` is then the most it may spend. With `stale`, it stops once no sample
+    # has produced the event for that many updates after discovery.
+    check_every: Optional[Annotated[int, Field(ge=1, le=500)]] = None
+    check_runs: Optional[Annotated[int, Field(ge=1, le=100)]] = None
+    # false: the checks only draw the curve of the mean (their own stream: the search is the
+    # same as without them), and the search runs all its updates.
+    check_stops: Optional[bool] = None
+    stale: Optional[Annotated[int, Field(ge=1, le=500)]] = None
 
 
 class PibbConfig(_Section):

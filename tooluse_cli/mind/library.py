@@ -82,7 +82,7 @@ class SkillLibrary:
     provenance: dict[str, Any] = field(default_factory=dict)
     affordance_threshold: float = 0.5
     diverged_trials: int = 0  # trials whose physics diverged, void (phases/rollouts.run_dmp)
-    # Where the trials went: {part of free play: trials} (FreePlay.spent); they sum to trials.
+    # Where the trials went: {part of free play: trials} (Practice.spent); they sum to trials.
     trials_by_part: dict[str, int] = field(default_factory=dict)
 
     def update_afforded(self) -> None:

@@ -49,7 +49,15 @@ class PibbFactory:
 
     def create(self, theta, sigma, rng, samples, config):
         s = config.learning
-        return PIBB(theta, sigma, rng, n_samples=samples, h=s.pibb.h, decay=s.search.decay)
+        return PIBB(
+            theta,
+            sigma,
+            rng,
+            n_samples=samples,
+            h=s.pibb.h,
+            decay=s.search.decay,
+            first_is_mean=bool(s.search.incumbent),
+        )
 
 
 class RandomSearchFactory:
@@ -57,7 +65,10 @@ class RandomSearchFactory:
     description = "random search around the cheapest parameters so far (a baseline)"
 
     def create(self, theta, sigma, rng, samples, config):
-        return RandomSearch(theta, sigma, rng, samples=samples, decay=config.learning.search.decay)
+        s = config.learning.search
+        return RandomSearch(
+            theta, sigma, rng, samples=samples, decay=s.decay, first_is_mean=bool(s.incumbent)
+        )
 
 
 BUILT_IN = (PibbFactory(), RandomSearchFactory())

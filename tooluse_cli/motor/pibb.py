@@ -12,14 +12,24 @@ class GaussianSearch:
     """What a Gaussian-perturbation optimiser shares (motor/optimisers.py): K samples
     theta_k = theta + eps_k around its centre, eps_k ~ N(0, diag(sigma^2)), the cheapest told so
     far (`best_theta`, `best_cost`), sigma decayed by `decay` per update; a subclass says where
-    the centre goes (`_move`)."""
+    the centre goes (`_move`). With `first_is_mean` the first sample is the centre itself (eps
+    = 0, as dmpbbo's PI^BB runs it): the mean is run and weighed beside its perturbations every
+    update, so the centre cannot leave a good incumbent for samples that are all worse."""
 
     def __init__(
-        self, theta: np.ndarray, sigma: np.ndarray | float, rng, *, samples: int, decay: float
+        self,
+        theta: np.ndarray,
+        sigma: np.ndarray | float,
+        rng,
+        *,
+        samples: int,
+        decay: float,
+        first_is_mean: bool = False,
     ):
         self.theta = np.asarray(theta, float).copy()
         self.sigma = np.broadcast_to(np.asarray(sigma, float), self.theta.shape).copy()
         self.rng, self.samples, self.decay = rng, samples, decay
+        self.first_is_mean = first_is_mean
         self.best_theta, self.best_cost = self.theta.copy(), np.inf
         self._samples: np.ndarray | None = None
 
@@ -31,6 +41,8 @@ class GaussianSearch:
     def ask(self) -> np.ndarray:
         """The K parameter vectors to evaluate next, (K, D)."""
         eps = self.rng.standard_normal((self.samples, self.theta.size)) * self.sigma
+        if self.first_is_mean:
+            eps[0] = 0.0
         self._samples = self.theta + eps
         return self._samples
 
@@ -63,8 +75,11 @@ class PIBB(GaussianSearch):
         n_samples: int = 8,
         h: float = 10.0,
         decay: float = 0.9,
+        first_is_mean: bool = False,
     ):
-        super().__init__(theta, sigma, rng, samples=n_samples, decay=decay)
+        super().__init__(
+            theta, sigma, rng, samples=n_samples, decay=decay, first_is_mean=first_is_mean
+        )
         self.h = h
 
     def _move(self, costs: np.ndarray, samples: np.ndarray) -> np.ndarray:

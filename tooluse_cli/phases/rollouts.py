@@ -135,7 +135,7 @@ def repeated_jobs(
     condition by condition. Run k from the i-th condition draws its noise from its own stream
     (*key, i, k), so a rate does not depend on the workers or on the other runs, nor on how
     many of them are made: `which` {condition: run indices} makes only those (a curtailed
-    check, FreePlay.competence)."""
+    check, free_play.competence)."""
     which = which if which is not None else {c: range(runs) for c in states}
     return [
         skill_job(name, theta, st, st.posture, np.random.default_rng([*key, i, k]), learning)

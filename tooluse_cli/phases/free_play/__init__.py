@@ -5,8 +5,8 @@ order `FreePlay.run` calls them:
    detectors, and a novel event goes to
 2. `focus`: the event focus learns the event's skill (one primitive per initial posture), checks
    it with `competence` and inhibits the event once it is competent or out of refocuses;
-   every skill is learned by `search` (PI^BB's loop, from the best of the actions that produced
-   the event);
+   every skill is learned by `learn`, which ties its practice to `search` (PI^BB's loop, from
+   the best of the actions that produced the event);
 3. `extrinsic`: R and P, from exploration's best random actions and the experimenter's reward;
 4. `affordances`: every skill's noisy runs from every condition and from where the event skills
    leave the scene, which `play` fits affordances and forward models to.

@@ -11,7 +11,7 @@ import numpy as np
 from tooluse_cli import events
 from tooluse_cli.errors import ConfigError
 from tooluse_cli.motor import GatedPrimitives
-from tooluse_cli.phases.free_play.search import learn
+from tooluse_cli.phases.free_play.learn import learn
 from tooluse_cli.phases.rollouts import name_code, start_view
 
 if TYPE_CHECKING:

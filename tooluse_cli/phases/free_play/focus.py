@@ -12,8 +12,10 @@ import numpy as np
 
 from tooluse_cli import events
 from tooluse_cli.motor import GatedPrimitives
+from tooluse_cli.motor.blade import demonstration
 from tooluse_cli.phases.free_play.competence import competence, competence_score
-from tooluse_cli.phases.free_play.search import learn
+from tooluse_cli.phases.free_play.learn import learn
+from tooluse_cli.phases.rollouts import dmp_of
 
 if TYPE_CHECKING:
     from tooluse_cli.phases.free_play.practice import Practice
@@ -119,12 +121,31 @@ class EventFocus:
         task, kept = play.tasks[name], self.primitives.setdefault(name, {})
         todo = [c for c in play.states if c not in kept or kept[c][1] < L.competence.threshold]
         new = {}
-        for c in todo:
-            own = [th for th, seen in actions if seen == c]
+        # Where the event has been produced: by an action from there, or by its kept primitive.
+        seen = {c for *_, c in self.producers.get(name, [])} | {c for _, c in actions}
+        seen |= {c for c, (_, rate) in kept.items() if rate > 0}
+        # With demonstrations, the conditions that produced the event first: their primitives
+        # show the others the way (`learning.search.discover_demo`).
+        order = sorted(todo, key=lambda c: c not in seen) if L.search.discover_demo else todo
+        for c in order:
+            own = [th for th, where in actions if where == c]
             starts = ([kept[c][0]] if c in kept else []) + (own or [th for th, _ in actions])
+            if c not in seen and L.search.discover_demo:
+                starts = (
+                    self.demonstrations(c, {**{d: th for d, (th, _) in kept.items()}, **new}, seen)
+                    + starts
+                )
             runs = [c] * (1 + (L.focus.repeats if own else 0))
             new[c] = learn(
-                play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
+                play,
+                task,
+                starts,
+                runs,
+                L.search.updates,
+                attempt=attempt,
+                event=True,
+                primitive=c,
+                discover=c not in seen,
             )
         gate = self.gate({**{c: th for c, (th, _) in kept.items()}, **new})
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
@@ -146,6 +167,16 @@ class EventFocus:
         if best >= L.competence.threshold or attempt >= L.competence.refocus_limit:
             self.inhibited.add(name)
         return best
+
+    def demonstrations(self, c: str, primitives: dict[str, np.ndarray], seen: set[str]) -> list:
+        """The event's primitives of the conditions that produced it, each shown from c's
+        posture in one movement (motor/blade.demonstration): starts for c's primitive."""
+        states = self.play.states
+        return [
+            demonstration(dmp_of(self.play.cfg), states[c].posture, states[d].posture, theta)
+            for d, theta in primitives.items()
+            if d in seen and d != c
+        ]
 
     def gate(self, thetas: dict[str, np.ndarray]) -> GatedPrimitives:
         """An event skill's primitives, one per condition, gated by the conditions' postures."""

@@ -88,13 +88,15 @@ class Practice:
         part: str = "search",
         shares: list[float] | None = None,
         expand: bool = True,
+        hits: list[np.ndarray] | None = None,
     ) -> np.ndarray:
         """Mean cost of each theta over the conditions, a list that may name one several times
         (practised with motor noise, drawn from `rng`; with `learning.search.common_noise` every
         theta meets the same draw in each practice run). `shares`, if given, gets the share of
-        the runs that succeeded (a learning curve's point). A single condition is run
-        `learning.practice.single_condition_repeats` times, unless `expand` is false (an event
-        primitive, whose focus spends the runs of one condition of the ungated focus)."""
+        the runs that succeeded (a learning curve's point), `hits` that share per theta. A
+        single condition is run `learning.practice.single_condition_repeats` times, unless
+        `expand` is false (an event primitive, whose focus spends the runs of one condition of
+        the ungated focus)."""
         if len(conditions) == 1 and expand:
             conditions = conditions * self.L.practice.single_condition_repeats
         thetas = np.asarray(thetas, float)
@@ -115,8 +117,12 @@ class Practice:
             f"{task.name}/{part}",
             return_arm=task.name in EXTRINSIC,
         )
-        if shares is not None:
-            shares.append(float(np.mean([bool(task.success(r)) for r in rs])))
+        if shares is not None or hits is not None:
+            success = np.array([bool(task.success(r)) for r in rs], float).reshape(n, runs)
+            if shares is not None:
+                shares.append(float(success.mean()))
+            if hits is not None:
+                hits.append(success.mean(1))
         return np.array([task.cost(r) for r in rs]).reshape(n, runs).mean(1)
 
     def common_noise(self, name: str) -> bool:

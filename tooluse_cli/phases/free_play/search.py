@@ -1,108 +1,60 @@
-"""Free play's skill search: `learn` ties a skill's practice (its streams, its runs) to the
-loop; the loop (`search_skill`), apart from what a trial is, makes the start choice, the
-optimiser's updates and the final choice (docs/model.md, Motor skills).
+"""Free play's skill-search loop, apart from what a trial is: the start choice, discovery, the
+optimiser's updates with the checks of its mean, and the final choice (docs/model.md, Motor
+skills).
 
-The loop knows parameter vectors and costs. `learn` hands it `evaluate(thetas, conditions,
-part) -> costs`: each theta's mean cost over practice runs from `conditions` (a list that may
-name one several times), `part` naming what the trials are for ("search": the start choice and
-the updates; "final": the candidates' repeats). The optimiser comes from a factory
-(motor/optimisers.py, or a plugin's) with its own random stream, so two optimisers learning one
-skill meet the same motor noise."""
+The loop knows parameter vectors and costs. `learn.learn` hands it `evaluate(thetas,
+conditions, part) -> costs`: each theta's mean cost over practice runs from `conditions` (a
+list that may name one several times), `part` naming what the trials are for ("search": the
+start choice and the updates; "discover": discovery's updates; "final": the candidates'
+repeats), and `fired()`: the share of each theta's runs in the last evaluation that produced
+the skill's event. The optimiser comes from a factory (motor/optimisers.py, or a plugin's) with
+its own random stream, so two optimisers learning one skill meet the same motor noise."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Callable
+from typing import Callable
 
 import numpy as np
 
-from tooluse_cli import events
 from tooluse_cli.motor import Plateau
-from tooluse_cli.motor.subspace import shape_basis, subspace_sigma
-from tooluse_cli.phases.rollouts import name_code, param_sigma
-
-if TYPE_CHECKING:
-    from tooluse_cli.phases.free_play.practice import Practice
+from tooluse_cli.motor.subspace import subspace_sigma
 
 Evaluate = Callable[[np.ndarray, list[str], str], np.ndarray]
 
 
 @dataclass
 class SearchTrace:
-    """What one search did: the mean cost of each update's samples (the learning curve) and
-    the parameter vectors evaluated with their costs."""
+    """What one search did: the mean cost of each update's samples (the learning curve), the
+    parameter vectors evaluated with their costs, the update at which discovery found the event
+    (None: not run or not found; 0: the start had produced it), the checks of the mean
+    ([(update, success share)]) and why the search stopped."""
 
     start_cost: float = np.inf
     update_costs: list[float] = field(default_factory=list)
     evaluated: list[tuple[float, np.ndarray]] = field(default_factory=list)
+    discovered: int | None = None
+    checks: list[tuple[int, float]] = field(default_factory=list)
+    stopped: str = "updates"
 
 
-def learn(
-    play: Practice,
-    task,
-    starts: list[np.ndarray],
-    conditions: list[str],
-    updates: int,
-    seen_in: list[str] | None = None,
-    attempt: int = 0,
-    samples: int | None = None,
-    draw: tuple[list[str], int] | None = None,
-    event: bool = False,
-    primitive: str | None = None,
-) -> np.ndarray:
-    """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
-    optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
-    its own streams, apart from other skills': the motor noise, the optimiser's and the draw of
-    practice starts, so two optimisers meet the same noise.
-    seen_in: the condition each start was run from when it produced the event; the updates
-    then practise the chosen start's condition `learning.focus.repeats` more times a sample.
-    draw: (pool, k): each update practises `conditions` and k of `pool`.
-    event: an event skill's focus, searched in `learning.search.shape_directions`' subspace
-    where set (R and P, with twenty updates, search every parameter).
-    primitive: the condition of an event skill's gated primitive (`learning.focus.gated`): its
-    streams are its own, and `conditions` are practised as given."""
-    code, L = name_code(task.name), play.L
-    key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
-    noise = play.stream(0x5C1, *key)
-    factory = play.optimiser()
-    sigma = param_sigma(L, L.search.weight_sigma, L.search.goal_sigma)
-    k = samples or L.search.samples
-    shares: list[float] = []
+@dataclass(frozen=True)
+class Discovery:
+    """Discovery before refinement: up to `updates` updates of a search with `sigma` (the wide
+    one), until one of its samples produces the event; that sample is then refined."""
 
-    def evaluate(thetas, conds, part):
-        curve = shares if part == "search" else None
-        return play.evaluate(task, thetas, conds, noise, part, curve, expand=primitive is None)
+    updates: int
+    sigma: np.ndarray
 
-    directions = L.search.shape_directions if event else None
-    theta, trace = search_skill(
-        lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
-        evaluate,
-        starts,
-        conditions,
-        sigma=sigma,
-        basis=shape_basis(L.dmp.n_basis, directions) if directions else None,
-        updates=updates,
-        candidates=L.final.candidates,
-        repeats=L.final.repeats,
-        focus=(seen_in, L.focus.repeats) if seen_in is not None else None,
-        draw=(*draw, play.stream(0xD7A, *key)) if draw else None,
-        patience=L.search.patience,
-        on_update=lambda u: play.progress(
-            events.SearchUpdate(task.name, u + 1, updates, play.trials)
-        ),
-    )
-    play.searches.setdefault(task.name, []).append(
-        {
-            "attempt": attempt,
-            "primitive": primitive,
-            # practice runs of each sample: what weighs this curve's points in a focus's
-            "runs": len(conditions) if primitive else None,
-            "start_share": shares[0],
-            "shares": shares[1:],
-            "costs": trace.update_costs,
-        }
-    )
-    return theta
+
+@dataclass(frozen=True)
+class Checks:
+    """The mean checked every `every` updates (and at the start) by `run(theta) -> success
+    share` on fresh runs; the search stops once a check reaches `threshold`."""
+
+    every: int
+    run: Callable[[np.ndarray], float]
+    threshold: float
 
 
 def search_skill(
@@ -111,7 +63,7 @@ def search_skill(
     starts: list[np.ndarray],
     conditions: list[str],
     *,
-    sigma: np.ndarray,
+    sigma: np.ndarray | Callable[[np.ndarray], np.ndarray],
     updates: int,
     candidates: int,
     repeats: int,
@@ -119,18 +71,28 @@ def search_skill(
     draw: tuple[list[str], int, np.random.Generator] | None = None,
     patience: int | None = None,
     basis: np.ndarray | None = None,
+    incumbent: bool = False,
+    fired: Callable[[], np.ndarray] | None = None,
+    discovery: Discovery | None = None,
+    checks: Checks | None = None,
+    stale: int | None = None,
     on_update: Callable[[int], None] = lambda u: None,
 ) -> tuple[np.ndarray, SearchTrace]:
     """Search a skill's parameters from the best of `starts`; -> (the parameters kept, trace).
 
     make_optimiser(x0, sigma): the optimiser, started from the chosen start with per-parameter
-    exploration noise `sigma`; with `basis` (B, motor/subspace.py) it searches z, theta =
-    start + B z, from z = 0 with each direction's share of `sigma`.
+    exploration noise `sigma` (or `sigma(start)`, sized where the search starts); with `basis`
+    (B, motor/subspace.py) it searches z, theta = start + B z, from z = 0 with each direction's
+    share of `sigma`.
     focus: (the condition each start produced its event in, k): the updates practise the chosen
     start's condition k more times per sample.
     draw: (pool, k, rng): each update practises `conditions` and k of `pool`, drawn from rng (the
     start and the final choice are judged on all of them).
     patience: stop once the samples' mean cost has not fallen for that many updates.
+    incumbent: the optimiser's first sample is its mean, and the start is a final candidate.
+    fired, discovery, checks, stale: with `fired`, a `discovery` from a start that has not
+    produced the event; `checks` of the mean; a stop once no sample has produced the event for
+    `stale` updates.
     candidates, repeats: the final choice (`choose`)."""
     pool, k_drawn, draw_rng = draw or ([], 0, None)
     fixed, judged = list(conditions), list(conditions) + list(pool)
@@ -142,31 +104,88 @@ def search_skill(
         seen_in, extra = focus
         judged = [seen_in[k]] * extra + judged
         fixed = [seen_in[k]] * extra + fixed
-    origin = np.asarray(starts[k], float)
-    trace.evaluated.append((trace.start_cost, origin))
-    if basis is None:
-        to_theta = lambda x: np.asarray(x, float)  # noqa: E731
-        opt = make_optimiser(origin, sigma)
-    else:
-        to_theta = lambda z: origin + np.asarray(z, float) @ basis.T  # noqa: E731
-        opt = make_optimiser(np.zeros(basis.shape[1]), subspace_sigma(basis, sigma))
-    plateau = Plateau(patience)
+    start = np.asarray(starts[k], float)
+    trace.evaluated.append((trace.start_cost, start))
+    origin = start
+    if fired is not None and fired()[k] > 0:
+        trace.discovered = 0
+    elif discovery is not None and fired is not None:
+        origin = discover(make_optimiser, evaluate, fired, start, judged, basis, discovery, trace)
+
+    def practised() -> list[str]:
+        if draw is None:
+            return judged
+        return fixed + [pool[i] for i in sorted(draw_rng.choice(len(pool), k_drawn, False))]
+
+    refine = sigma(origin) if callable(sigma) else sigma
+    to_theta, opt = _optimiser(make_optimiser, origin, refine, basis)
+    if checks is not None:
+        trace.checks.append((0, checks.run(origin)))
+    plateau, quiet = Plateau(patience), 0
     for u in range(updates):
+        if checks is not None and trace.checks[-1][1] >= checks.threshold:
+            trace.stopped = "competent"
+            break
         on_update(u)
         thetas = to_theta(opt.ask())
-        practised = (
-            judged
-            if draw is None
-            else fixed + [pool[i] for i in sorted(draw_rng.choice(len(pool), k_drawn, False))]
-        )
-        costs = np.asarray(evaluate(thetas, practised, "search"), float)
+        costs = np.asarray(evaluate(thetas, practised(), "search"), float)
         opt.tell(costs)
         trace.update_costs.append(float(costs.mean()))
         trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
-        if plateau.stalled(float(costs.mean())):  # the samples' mean cost stopped falling
+        if checks is not None and (u + 1) % checks.every == 0:
+            trace.checks.append((u + 1, checks.run(to_theta(opt.mean))))
+        quiet = 0 if fired is None or fired().max() > 0 else quiet + 1
+        if stale is not None and quiet >= stale:
+            trace.stopped = "stale"
             break
-    theta = choose(evaluate, trace.evaluated, to_theta(opt.mean), judged, candidates, repeats)
+        if plateau.stalled(float(costs.mean())):  # the samples' mean cost stopped falling
+            trace.stopped = "plateau"
+            break
+    if (
+        trace.stopped == "updates"
+        and checks is not None
+        and trace.checks[-1][1] >= checks.threshold
+    ):
+        trace.stopped = "competent"
+    others = [start] if incumbent else []
+    theta = choose(
+        evaluate, trace.evaluated, to_theta(opt.mean), judged, candidates, repeats, others
+    )
     return theta, trace
+
+
+def _optimiser(make_optimiser, origin: np.ndarray, sigma: np.ndarray, basis):
+    """(theta of the optimiser's coordinates, the optimiser) around `origin`."""
+    if basis is None:
+        return (lambda x: np.asarray(x, float)), make_optimiser(origin, sigma)
+    opt = make_optimiser(np.zeros(basis.shape[1]), subspace_sigma(basis, sigma))
+    return (lambda z: origin + np.asarray(z, float) @ basis.T), opt
+
+
+def discover(
+    make_optimiser,
+    evaluate: Evaluate,
+    fired: Callable[[], np.ndarray],
+    start: np.ndarray,
+    conditions: list[str],
+    basis,
+    discovery: Discovery,
+    trace: SearchTrace,
+) -> np.ndarray:
+    """The wide search from `start` until a sample produces the event; -> the cheapest sample
+    that produced it (its update in `trace.discovered`), or `start` when none did."""
+    to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
+    for u in range(discovery.updates):
+        thetas = to_theta(opt.ask())
+        costs = np.asarray(evaluate(thetas, conditions, "discover"), float)
+        hits = np.asarray(fired())
+        trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
+        if hits.max() > 0:
+            trace.discovered = u + 1
+            produced = np.flatnonzero(hits > 0)
+            return thetas[produced[np.argmin(costs[produced])]].copy()
+        opt.tell(costs)
+    return start
 
 
 def choose(
@@ -176,15 +195,17 @@ def choose(
     conditions: list[str],
     candidates: int,
     repeats: int,
+    others: list[np.ndarray] = (),
 ) -> np.ndarray:
     """The skill kept. Each evaluated theta was run once per condition with motor noise, so
-    the cheapest of them is partly the luckiest; the `candidates` cheapest and the optimiser's
-    mean are run `repeats` more times and the cheapest on these fresh runs is kept (0
-    candidates: the cheapest evaluated, unchecked). Each repeat is one evaluation of every
-    candidate, so with common noise the candidates of a repeat meet the same draws."""
+    the cheapest of them is partly the luckiest; the `candidates` cheapest, the optimiser's
+    mean and `others` (the start, with an incumbent) are run `repeats` more times and the
+    cheapest on these fresh runs is kept (0 candidates: the cheapest evaluated, unchecked).
+    Each repeat is one evaluation of every candidate, so with common noise the candidates of a
+    repeat meet the same draws."""
     ranked = [theta for _, theta in sorted(evaluated, key=lambda item: item[0])]
     if candidates == 0:
         return ranked[0]
-    kept = np.array(ranked[:candidates] + [np.asarray(mean, float)])
+    kept = np.array(ranked[:candidates] + [np.asarray(mean, float), *others])
     costs = np.mean([evaluate(kept, conditions, "final") for _ in range(repeats)], axis=0)
     return kept[int(np.argmin(costs))].copy()

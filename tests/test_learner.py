@@ -1,0 +1,240 @@
+"""PI^BB as its authors run it (docs/model.md, Motor skills): the incumbent, the budget a
+primitive needs, discovery, and the sigma sized at the blade. The loop's tests are numpy only;
+the last runs the tiny infant's free play."""
+
+import numpy as np
+import pytest
+
+from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
+from tooluse_cli.config import load_config
+from tooluse_cli.motor.optimisers import PibbFactory
+from tooluse_cli.phases.free_play.search import Checks, Discovery, search_skill
+
+D = 12
+
+
+def _search(evaluate, start, cfg_overrides=(), **kw):
+    cfg = load_config(overrides=list(cfg_overrides))
+    factory = PibbFactory()
+    return search_skill(
+        lambda x0, s: factory.create(x0, s, np.random.default_rng(7), 6, cfg),
+        evaluate,
+        [start],
+        ["close"],
+        sigma=np.full(D, kw.pop("sigma", 0.5)),
+        updates=kw.pop("updates", 6),
+        candidates=1,
+        repeats=2,
+        **kw,
+    )
+
+
+def _noisy_bowl(seed: int, best: np.ndarray, finals: list, unlucky_start: float = 0.0):
+    """A cost with its minimum at `best`, every call's thetas meeting one noise draw (common
+    noise), the start choice's draw `unlucky_start` off in every parameter; the final choice's
+    calls are recorded (thetas, costs)."""
+    rng, calls = np.random.default_rng(seed), []
+
+    def evaluate(thetas, conditions, part):
+        thetas = np.atleast_2d(thetas)
+        shift = rng.normal(0.0, 0.05, D) + (0 if calls else unlucky_start)  # one draw a call
+        calls.append(part)
+        costs = np.sum((thetas + shift - best) ** 2, axis=1)
+        if part == "final":
+            finals.append((thetas.copy(), costs))
+        return costs
+
+    return evaluate
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_kept_primitive_is_never_worse_than_its_start_on_the_same_draws(seed):
+    """With the incumbent the start is a final candidate: whatever the samples did, the skill
+    kept costs at most what its start costs on the final choice's fresh runs, which every
+    candidate meets alike. On a start at the optimum whose one run was unlucky, with a sigma far
+    wider than the bowl, the loop without the incumbent keeps something worse."""
+    best = np.zeros(D)
+    for incumbent in (True, False):
+        finals = []
+        kept, _ = _search(
+            _noisy_bowl(seed, best, finals, unlucky_start=0.5),
+            best.copy(),
+            ["learning.search.incumbent=true"] if incumbent else [],
+            incumbent=incumbent,
+        )
+        thetas = finals[0][0]
+        mean_costs = np.mean([costs for _, costs in finals], axis=0)
+        k = int(np.flatnonzero(np.all(thetas == kept, axis=1))[0])
+        start = [i for i, th in enumerate(thetas) if np.array_equal(th, best)]
+        if incumbent:
+            assert start and mean_costs[k] <= mean_costs[start[0]]
+        else:
+            assert not start and np.sum(kept**2) > 0
+
+
+def test_the_mean_is_the_first_sample_of_every_update_with_the_incumbent():
+    """dmpbbo's first_is_mean: each update runs the optimiser's mean beside its samples."""
+    asked = []
+    finals = []
+    bowl = _noisy_bowl(0, np.ones(D), finals)
+
+    def evaluate(thetas, conditions, part):
+        if part == "search":
+            asked.append(np.atleast_2d(thetas).copy())
+        return bowl(thetas, conditions, part)
+
+    _search(evaluate, np.zeros(D), ["learning.search.incumbent=true"], incumbent=True, updates=4)
+    updates = asked[1:]  # the first call is the start choice
+    assert len(updates) == 4
+    np.testing.assert_array_equal(updates[0][0], np.zeros(D))  # the mean at the start
+    for earlier, later in zip(updates, updates[1:]):
+        assert not np.array_equal(later[0], earlier[0])  # the mean moved with the update
+        assert not any(np.array_equal(later[0], th) for th in later[1:])
+
+
+def test_a_primitive_stops_at_its_budget_and_once_its_check_passes():
+    """With checks every two updates: a primitive whose check never passes spends its whole
+    budget (the `updates` given), one whose check passes at update 4 stops there; one whose
+    event has not fired for `stale` updates stops then."""
+    calls = []
+
+    def evaluate(thetas, conditions, part):
+        calls.append(part)
+        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)
+
+    never = Checks(2, lambda theta: 0.0, 0.8)
+    _, trace = _search(evaluate, np.ones(D), checks=never, updates=9)
+    assert calls.count("search") == 1 + 9 and trace.stopped == "updates"
+    assert [u for u, _ in trace.checks] == [0, 2, 4, 6, 8]
+
+    calls.clear()
+    shares = iter([0.1, 0.5, 0.9, 0.0])  # the start, then updates 2 and 4
+    _, trace = _search(evaluate, np.ones(D), checks=Checks(2, lambda th: next(shares), 0.8))
+    assert calls.count("search") == 1 + 4 and trace.stopped == "competent"
+
+    calls.clear()
+    fired = [np.array([1.0])]  # the start produced the event; no sample does after it
+
+    def quiet(thetas, conditions, part):
+        fired[0] = np.zeros(len(np.atleast_2d(thetas))) if part == "search" and calls else fired[0]
+        return evaluate(thetas, conditions, part)
+
+    _, trace = _search(quiet, np.ones(D), fired=lambda: fired[0], stale=3, updates=20)
+    assert calls.count("search") == 1 + 3 and trace.stopped == "stale" and trace.discovered == 0
+
+
+def test_discovery_searches_wide_until_a_sample_produces_the_event_then_refines_it():
+    """A start that has not produced the event: the wide search runs until one of its samples
+    does (here the first within 0.6 of a far target), and the refinement starts from that
+    sample; with no hit in its budget, from the start."""
+    target = np.full(D, 1.0)
+    last = {}
+
+    def evaluate(thetas, conditions, part):
+        thetas = np.atleast_2d(thetas)
+        last["hits"] = (np.linalg.norm(thetas - target, axis=1) < 1.6).astype(float)
+        last.setdefault("parts", []).append((part, thetas.copy()))
+        return np.sum((thetas - target) ** 2, axis=1)
+
+    wide = Discovery(updates=30, sigma=np.full(D, 0.6))
+    _, trace = _search(
+        evaluate,
+        np.zeros(D),
+        fired=lambda: last["hits"],
+        discovery=wide,
+        sigma=0.01,
+        updates=2,
+    )
+    assert trace.discovered is not None and trace.discovered >= 1
+    discover = [th for part, th in last["parts"] if part == "discover"]
+    near = np.linalg.norm(discover[-1] - target, axis=1)
+    found = discover[-1][np.argmin(np.where(near < 1.6, near, np.inf))]  # the cheapest hit
+    refine = [th for part, th in last["parts"] if part == "search"][1]
+    assert np.linalg.norm(refine - found, axis=1).max() < 0.1  # narrow sigma about the find
+
+    last.clear()
+    none = Discovery(updates=2, sigma=np.full(D, 1e-6))
+    _, trace = _search(
+        evaluate, np.zeros(D), fired=lambda: last["hits"], discovery=none, sigma=0.01, updates=1
+    )
+    assert trace.discovered is None
+
+
+def test_sigma_at_the_blade_scales_to_the_centimetres_asked():
+    """The refinement's sigma moves the blade the asked rms at a condition's posture, from the
+    kinematics; today's search sigma moves it about ten times the motor noise's."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.motor.blade import blade_rms, scale_at_blade
+    from tooluse_cli.phases.rollouts import dmp_of, param_sigma
+
+    cfg = load_config(profile="paper")
+    L, dmp = cfg.learning, dmp_of(cfg)
+    posture = condition_state(cfg, "far_side").posture
+    theta = np.r_[np.zeros(70), posture]
+    sigma = param_sigma(L, L.search.weight_sigma, L.search.goal_sigma)
+    scale, rms = scale_at_blade(dmp, theta, posture, sigma, 0.015, np.random.default_rng(0))
+    assert rms == pytest.approx(0.015, rel=0.05) and 0 < scale < 1
+    rng = np.random.default_rng(1)
+    wide = blade_rms(dmp, theta, posture, rng.standard_normal((32, 77)) * sigma)
+    noise = param_sigma(L, L.motor_noise.weight, L.motor_noise.goal)
+    motor = blade_rms(dmp, theta, posture, rng.standard_normal((32, 77)) * noise)
+    assert wide > 5 * motor > 0.002
+
+
+def test_a_demonstration_reaches_the_primitive_from_another_posture():
+    """The DMP fitted to "to that posture, then its primitive" from another posture ends where
+    the primitive ends (within 1 cm of blade), starting from the new posture."""
+    from tooluse_cli.bodies.state import condition_state
+    from tooluse_cli.motor.blade import blade_path, demonstration
+    from tooluse_cli.phases.rollouts import dmp_of
+
+    cfg = load_config(profile="paper")
+    dmp, rng = dmp_of(cfg), np.random.default_rng(2)
+    here = condition_state(cfg, "far_side").posture
+    there = condition_state(cfg, "close").posture
+    theta = np.r_[rng.normal(0, 0.3, 70), there + rng.normal(0, 0.05, 7)]
+    shown = demonstration(dmp, here, there, theta)
+    np.testing.assert_allclose(dmp.rollout(shown, here)[:, 0], here)
+    end = blade_path(dmp, shown, here)[0, -1] - blade_path(dmp, theta, there)[0, -1]
+    assert np.linalg.norm(end) < 0.01
+
+
+@pytest.mark.sim
+def test_discovery_runs_only_its_own_condition():
+    """In free play with discovery on, every discovery run of a primitive is from that
+    primitive's own condition, and only a condition that had not produced the event discovers."""
+    from tooluse_cli.executors import LocalExecutor
+    from tooluse_cli.phases.free_play import Exploration, FreePlay
+    from tooluse_cli.plugins import resolve_detectors
+
+    new = [
+        "learning.search.incumbent=true",
+        "learning.search.blade_cm=1.5",
+        "learning.search.discover_updates=2",
+        "learning.search.check_every=1",
+        "learning.search.check_runs=2",
+        "learning.search.updates=2",
+    ]
+    cfg = load_config(overrides=TINY + new)
+    runs = []
+    with LocalExecutor(cfg, 2) as ex:
+        play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
+        real = play.evaluate
+
+        explored = Exploration(play)
+
+        def watched(task, thetas, conditions, rng, part="search", *args, **kw):
+            # where the event had been produced when this evaluation ran
+            produced = {c for *_, c in explored.producers.get(task.name, [])}
+            runs.append((task.name, part, list(conditions), produced))
+            return real(task, thetas, conditions, rng, part, *args, **kw)
+
+        play.evaluate = watched
+        explored.run()
+    discovering = [(c, produced) for _, part, c, produced in runs if part == "discover"]
+    assert discovering, "the tiny infant's far primitives discover"
+    for conds, produced in discovering:
+        assert len(set(conds)) == 1 and conds[0] not in produced
+    for s in play.searches["S"] + play.searches["T"]:  # the curve of the mean, against trials
+        spent = [t for t, _ in s["mean_curve"]]
+        assert spent and spent == sorted(spent) and all(0 <= v <= 1 for _, v in s["mean_curve"])

@@ -1,0 +1,142 @@
+"""A skill's learning: its practice (the infant's streams and runs) tied to the search loop
+(`search.search_skill`) with the optimiser `learning.search.optimiser`, and what the search
+did kept as the skill's learning curves (`Practice.searches`)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from tooluse_cli import events
+from tooluse_cli.motor.blade import scale_at_blade
+from tooluse_cli.motor.subspace import shape_basis, subspace_sigma
+from tooluse_cli.phases.free_play.search import Checks, Discovery, search_skill
+from tooluse_cli.phases.rollouts import dmp_of, name_code, param_sigma
+
+if TYPE_CHECKING:
+    from tooluse_cli.phases.free_play.practice import Practice
+
+
+def learn(
+    play: Practice,
+    task,
+    starts: list[np.ndarray],
+    conditions: list[str],
+    updates: int,
+    seen_in: list[str] | None = None,
+    attempt: int = 0,
+    samples: int | None = None,
+    draw: tuple[list[str], int] | None = None,
+    event: bool = False,
+    primitive: str | None = None,
+    discover: bool = False,
+) -> np.ndarray:
+    """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
+    optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
+    its own streams, apart from other skills': the motor noise, the optimiser's and the draw of
+    practice starts, so two optimisers meet the same noise.
+    seen_in: the condition each start was run from when it produced the event; the updates
+    then practise the chosen start's condition `learning.focus.repeats` more times a sample.
+    draw: (pool, k): each update practises `conditions` and k of `pool`.
+    event: an event skill's focus, searched in `learning.search.shape_directions`' subspace
+    where set (R and P, with twenty updates, search every parameter).
+    primitive: the condition of an event skill's gated primitive (`learning.focus.gated`): its
+    streams are its own, `conditions` are practised as given, and the settings of PI^BB as its
+    authors run it apply (`learning.search.blade_cm`, `check_every`, `stale`, and with
+    `discover`, its condition not having produced the event, `discover_updates`)."""
+    code, L, S = name_code(task.name), play.L, play.L.search
+    key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
+    noise = play.stream(0x5C1, *key)
+    factory = play.optimiser()
+    sigma = param_sigma(L, S.weight_sigma, S.goal_sigma)
+    k = samples or S.samples
+    shares: list[float] = []
+    hits: list[np.ndarray] = []
+    t0 = play.trials
+    checked: list[tuple[int, float]] = []
+
+    def evaluate(thetas, conds, part):
+        curve = shares if part == "search" else None
+        return play.evaluate(
+            task, thetas, conds, noise, part, curve, expand=primitive is None, hits=hits
+        )
+
+    directions = S.shape_directions if event else None
+    basis = shape_basis(L.dmp.n_basis, directions) if directions else None
+    own = primitive is not None
+    posture = play.practice_states[primitive].posture if own else None
+    theta, trace = search_skill(
+        lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
+        evaluate,
+        starts,
+        conditions,
+        sigma=blade_sigma(play, sigma, posture, basis, key) if own and S.blade_cm else sigma,
+        basis=basis,
+        updates=updates,
+        candidates=L.final.candidates,
+        repeats=L.final.repeats,
+        focus=(seen_in, L.focus.repeats) if seen_in is not None else None,
+        draw=(*draw, play.stream(0xD7A, *key)) if draw else None,
+        patience=S.patience,
+        incumbent=bool(S.incumbent),
+        fired=(lambda: hits[-1]) if own else None,
+        discovery=Discovery(S.discover_updates, sigma)
+        if own and discover and S.discover_updates
+        else None,
+        checks=mean_checks(play, task, primitive, key, t0, checked)
+        if own and S.check_every
+        else None,
+        stale=S.stale if own else None,
+        on_update=lambda u: play.progress(
+            events.SearchUpdate(task.name, u + 1, updates, play.trials)
+        ),
+    )
+    record = {
+        "attempt": attempt,
+        "primitive": primitive,
+        # practice runs of each sample: what weighs this curve's points in a focus's
+        "runs": len(conditions) if primitive else None,
+        "start_share": shares[0],
+        "shares": shares[1:],
+        "costs": trace.update_costs,
+    }
+    if own and (S.check_every or S.discover_updates or S.stale):
+        # The curve of the mean: (trials this primitive had spent, its check's success share).
+        record |= {"mean_curve": checked, "discovered": trace.discovered, "stopped": trace.stopped}
+        record["trials"] = play.trials - t0
+    play.searches.setdefault(task.name, []).append(record)
+    return theta
+
+
+def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key):
+    """sigma(start): the search's sigma scaled to move the blade `learning.search.blade_cm` rms
+    from the start's path at the primitive's posture (motor/blade.py; its own stream)."""
+    dmp = dmp_of(play.cfg)
+    target = play.L.search.blade_cm / 100.0
+
+    def at(start: np.ndarray) -> np.ndarray:
+        rng = play.stream(0xB1ADE, *key)
+        per = subspace_sigma(basis, sigma) if basis is not None else sigma
+        scale, _ = scale_at_blade(dmp, start, posture, per, target, rng, basis)
+        return sigma * scale
+
+    return at
+
+
+def mean_checks(play: Practice, task, primitive: str, key, t0: int, curve: list) -> Checks:
+    """The checks of a primitive's mean: `learning.search.check_runs` runs (default 10) from its
+    condition on fresh noise (its own stream), every `check_every` updates; each point of the
+    curve of the mean goes into `curve` with the trials spent before it."""
+    S = play.L.search
+    rng = play.stream(0xC4ECC, *key)
+
+    def run(theta: np.ndarray) -> float:
+        spent, share = play.trials - t0, []
+        conds = [primitive] * (S.check_runs or 10)
+        play.evaluate(task, theta[None], conds, rng, "check", share, expand=False)
+        curve.append((spent, share[0]))
+        return share[0]
+
+    stops = S.check_stops is None or S.check_stops
+    return Checks(S.check_every, run, play.L.competence.threshold if stops else np.inf)
