@@ -30,6 +30,7 @@ import tooluse_cli  # noqa: F401  (first: it pins the portable kernels before nu
 # isort: split
 import hashlib
 import json
+import os
 import time
 from pathlib import Path
 from types import SimpleNamespace
@@ -76,7 +77,10 @@ def exploration_log(
             for n, v in watching.extrinsic_start.items()
         }
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps({"log": watching.log, "extrinsic_start": starts}))
+        # Written whole then renamed: a probe beside this one never reads half a log.
+        part = path.with_suffix(f".{os.getpid()}.part")
+        part.write_text(json.dumps({"log": watching.log, "extrinsic_start": starts}))
+        part.replace(path)
     kept = json.loads(path.read_text())
     starts = {
         n: [(c, t, np.array(th)) for c, t, th in v] for n, v in kept["extrinsic_start"].items()
@@ -220,12 +224,46 @@ def primitive_curves(rows: list[dict]) -> dict[str, list[float]]:
     return {c: np.round(np.mean(v, axis=0), 3).tolist() for c, v in by.items()}
 
 
+def mean_curves(rows: list[dict], check_runs: int | None, step: int = 40) -> dict:
+    """The curve of the mean of each gated primitive, by condition, averaged over infants: the
+    success share of its mean's check against the trials its search had spent, on a grid of
+    `step` trials, a stopped primitive keeping its last check (what it keeps). `check_runs`:
+    the checks were measurement only (`check_stops` false), so their trials are taken out."""
+    by: dict[str, list] = {}
+    for r in rows:
+        for s in r["searches"]:
+            if s["attempt"] == 0 and s.get("mean_curve"):
+                points = [
+                    (t - i * (check_runs or 0), v) for i, (t, v) in enumerate(s["mean_curve"])
+                ]
+                by.setdefault(s["primitive"], []).append(points)
+    out = {}
+    for c, curves in by.items():
+        grid = np.arange(0, max(t for pts in curves for t, _ in pts) + step, step)
+        values = [
+            [next((v for t, v in reversed(pts) if t <= g), pts[0][1]) for g in grid]
+            for pts in curves
+        ]
+        out[c] = {"trials": grid.tolist(), "share": np.round(np.mean(values, 0), 3).tolist()}
+    return out
+
+
+def far_competent(rows: list[dict]) -> float | None:
+    """The far primitives kept competent (check rate >= 0.8), on average over the infants."""
+    counts = [
+        sum(rate >= 0.8 for c, rate in r["primitive_rates"].items() if c != "close")
+        for r in rows
+        if "primitive_rates" in r
+    ]
+    return round(float(np.mean(counts)), 2) if counts else None
+
+
 def ends_key(cfg, where: str) -> str:
     """A result's key for what skills leave from `where`: "far" for the lab's far posture."""
     return "far" if where == cfg.lab_far_condition else where
 
 
-def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
+def summary(infants: dict, skills: list[str], at: str = "far", measured_checks=None) -> dict:
     out = {}
     for name in skills:
         rows = [v[name] for v in infants.values() if v[name]["found"]]
@@ -241,8 +279,26 @@ def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
             "then_R_0.7": sum(p >= 0.7 for p in pairs) if pairs else None,
             "first_focus_curve": np.round(curve, 3).tolist(),
             "first_focus_curve_by_primitive": primitive_curves(rows),
+            "far_primitives_competent": far_competent(rows),
+            "mean_curve_by_primitive": mean_curves(rows, measured_checks),
         }
     return out
+
+
+def measured_checks(cfg) -> int | None:
+    """The check runs of a result whose checks only measured (`check_stops` false)."""
+    S = cfg.learning.search
+    return (S.check_runs or 10) if S.check_every and S.check_stops is False else None
+
+
+def resummarised(result: dict) -> dict:
+    """A result's summary made anew from its infants by today's `summary` (its resolved
+    config from its provenance): files made before a summary field existed get it."""
+    from tooluse_cli.config import Config
+
+    cfg = Config.model_validate(result["provenance"]["config"])
+    skills = sorted(result["summary"])
+    return summary(result["infants"], skills, result.get("at", "far"), measured_checks(cfg))
 
 
 def plot(files: list[Path], figure: Path) -> None:
@@ -252,13 +308,21 @@ def plot(files: list[Path], figure: Path) -> None:
     import matplotlib.pyplot as plt
 
     results = [json.loads(f.read_text()) for f in files]
+    for r in results:
+        r["summary"] = resummarised(r)
     skills = sorted({s for r in results for s in r["summary"]})
     gated = [
         (f, r)
         for f, r in zip(files, results)
         if any(r["summary"][n].get("first_focus_curve_by_primitive") for n in r["summary"])
     ]
-    rows = 1 + len(gated)  # the focus curves, then each gated result's curves by primitive
+    means = [
+        (f, r)
+        for f, r in zip(files, results)
+        if any(r["summary"][n].get("mean_curve_by_primitive") for n in r["summary"])
+    ]
+    # the focus curves, each gated result's curves by primitive, then the curves of the mean
+    rows = 1 + len(gated) + bool(means)
     fig, axes = plt.subplots(
         rows, len(skills), figsize=(4.6 * len(skills), 4.2 * rows + 1.2), squeeze=False
     )
@@ -289,6 +353,20 @@ def plot(files: list[Path], figure: Path) -> None:
             )
             ax.set_ylim(0, None)
             ax.legend(fontsize=7)
+    styles = ["-", "--", ":", "-."]
+    for ax, name in zip(axes[-1] if means else [], skills):
+        for (f, r), style in zip(means, styles):
+            by = r["summary"].get(name, {}).get("mean_curve_by_primitive", {})
+            for k, (condition, curve) in enumerate(sorted(by.items())):
+                label = f"{r.get('label') or f.stem}: {condition}"
+                ax.plot(curve["trials"], curve["share"], style, color=f"C{k}", label=label)
+        ax.set(
+            title=f"{name}: the kept primitive's mean, on fresh runs",
+            xlabel="trials its search had spent",
+            ylabel="success share of its check",
+        )
+        ax.set_ylim(0, 1)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure, dpi=120)
@@ -303,8 +381,8 @@ def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
     >= 0.7, skill then R >= 0.7 (where measured), trials."""
     rows = [
         "| setting | skill | competent >= 0.8 | from | event >= 0.7 | blade behind >= 0.7 "
-        "| then R >= 0.7 | trials a skill |",
-        "|---|---|---|---|---|---|---|---|",
+        "| then R >= 0.7 | far primitives >= 0.8 | trials a skill |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for f, r in zip(files, results):
         n, at = len(r["seeds"]), r.get("at", "far")
@@ -316,7 +394,7 @@ def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
             rows.append(
                 f"| {r.get('label') or f.stem} | {name} | {s['competent_0.8']} of {n} | {at} "
                 f"| {s[f'{at}_event_0.7']} of {n} | {s[f'{at}_blade_behind_0.7']} of {n} | {pair} "
-                f"| {s['mean_trials']:.0f} |"
+                f"| {s.get('far_primitives_competent') or '-'} of 3 | {s['mean_trials']:.0f} |"
             )
     return "\n".join(rows)
 
@@ -389,7 +467,7 @@ def main() -> None:
         "from": where,
         "at": at,  # the key of what the skills leave from there
         "wall_s": round(time.perf_counter() - t0, 1),
-        "summary": summary(infants, skills, at),
+        "summary": summary(infants, skills, at, measured_checks(cfg)),
         "infants": infants,
         "provenance": provenance(cfg),
     }

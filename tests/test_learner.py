@@ -202,7 +202,8 @@ def test_a_demonstration_reaches_the_primitive_from_another_posture():
 @pytest.mark.sim
 def test_discovery_runs_only_its_own_condition():
     """In free play with discovery on, every discovery run of a primitive is from that
-    primitive's own condition, and only a condition that had not produced the event discovers."""
+    primitive's own condition, and a primitive whose start's runs produced the event does not
+    discover."""
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
@@ -224,17 +225,17 @@ def test_discovery_runs_only_its_own_condition():
         explored = Exploration(play)
 
         def watched(task, thetas, conditions, rng, part="search", *args, **kw):
-            # where the event had been produced when this evaluation ran
-            produced = {c for *_, c in explored.producers.get(task.name, [])}
-            runs.append((task.name, part, list(conditions), produced))
+            runs.append((task.name, part, list(conditions), None))
             return real(task, thetas, conditions, rng, part, *args, **kw)
 
         play.evaluate = watched
         explored.run()
-    discovering = [(c, produced) for _, part, c, produced in runs if part == "discover"]
+    discovering = [(n, c) for n, part, c, _ in runs if part == "discover"]
     assert discovering, "the tiny infant's far primitives discover"
-    for conds, produced in discovering:
-        assert len(set(conds)) == 1 and conds[0] not in produced
+    for name, conds in discovering:
+        assert len(set(conds)) == 1  # its own condition, alone
+        found = [s["discovered"] for s in play.searches[name] if s["primitive"] == conds[0]]
+        assert 0 not in found  # and only where the start's own runs had not produced the event
     for s in play.searches["S"] + play.searches["T"]:  # the curve of the mean, against trials
         spent = [t for t, _ in s["mean_curve"]]
         assert spent and spent == sorted(spent) and all(0 <= v <= 1 for _, v in s["mean_curve"])

@@ -145,7 +145,6 @@ class EventFocus:
                 attempt=attempt,
                 event=True,
                 primitive=c,
-                discover=c not in seen,
             )
         gate = self.gate({**{c: th for c, (th, _) in kept.items()}, **new})
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it

@@ -30,7 +30,6 @@ def learn(
     draw: tuple[list[str], int] | None = None,
     event: bool = False,
     primitive: str | None = None,
-    discover: bool = False,
 ) -> np.ndarray:
     """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
     optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
@@ -43,8 +42,8 @@ def learn(
     where set (R and P, with twenty updates, search every parameter).
     primitive: the condition of an event skill's gated primitive (`learning.focus.gated`): its
     streams are its own, `conditions` are practised as given, and the settings of PI^BB as its
-    authors run it apply (`learning.search.blade_cm`, `check_every`, `stale`, and with
-    `discover`, its condition not having produced the event, `discover_updates`)."""
+    authors run it apply (`learning.search.blade_cm`, `check_every`, `stale`, and
+    `discover_updates` where the chosen start's practice runs have not produced the event)."""
     code, L, S = name_code(task.name), play.L, play.L.search
     key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
     noise = play.stream(0x5C1, *key)
@@ -81,9 +80,7 @@ def learn(
         patience=S.patience,
         incumbent=bool(S.incumbent),
         fired=(lambda: hits[-1]) if own else None,
-        discovery=Discovery(S.discover_updates, sigma)
-        if own and discover and S.discover_updates
-        else None,
+        discovery=Discovery(S.discover_updates, sigma) if own and S.discover_updates else None,
         checks=mean_checks(play, task, primitive, key, t0, checked)
         if own and S.check_every
         else None,
