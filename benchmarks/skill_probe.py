@@ -460,6 +460,21 @@ def main() -> None:
             }
             what = f"competence, {at} blade behind" + (", then R" if r is not None else "")
             print(f"seed {seed}: ({what}) {got}", flush=True)
+            for n in skills:
+                rates = infants[seed][n].get("primitive_rates")
+                if rates:  # each primitive's check rate, and its search's trials
+                    spent = {
+                        s["primitive"]: s.get("trials")
+                        for s in infants[seed][n]["searches"]
+                        if s.get("primitive")
+                    }
+                    print(
+                        f"  {n}: "
+                        + ", ".join(
+                            f"{c} {v:.2f} ({spent.get(c)} trials)" for c, v in rates.items()
+                        ),
+                        flush=True,
+                    )
     result = {
         "label": args.label,
         "seeds": seeds,

@@ -332,14 +332,18 @@ class SearchConfig(_Section):
     # `blade_cm`: an event primitive refines with its sigma scaled so that a sample moves the
     # blade this much (cm, rms over the path, from the kinematics) instead of the sigmas above.
     blade_cm: Optional[Annotated[float, Field(gt=0, le=50)]] = None
-    # Discovery, for a primitive whose condition has not produced its event: up to
-    # `discover_updates` updates of the wide search (the sigmas above) from its own condition,
-    # until a sample produces the event; that sample is then refined. With
-    # `discover_demo`, a demonstration joins its starts first: the event's primitive from a
-    # condition where the event was produced, reached from this posture in one movement (the
-    # DMP fitted to the joint path "to that posture, then its primitive"; motor/blade.py).
+    # Discovery, for a primitive whose chosen start's own practice runs have not produced its
+    # event: up to `discover_updates` updates of the wide search (the sigmas above) from its own
+    # condition, until it has found the event (`discover_share`). With `discover_demo`, a
+    # demonstration joins its starts first: the event's primitive from a condition where the
+    # event was produced, reached from this posture in one movement (the DMP fitted to the
+    # joint path "to that posture, then its primitive"; motor/blade.py).
     discover_updates: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     discover_demo: Optional[bool] = None
+    # With `check_every`, discovery ends once its mean produces the event in this share of a
+    # check's runs (unset: 0.2), and refinement starts from that mean; without checks, at the
+    # first sample that produces it.
+    discover_share: Optional[Annotated[float, Field(gt=0, le=1)]] = None
     # The budget a primitive needs: with `check_every`, the mean is run `check_runs` times from
     # its condition on fresh noise every `check_every` updates (the curve of the mean), and the
     # search stops once it reaches `learning.competence.threshold` (unless `check_stops` is

@@ -11,7 +11,9 @@ theta the start (D,), sigma per-parameter exploration noise (D,), rng its own ra
     ask() -> (samples, D)   the parameter vectors to evaluate next,
     tell(costs)             their mean costs (samples,), lower is better,
     mean -> (D,)            its current estimate (a final candidate of the loop),
-    samples                 how many vectors an ask returns (its budget per update)."""
+    samples                 how many vectors an ask returns (its budget per update).
+With `learning.search.incumbent` the first vector of every ask is to be the optimiser's mean
+(the built-ins read it from the config): the loop counts it as the incumbent's run."""
 
 from __future__ import annotations
 

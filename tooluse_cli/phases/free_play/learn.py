@@ -80,7 +80,9 @@ def learn(
         patience=S.patience,
         incumbent=bool(S.incumbent),
         fired=(lambda: hits[-1]) if own else None,
-        discovery=Discovery(S.discover_updates, sigma) if own and S.discover_updates else None,
+        discovery=Discovery(S.discover_updates, sigma, S.discover_share or 0.2)
+        if own and S.discover_updates
+        else None,
         checks=mean_checks(play, task, primitive, key, t0, checked)
         if own and S.check_every
         else None,

@@ -41,10 +41,13 @@ class SearchTrace:
 @dataclass(frozen=True)
 class Discovery:
     """Discovery before refinement: up to `updates` updates of a search with `sigma` (the wide
-    one), until one of its samples produces the event; that sample is then refined."""
+    one) until it has found the event: with checks of the mean, once its mean produces the
+    event in `share` of a check's fresh runs (the mean is then refined); without, once a sample
+    produces it (that sample is then refined)."""
 
     updates: int
     sigma: np.ndarray
+    share: float = 0.2
 
 
 @dataclass(frozen=True)
@@ -110,7 +113,9 @@ def search_skill(
     if fired is not None and fired()[k] > 0:
         trace.discovered = 0
     elif discovery is not None and fired is not None:
-        origin = discover(make_optimiser, evaluate, fired, start, judged, basis, discovery, trace)
+        origin = discover(
+            make_optimiser, evaluate, fired, start, judged, basis, discovery, trace, checks
+        )
 
     def practised() -> list[str]:
         if draw is None:
@@ -119,7 +124,7 @@ def search_skill(
 
     refine = sigma(origin) if callable(sigma) else sigma
     to_theta, opt = _optimiser(make_optimiser, origin, refine, basis)
-    if checks is not None:
+    if checks is not None and not (trace.discovered and trace.checks):  # else just checked
         trace.checks.append((0, checks.run(origin)))
     plateau, quiet = Plateau(patience), 0
     for u in range(updates):
@@ -171,20 +176,29 @@ def discover(
     basis,
     discovery: Discovery,
     trace: SearchTrace,
+    checks: Checks | None = None,
 ) -> np.ndarray:
-    """The wide search from `start` until a sample produces the event; -> the cheapest sample
-    that produced it (its update in `trace.discovered`), or `start` when none did."""
+    """The wide search from `start` until it has found the event (`Discovery`); -> where
+    refinement starts: the mean that passed its check, or the cheapest sample that produced the
+    event (its update in `trace.discovered`); `start` when discovery found nothing."""
     to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
     for u in range(discovery.updates):
         thetas = to_theta(opt.ask())
         costs = np.asarray(evaluate(thetas, conditions, "discover"), float)
         hits = np.asarray(fired())
         trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
-        if hits.max() > 0:
+        opt.tell(costs)
+        if checks is None and hits.max() > 0:
             trace.discovered = u + 1
             produced = np.flatnonzero(hits > 0)
             return thetas[produced[np.argmin(costs[produced])]].copy()
-        opt.tell(costs)
+        if checks is not None and (u + 1) % checks.every == 0:
+            mean = to_theta(opt.mean)
+            share = checks.run(mean)
+            trace.checks.append((-(u + 1), share))  # discovery's checks: negative updates
+            if share >= discovery.share:
+                trace.discovered = u + 1
+                return mean
     return start
 
 
