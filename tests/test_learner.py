@@ -239,3 +239,17 @@ def test_discovery_runs_only_its_own_condition():
     for s in play.searches["S"] + play.searches["T"]:  # the curve of the mean, against trials
         spent = [t for t, _ in s["mean_curve"]]
         assert spent and spent == sorted(spent) and all(0 <= v <= 1 for _, v in s["mean_curve"])
+
+
+def test_with_checks_the_kept_primitive_is_the_best_checked_never_worse_than_its_start():
+    """With checks (all on the same draws), the skill kept is the checked theta with the highest
+    share: a search whose mean only got worse keeps its start, whatever the costs say."""
+    start = np.full(D, 3.0)
+    shares = iter([0.5, 0.3, 0.1, 0.0])  # the start, then updates 2, 4, 6
+
+    def evaluate(thetas, conditions, part):
+        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)  # the cost falls towards 0
+
+    kept, trace = _search(evaluate, start, checks=Checks(2, lambda th: next(shares), 0.8))
+    np.testing.assert_array_equal(kept, start)
+    assert [s for _, s in trace.checks] == [0.5, 0.3, 0.1, 0.0]

@@ -125,14 +125,15 @@ def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key):
 
 def mean_checks(play: Practice, task, primitive: str, key, t0: int, curve: list) -> Checks:
     """The checks of a primitive's mean: `learning.search.check_runs` runs (default 10) from its
-    condition on fresh noise (its own stream), every `check_every` updates; each point of the
-    curve of the mean goes into `curve` with the trials spent before it."""
+    condition on fresh noise (its own stream, the same draws at every check, so that checks
+    compare), every `check_every` updates; each point of the curve of the mean goes into
+    `curve` with the trials spent before it."""
     S = play.L.search
-    rng = play.stream(0xC4ECC, *key)
 
     def run(theta: np.ndarray) -> float:
         spent, share = play.trials - t0, []
         conds = [primitive] * (S.check_runs or 10)
+        rng = play.stream(0xC4ECC, *key)  # the same draws every check: checks compare
         play.evaluate(task, theta[None], conds, rng, "check", share, expand=False)
         curve.append((spent, share[0]))
         return share[0]

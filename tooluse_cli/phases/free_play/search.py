@@ -35,6 +35,7 @@ class SearchTrace:
     evaluated: list[tuple[float, np.ndarray]] = field(default_factory=list)
     discovered: int | None = None
     checks: list[tuple[int, float]] = field(default_factory=list)
+    checked: list[np.ndarray] = field(default_factory=list)  # the theta of each check
     stopped: str = "updates"
 
 
@@ -53,7 +54,8 @@ class Discovery:
 @dataclass(frozen=True)
 class Checks:
     """The mean checked every `every` updates (and at the start) by `run(theta) -> success
-    share` on fresh runs; the search stops once a check reaches `threshold`."""
+    share` on fresh runs, the same draws every check; the search stops once a check reaches
+    `threshold`, and keeps the best checked (`kept_by_checks`)."""
 
     every: int
     run: Callable[[np.ndarray], float]
@@ -125,7 +127,7 @@ def search_skill(
     refine = sigma(origin) if callable(sigma) else sigma
     to_theta, opt = _optimiser(make_optimiser, origin, refine, basis)
     if checks is not None and not (trace.discovered and trace.checks):  # else just checked
-        trace.checks.append((0, checks.run(origin)))
+        check(trace, checks, 0, origin)
     plateau, quiet = Plateau(patience), 0
     for u in range(updates):
         if checks is not None and trace.checks[-1][1] >= checks.threshold:
@@ -138,7 +140,7 @@ def search_skill(
         trace.update_costs.append(float(costs.mean()))
         trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
         if checks is not None and (u + 1) % checks.every == 0:
-            trace.checks.append((u + 1, checks.run(to_theta(opt.mean))))
+            check(trace, checks, u + 1, to_theta(opt.mean))
         quiet = 0 if fired is None or fired().max() > 0 else quiet + 1
         if stale is not None and quiet >= stale:
             trace.stopped = "stale"
@@ -152,11 +154,30 @@ def search_skill(
         and trace.checks[-1][1] >= checks.threshold
     ):
         trace.stopped = "competent"
+    if checks is not None and np.isfinite(checks.threshold):  # not measurement only: the best
+        return kept_by_checks(trace).copy(), trace  # of the checks, all on the same fresh draws
     others = [start] if incumbent else []
     theta = choose(
         evaluate, trace.evaluated, to_theta(opt.mean), judged, candidates, repeats, others
     )
     return theta, trace
+
+
+def kept_by_checks(trace: SearchTrace) -> np.ndarray:
+    """With checks, the skill kept is the checked mean (or start) with the highest success share,
+    the latest of equals: the checks run every candidate on the same fresh draws, so it is never
+    worse there than the start, and the final choice by cost (which the gap shapes) cannot undo
+    a check's verdict on the event."""
+    best = max(range(len(trace.checks)), key=lambda i: (trace.checks[i][1], i))
+    return trace.checked[best]
+
+
+def check(trace: SearchTrace, checks: Checks, update: int, theta: np.ndarray) -> float:
+    """Check `theta` (a mean, or the start) and keep the check in the trace; -> its share."""
+    share = checks.run(theta)
+    trace.checks.append((update, share))
+    trace.checked.append(np.asarray(theta, float).copy())
+    return share
 
 
 def _optimiser(make_optimiser, origin: np.ndarray, sigma: np.ndarray, basis):
@@ -194,8 +215,7 @@ def discover(
             return thetas[produced[np.argmin(costs[produced])]].copy()
         if checks is not None and (u + 1) % checks.every == 0:
             mean = to_theta(opt.mean)
-            share = checks.run(mean)
-            trace.checks.append((-(u + 1), share))  # discovery's checks: negative updates
+            share = check(trace, checks, -(u + 1), mean)  # discovery's: negative updates
             if share >= discovery.share:
                 trace.discovered = u + 1
                 return mean
