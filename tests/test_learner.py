@@ -225,17 +225,18 @@ def test_discovery_runs_only_its_own_condition():
         explored = Exploration(play)
 
         def watched(task, thetas, conditions, rng, part="search", *args, **kw):
-            runs.append((task.name, part, list(conditions), None))
+            # which of the skill's searches this is: the ones before it have been recorded
+            runs.append((task.name, part, list(conditions), len(play.searches.get(task.name, []))))
             return real(task, thetas, conditions, rng, part, *args, **kw)
 
         play.evaluate = watched
         explored.run()
-    discovering = [(n, c) for n, part, c, _ in runs if part == "discover"]
+    discovering = [(n, c, i) for n, part, c, i in runs if part == "discover"]
     assert discovering, "the tiny infant's far primitives discover"
-    for name, conds in discovering:
-        assert len(set(conds)) == 1  # its own condition, alone
-        found = [s["discovered"] for s in play.searches[name] if s["primitive"] == conds[0]]
-        assert 0 not in found  # and only where the start's own runs had not produced the event
+    for name, conds, i in discovering:
+        search = play.searches[name][i]
+        assert set(conds) == {search["primitive"]}  # its own condition, alone
+        assert search["discovered"] != 0  # only where the start's own runs had not produced it
     for s in play.searches["S"] + play.searches["T"]:  # the curve of the mean, against trials
         spent = [t for t, _ in s["mean_curve"]]
         assert spent and spent == sorted(spent) and all(0 <= v <= 1 for _, v in s["mean_curve"])
