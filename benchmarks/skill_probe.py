@@ -221,7 +221,7 @@ def primitive_curves(rows: list[dict]) -> dict[str, list[float]]:
         for s in r["searches"]:
             if s["attempt"] == 0 and s.get("primitive"):
                 by.setdefault(s["primitive"], []).append([s["start_share"], *s["shares"]])
-    return {c: np.round(np.mean(v, axis=0), 3).tolist() for c, v in by.items()}
+    return {c: np.round(ragged_mean(v), 3).tolist() for c, v in by.items()}
 
 
 def mean_curves(rows: list[dict], check_runs: int | None, step: int = 40) -> dict:
@@ -258,6 +258,17 @@ def far_competent(rows: list[dict]) -> float | None:
     return round(float(np.mean(counts)), 2) if counts else None
 
 
+def ragged_mean(curves: list[list[float]]) -> list[float]:
+    """The mean of curves of different lengths (searches that stop at their own update), at each
+    point over the curves that reach it."""
+    if not curves:
+        return []
+    padded = np.full((len(curves), max(map(len, curves))), np.nan)
+    for i, c in enumerate(curves):
+        padded[i, : len(c)] = c
+    return np.nanmean(padded, axis=0).tolist()
+
+
 def ends_key(cfg, where: str) -> str:
     """A result's key for what skills leave from `where`: "far" for the lab's far posture."""
     return "far" if where == cfg.lab_far_condition else where
@@ -269,7 +280,7 @@ def summary(infants: dict, skills: list[str], at: str = "far", measured_checks=N
         rows = [v[name] for v in infants.values() if v[name]["found"]]
         pairs = [r[at]["then_R"] for r in rows if "then_R" in r[at]]
         firsts = [focus_curve(r["searches"]) for r in rows if r["searches"]]
-        curve = np.mean(firsts, axis=0) if firsts else []
+        curve = ragged_mean(firsts)
         out[name] = {
             "found": len(rows),
             "competent_0.8": sum((r["competence"] or 0) >= 0.8 for r in rows),
@@ -297,7 +308,9 @@ def resummarised(result: dict) -> dict:
     from tooluse_cli.config import Config
 
     cfg = Config.model_validate(result["provenance"]["config"])
-    skills = sorted(result["summary"])
+    skills = sorted(
+        {n for inf in result["infants"].values() for n, v in inf.items() if isinstance(v, dict)}
+    )
     return summary(result["infants"], skills, result.get("at", "far"), measured_checks(cfg))
 
 
@@ -482,11 +495,13 @@ def main() -> None:
         "from": where,
         "at": at,  # the key of what the skills leave from there
         "wall_s": round(time.perf_counter() - t0, 1),
-        "summary": summary(infants, skills, at, measured_checks(cfg)),
+        "summary": {},
         "infants": infants,
         "provenance": provenance(cfg),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1))  # the infants first: a summary's bug loses nothing
+    result["summary"] = summary(infants, skills, at, measured_checks(cfg))
     out.write_text(json.dumps(result, indent=1))
     print(json.dumps(result["summary"], indent=1))
     print(f"wrote {out}")
