@@ -57,8 +57,9 @@ def learn(
 
     def evaluate(thetas, conds, part):
         curve = shares if part == "search" else None
+        # per-theta successes only where `fired` reads them (a primitive's search)
         return play.evaluate(
-            task, thetas, conds, noise, part, curve, expand=primitive is None, hits=hits
+            task, thetas, conds, noise, part, curve, expand=not own, hits=hits if own else None
         )
 
     directions = S.shape_directions if event else None
