@@ -63,6 +63,44 @@ def _browser():
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+def _screenshot(page, shot, tmp_path, attempts=3):
+    """Chromium's headless screenshot, judged by the file it writes: under --virtual-time-budget
+    Chromium now and then hangs before or after writing it (a known headless fault), so a hung
+    run is killed and, if it left no whole PNG, run again with a fresh profile."""
+    from PIL import Image
+
+    for attempt in range(attempts):
+        proc = subprocess.Popen(
+            [
+                _browser(),
+                "--headless=new",
+                "--no-sandbox",
+                "--use-angle=swiftshader",
+                "--enable-unsafe-swiftshader",
+                "--window-size=800,600",
+                "--virtual-time-budget=8000",
+                f"--user-data-dir={tmp_path / f'profile{attempt}'}",
+                f"--screenshot={shot}",
+                page.as_uri(),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+        try:
+            proc.wait(timeout=90)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, 9)
+            proc.wait()
+        try:
+            with Image.open(shot) as im:
+                im.load()  # a whole PNG, not one cut off by the kill
+            return
+        except (OSError, SyntaxError):
+            shot.unlink(missing_ok=True)
+    pytest.fail(f"Chromium wrote no screenshot of {page} in {attempts} tries")
+
+
 @pytest.mark.skipif(
     not _browser() and not os.environ.get("TOOLUSE_REQUIRE_BROWSER"),
     reason="no Chromium here (.ci/run installs Debian's)",
@@ -73,22 +111,7 @@ def test_the_replay_page_draws_the_scene_in_a_browser(replayed, tmp_path):
     out, _, _ = replayed
     assert _browser(), "TOOLUSE_REQUIRE_BROWSER is set but Chromium is not installed"
     shot = tmp_path / "shot.png"
-    subprocess.run(
-        [
-            _browser(),
-            "--headless=new",
-            "--no-sandbox",
-            "--use-gl=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--window-size=800,600",
-            "--virtual-time-budget=8000",
-            f"--screenshot={shot}",
-            (out / "replay.html").as_uri(),
-        ],
-        capture_output=True,
-        timeout=120,
-        check=True,
-    )
+    _screenshot(out / "replay.html", shot, tmp_path)
     a = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     r, g, b = a[..., 0], a[..., 1], a[..., 2]
     red = ((r > 150) & (g < 80) & (b < 80)).sum()  # the toy
