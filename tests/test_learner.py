@@ -254,3 +254,39 @@ def test_with_checks_the_kept_primitive_is_the_best_checked_never_worse_than_its
     kept, trace = _search(evaluate, start, checks=Checks(2, lambda th: next(shares), 0.8))
     np.testing.assert_array_equal(kept, start)
     assert [s for _, s in trace.checks] == [0.5, 0.3, 0.1, 0.0]
+
+
+@pytest.mark.sim
+def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced_the_event():
+    """With `learning.focus.per_posture`, an event produced from c makes the infant search c's
+    primitive alone, from c's runs, while c's is unsettled: each focus of exploration (a
+    competence entry of the log) is the search of its trial's condition; each primitive is
+    searched at most 1 + refocus_limit times; after exploration every posture has one."""
+    from tooluse_cli.executors import LocalExecutor
+    from tooluse_cli.phases.free_play import Exploration, FreePlay
+    from tooluse_cli.plugins import resolve_detectors
+
+    cfg = load_config(overrides=TINY + ["learning.focus.per_posture=true"])
+    practised = []
+    with LocalExecutor(cfg, 2) as ex:
+        play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
+        real = play.evaluate
+
+        def watched(task, thetas, conditions, rng, part="search", *args, **kw):
+            if part == "search":
+                practised.append((task.name, len(play.searches.get(task.name, [])), conditions))
+            return real(task, thetas, conditions, rng, part, *args, **kw)
+
+        play.evaluate = watched
+        explored = Exploration(play).run()
+    for name in TINY_DETECTORS:
+        searches = play.searches[name]
+        focused = [e["condition"] for e in explored.log if name in e.get("competence", {})]
+        assert focused, f"the tiny infant focuses on {name} during exploration"
+        assert [s["primitive"] for s in searches[: len(focused)]] == focused
+        for _, i, conditions in (p for p in practised if p[0] == name):
+            assert set(conditions) == {searches[i]["primitive"]}  # its own posture alone
+        per = [s["primitive"] for s in searches]
+        assert all(per.count(c) <= 1 + cfg.learning.competence.refocus_limit for c in per)
+        assert set(per) == set(play.states)
+        assert len(explored.learned[name][0].thetas) == len(play.states)

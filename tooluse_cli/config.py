@@ -273,6 +273,12 @@ class FocusConfig(_Section):
     # the primitive whose condition's posture is nearest the arm's (motor/gated.py, as R's).
     # false: one DMP for every condition, its cost the mean over them.
     gated: bool = True
+    # Gated primitives focused posture by posture (docs/model.md, Free play): an event produced
+    # from a condition makes the infant focus on that condition's primitive, from the actions
+    # that produced it there, until that primitive is competent or out of refocuses; a posture
+    # it was never produced from is learned after exploration from the others' actions.
+    # Unset/false: every primitive at each focus of the event, inhibited by `competence.over`.
+    per_posture: Optional[bool] = None
 
 
 class CompetenceConfig(_Section):

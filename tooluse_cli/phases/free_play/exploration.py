@@ -101,7 +101,7 @@ class Exploration(EventFocus):
             "trial": self.explored,
             "condition": c,
             "events": fired,
-            "novel": [n for n in fired if n not in self.inhibited],
+            "novel": [n for n in fired if self.novel(n, c)],
         }
         self.log.append(entry)
         for name in entry["novel"]:

@@ -43,6 +43,21 @@ class EventFocus:
         self.inhibited: set[str] = set()
         self.focuses: dict[str, list[dict[str, float]]] = {}
         self.primitives: dict[str, dict[str, tuple[np.ndarray, float]]] = {}
+        # With `learning.focus.per_posture`: each primitive's focuses so far, and the conditions
+        # whose primitive is settled (competent, or out of refocuses) {event: {condition: n}}.
+        self.tries: dict[str, dict[str, int]] = {}
+        self.settled: dict[str, set[str]] = {}
+
+    @property
+    def per_posture(self) -> bool:
+        return bool(self.L.focus.gated and self.L.focus.per_posture)
+
+    def novel(self, name: str, c: str) -> bool:
+        """Is event `name`, produced from condition `c`, novel (does it make the infant focus)?
+        Per posture, until c's primitive is settled; else until the event is inhibited."""
+        if self.per_posture:
+            return c not in self.settled.get(name, set())
+        return name not in self.inhibited
 
     def produced(self, name: str, trial: int, theta: np.ndarray, c: str) -> float | None:
         """A novel event `name` produced at `trial` by `theta` from `c`: focus on it if its time
@@ -50,6 +65,9 @@ class EventFocus:
         if name not in self.producers:
             self.play.progress(events.Focus(name, trial, self.play.trials))
         self.producers.setdefault(name, []).append((trial, theta, c))
+        if self.per_posture:
+            own = [t for t, _, where in self.producers[name] if where == c]
+            return self.focus_posture(name, c) if len(own) >= self.L.focus.starts else None
         if name in self.learned:  # not yet competent: practise again, from the better of
             return self.focus(name, [(theta, c)])  # the kept skill and this action
         if len(self.producers[name]) == self.L.focus.starts:
@@ -60,7 +78,11 @@ class EventFocus:
         """After exploration: learn the events seen fewer than `learning.focus.starts` times
         from what there is."""
         for name in self.producers:
-            if name not in self.learned:
+            if self.per_posture:  # the postures never seen producing it: from what there is
+                for c in self.play.states:
+                    if c not in self.primitives.get(name, {}):
+                        self.focus_posture(name, c)
+            elif name not in self.learned:
                 self.first_focus(name)
 
     def kept_rates(self, name: str) -> dict[str, float]:
@@ -166,6 +188,55 @@ class EventFocus:
         if best >= L.competence.threshold or attempt >= L.competence.refocus_limit:
             self.inhibited.add(name)
         return best
+
+    def focus_posture(self, name: str, c: str) -> float | None:
+        """A focus of one gated primitive (`learning.focus.per_posture`): the event produced
+        from c, c's primitive is searched from the better of the one kept for c and the
+        actions that produced the event from c (a discovery from that posture), on c's runs,
+        and checked from c alone; it is settled once competent or out of refocuses, and the
+        event inhibited once every posture's is. A posture the event was never produced from
+        is learned once after exploration, from every action that produced it (`learn_the_rest`).
+        -> the event skill's competence (`learning.competence.over`, over the primitives kept)."""
+        play, L = self.play, self.L
+        task, kept = play.tasks[name], self.primitives.setdefault(name, {})
+        tries, settled = self.tries.setdefault(name, {}), self.settled.setdefault(name, set())
+        attempt = tries.get(c, 0)
+        producers = self.producers[name]
+        own = [th for _, th, where in producers if where == c]
+        starts = ([kept[c][0]] if c in kept else []) + (own or [th for _, th, _ in producers])
+        runs = [c] * (1 + (L.focus.repeats if own else 0))
+        theta = learn(
+            play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
+        )
+        tries[c] = attempt + 1
+        first = producers[0][0]
+        if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
+            kept[c] = (theta, np.nan)
+            settled.add(c)
+            self.learned[name] = (self.gate_of(kept), first, None)
+            if settled >= set(play.states):
+                self.inhibited.add(name)
+            return None
+        rate = competence(play, task, self.gate_of({**kept, c: (theta, 0.0)}), attempt, [c])[c]
+        if c not in kept or rate > kept[c][1]:
+            kept[c] = (theta, rate)
+        if kept[c][1] >= L.competence.threshold or tries[c] > L.competence.refocus_limit or not own:
+            settled.add(c)
+        now = {d: kept[d][1] if d in kept else 0.0 for d in play.states}
+        best = competence_score(L, now)
+        self.learned[name] = (self.gate_of(kept), first, best)
+        self.focuses.setdefault(name, []).append(now)
+        if settled >= set(play.states):
+            self.inhibited.add(name)
+        return best
+
+    def gate_of(self, kept: dict[str, tuple[np.ndarray, float]]) -> GatedPrimitives:
+        """The primitives kept so far, gated by their conditions' postures (in the conditions'
+        order): from a posture without its own, the nearest one's runs."""
+        states = self.play.states
+        return GatedPrimitives.of(
+            [(st.posture, kept[c][0]) for c, st in states.items() if c in kept]
+        )
 
     def demonstrations(self, c: str, primitives: dict[str, np.ndarray], seen: set[str]) -> list:
         """The event's primitives of the conditions that produced it, each shown from c's
