@@ -123,6 +123,25 @@ def test_a_primitive_stops_at_its_budget_and_once_its_check_passes():
     assert calls.count("search") == 1 + 3 and trace.stopped == "stale" and trace.discovered == 0
 
 
+def test_a_passing_check_is_confirmed_on_fresh_runs_before_the_search_stops():
+    """With `confirm`, a check that reaches the threshold counts the mean of its two blocks of
+    runs: a lucky first block (0.9) that the second does not bear out (0.5) does not stop the
+    search; one it bears out does. Without it the first block alone stops it."""
+
+    def evaluate(thetas, conditions, part):
+        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)
+
+    lucky = Checks(2, lambda theta: 0.9, 0.8)
+    _, trace = _search(evaluate, np.ones(D), checks=lucky, updates=6)
+    assert trace.stopped == "competent" and trace.checks == [(0, 0.9)]
+    unconfirmed = Checks(2, lambda theta: 0.9, 0.8, confirm=lambda theta: 0.5)
+    _, trace = _search(evaluate, np.ones(D), checks=unconfirmed, updates=6)
+    assert trace.stopped == "updates" and [s for _, s in trace.checks] == pytest.approx([0.7] * 4)
+    borne_out = Checks(2, lambda theta: 0.9, 0.8, confirm=lambda theta: 0.8)
+    _, trace = _search(evaluate, np.ones(D), checks=borne_out, updates=6)
+    assert trace.stopped == "competent" and trace.checks == [(0, pytest.approx(0.85))]
+
+
 def test_discovery_searches_wide_until_a_sample_produces_the_event_then_refines_it():
     """A start that has not produced the event: the wide search runs until one of its samples
     does (here the first within 0.6 of a far target), and the refinement starts from that
@@ -290,3 +309,43 @@ def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced
         assert all(per.count(c) <= 1 + cfg.learning.competence.refocus_limit for c in per)
         assert set(per) == set(play.states)
         assert len(explored.learned[name][0].thetas) == len(play.states)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("foreign", [False, True])
+def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_foreign_the_rest(
+    foreign,
+):
+    """A focus of c's primitive at an occurrence from c weighs, as starts, the primitive kept
+    for c (a refocus), the actions that produced the event from c so far and, with
+    `learning.focus.foreign_starts`, those that produced it elsewhere."""
+    from tooluse_cli.executors import LocalExecutor
+    from tooluse_cli.phases.free_play import Exploration, FreePlay
+    from tooluse_cli.plugins import resolve_detectors
+
+    sets = [
+        "learning.focus.per_posture=true",
+        f"learning.focus.foreign_starts={str(foreign).lower()}",
+    ]
+    cfg = load_config(overrides=TINY + sets)
+    weighed = {}  # (skill, search) -> the starts weighed, the first evaluation of its search
+    with LocalExecutor(cfg, 2) as ex:
+        play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
+        real = play.evaluate
+
+        def watched(task, thetas, conditions, rng, part="search", *args, **kw):
+            i = len(play.searches.get(task.name, []))
+            weighed.setdefault((task.name, i), len(np.atleast_2d(thetas)))
+            return real(task, thetas, conditions, rng, part, *args, **kw)
+
+        play.evaluate = watched
+        explored = Exploration(play).run()
+    for name in TINY_DETECTORS:
+        producers = explored.producers[name]
+        focused = [e for e in explored.log if name in e.get("competence", {})]
+        searches = play.searches[name]
+        for i, entry in enumerate(focused):
+            c, so_far = entry["condition"], [p for p in producers if p[0] <= entry["trial"]]
+            own = sum(where == c for *_, where in so_far)
+            again = any(s["primitive"] == c for s in searches[:i])
+            assert weighed[(name, i)] == again + (len(so_far) if foreign else own)

@@ -279,6 +279,9 @@ class FocusConfig(_Section):
     # it was never produced from is learned after exploration from the others' actions.
     # Unset/false: every primitive at each focus of the event, inhibited by `competence.over`.
     per_posture: Optional[bool] = None
+    # With `per_posture`: a posture's primitive also starts from the actions that produced the
+    # event from the other postures (the start choice, on that posture's runs, picks).
+    foreign_starts: Optional[bool] = None
 
 
 class CompetenceConfig(_Section):
@@ -360,6 +363,9 @@ class SearchConfig(_Section):
     # false: the checks only draw the curve of the mean (their own stream: the search is the
     # same as without them), and the search runs all its updates.
     check_stops: Optional[bool] = None
+    # true: a check that reaches the threshold is confirmed on `check_runs` fresh runs more
+    # before the search may stop on it, and counts the pooled share.
+    check_confirm: Optional[bool] = None
     stale: Optional[Annotated[int, Field(ge=1, le=500)]] = None
 
 

@@ -203,7 +203,10 @@ class EventFocus:
         attempt = tries.get(c, 0)
         producers = self.producers[name]
         own = [th for _, th, where in producers if where == c]
-        starts = ([kept[c][0]] if c in kept else []) + (own or [th for _, th, _ in producers])
+        others = [th for _, th, where in producers if where != c]
+        # its own posture's actions (and, with `foreign_starts`, the others'), or the others'
+        actions = own + others if own and L.focus.foreign_starts else own or others
+        starts = ([kept[c][0]] if c in kept else []) + actions
         runs = [c] * (1 + (L.focus.repeats if own else 0))
         theta = learn(
             play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c

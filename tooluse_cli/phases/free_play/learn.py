@@ -53,7 +53,7 @@ def learn(
     shares: list[float] = []
     hits: list[np.ndarray] = []
     t0 = play.trials
-    checked: list[tuple[int, float]] = []
+    spent: list[int] = []  # the trials before each check of the mean
 
     def evaluate(thetas, conds, part):
         curve = shares if part == "search" else None
@@ -84,7 +84,7 @@ def learn(
         discovery=Discovery(S.discover_updates, sigma, S.discover_share or 0.2)
         if own and S.discover_updates
         else None,
-        checks=mean_checks(play, task, primitive, key, t0, checked)
+        checks=mean_checks(play, task, primitive, key, t0, spent)
         if own and S.check_every
         else None,
         stale=S.stale if own else None,
@@ -103,7 +103,8 @@ def learn(
     }
     if own and (S.check_every or S.discover_updates or S.stale):
         # The curve of the mean: (trials this primitive had spent, its check's success share).
-        record |= {"mean_curve": checked, "discovered": trace.discovered, "stopped": trace.stopped}
+        curve = [(t, share) for t, (_, share) in zip(spent, trace.checks)]
+        record |= {"mean_curve": curve, "discovered": trace.discovered, "stopped": trace.stopped}
         record["trials"] = play.trials - t0
     play.searches.setdefault(task.name, []).append(record)
     return theta
@@ -124,20 +125,30 @@ def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key):
     return at
 
 
-def mean_checks(play: Practice, task, primitive: str, key, t0: int, curve: list) -> Checks:
+def mean_checks(play: Practice, task, primitive: str, key, t0: int, spent: list) -> Checks:
     """The checks of a primitive's mean: `learning.search.check_runs` runs (default 10) from its
     condition on fresh noise (its own stream, the same draws at every check, so that checks
-    compare), every `check_every` updates; each point of the curve of the mean goes into
-    `curve` with the trials spent before it."""
+    compare), every `check_every` updates; with `check_confirm`, a check that reaches the
+    threshold is confirmed on as many runs again (a second stream). The trials spent before
+    each check go into `spent` (the curve of the mean's x)."""
     S = play.L.search
+    conds = [primitive] * (S.check_runs or 10)
+
+    def block(stream: int):
+        def run(theta: np.ndarray) -> float:
+            share: list[float] = []
+            rng = play.stream(stream, *key)  # the same draws every check: checks compare
+            play.evaluate(task, theta[None], conds, rng, "check", share, expand=False)
+            return share[0]
+
+        return run
+
+    first = block(0xC4ECC)
 
     def run(theta: np.ndarray) -> float:
-        spent, share = play.trials - t0, []
-        conds = [primitive] * (S.check_runs or 10)
-        rng = play.stream(0xC4ECC, *key)  # the same draws every check: checks compare
-        play.evaluate(task, theta[None], conds, rng, "check", share, expand=False)
-        curve.append((spent, share[0]))
-        return share[0]
+        spent.append(play.trials - t0)
+        return first(theta)
 
     stops = S.check_stops is None or S.check_stops
-    return Checks(S.check_every, run, play.L.competence.threshold if stops else np.inf)
+    threshold = play.L.competence.threshold if stops else np.inf
+    return Checks(S.check_every, run, threshold, block(0xC4ECD) if S.check_confirm else None)

@@ -55,11 +55,14 @@ class Discovery:
 class Checks:
     """The mean checked every `every` updates (and at the start) by `run(theta) -> success
     share` on fresh runs, the same draws every check; the search stops once a check reaches
-    `threshold`, and keeps the best checked (`kept_by_checks`)."""
+    `threshold`, and keeps the best checked (`kept_by_checks`). With `confirm` (as `run`, on
+    other fresh runs as many), a check that reaches the threshold counts the mean of the two
+    shares: a search stops on evidence, not on one lucky block of runs."""
 
     every: int
     run: Callable[[np.ndarray], float]
     threshold: float
+    confirm: Callable[[np.ndarray], float] | None = None
 
 
 def search_skill(
@@ -175,6 +178,8 @@ def kept_by_checks(trace: SearchTrace) -> np.ndarray:
 def check(trace: SearchTrace, checks: Checks, update: int, theta: np.ndarray) -> float:
     """Check `theta` (a mean, or the start) and keep the check in the trace; -> its share."""
     share = checks.run(theta)
+    if checks.confirm is not None and share >= checks.threshold:
+        share = (share + checks.confirm(theta)) / 2
     trace.checks.append((update, share))
     trace.checked.append(np.asarray(theta, float).copy())
     return share
