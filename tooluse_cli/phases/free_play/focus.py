@@ -191,8 +191,9 @@ class EventFocus:
 
     def focus_posture(self, name: str, c: str) -> float | None:
         """A focus of one gated primitive (`learning.focus.per_posture`): the event produced
-        from c, c's primitive is searched from the better of the one kept for c and the
-        actions that produced the event from c (a discovery from that posture), on c's runs,
+        from c, c's primitive is searched from the best of the one kept for c and the actions
+        that produced the event from c (a discovery from that posture; with
+        `learning.focus.foreign_starts`, and those from elsewhere), on c's runs,
         and checked from c alone; it is settled once competent or out of refocuses, and the
         event inhibited once every posture's is. A posture the event was never produced from
         is learned once after exploration, from every action that produced it (`learn_the_rest`).
