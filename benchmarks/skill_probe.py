@@ -10,7 +10,10 @@ infant learns exactly the full infant's skill; no R, P or affordances). Per skil
 - competence (the best far condition's check rate) and the trials the skill cost;
 - what it leaves from the lab's far posture (or the condition `--from` names) on `--runs`
   noisy runs: the event's share, the share ending with the blade behind the toy (within the
-  event margin, behind its centre along the push) and where toy and blade end.
+  event margin, behind its centre along the push) and where toy and blade end (`--runs 0`:
+  the skills alone, nothing run from there);
+- with gated skills, each primitive's check rate and the far primitives competent, by
+  condition.
 
     python benchmarks/skill_probe.py --seeds 0-9 --skills S,W [--set KEY=VALUE ...] [--runs 10]
         [--from CONDITION]   (what the skills leave from there; default the lab's far)
@@ -160,6 +163,8 @@ def learn_alone(
             "primitive_rates": {c: r for c, (_, r) in explored.primitives.get(name, {}).items()},
             **parameters_entry(theta),
         }
+    if not runs:  # the skill alone: nothing run from `where`
+        return out
     out[at] = ends(cfg, play, name, theta, runs, where)
     if r is not None:
         two = SimpleNamespace(
@@ -278,22 +283,37 @@ def summary(infants: dict, skills: list[str], at: str = "far", measured_checks=N
     out = {}
     for name in skills:
         rows = [v[name] for v in infants.values() if v[name]["found"]]
-        pairs = [r[at]["then_R"] for r in rows if "then_R" in r[at]]
+        pairs = [r[at]["then_R"] for r in rows if "then_R" in r.get(at, {})]
         firsts = [focus_curve(r["searches"]) for r in rows if r["searches"]]
         curve = ragged_mean(firsts)
+        ran = [r[at] for r in rows if at in r]  # what the skills left from there (--runs > 0)
         out[name] = {
             "found": len(rows),
             "competent_0.8": sum((r["competence"] or 0) >= 0.8 for r in rows),
-            f"{at}_event_0.7": sum(r[at]["event"] >= 0.7 for r in rows),
-            f"{at}_blade_behind_0.7": sum(r[at]["blade_behind"] >= 0.7 for r in rows),
+            f"{at}_event_0.7": sum(e["event"] >= 0.7 for e in ran) if ran else None,
+            f"{at}_blade_behind_0.7": sum(e["blade_behind"] >= 0.7 for e in ran) if ran else None,
             "mean_trials": round(float(np.mean([r["trials"] for r in rows])), 1) if rows else 0,
             "then_R_0.7": sum(p >= 0.7 for p in pairs) if pairs else None,
             "first_focus_curve": np.round(curve, 3).tolist(),
             "first_focus_curve_by_primitive": primitive_curves(rows),
             "far_primitives_competent": far_competent(rows),
+            "competent_by_condition": competent_by_condition(rows),
+            "competent_from_some_far_posture": sum(
+                any(v >= 0.8 for c, v in r.get("primitive_rates", {}).items() if c != "close")
+                for r in rows
+            ),
             "mean_curve_by_primitive": mean_curves(rows, measured_checks),
         }
     return out
+
+
+def competent_by_condition(rows: list[dict]) -> dict[str, int]:
+    """Per condition, the infants whose kept primitive there is competent (check rate >= 0.8)."""
+    counts: dict[str, int] = {}
+    for r in rows:
+        for c, rate in r.get("primitive_rates", {}).items():
+            counts[c] = counts.get(c, 0) + int(rate >= 0.8)
+    return counts
 
 
 def measured_checks(cfg) -> int | None:
@@ -403,10 +423,13 @@ def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
             s = r["summary"].get(name)
             if s is None:
                 continue
-            pair = "-" if s.get("then_R_0.7") is None else f"{s['then_R_0.7']} of {n}"
+
+            def of(key):  # "-" where not measured (--runs 0, no R)
+                return "-" if s.get(key) is None else f"{s[key]} of {n}"
+
             rows.append(
                 f"| {r.get('label') or f.stem} | {name} | {s['competent_0.8']} of {n} | {at} "
-                f"| {s[f'{at}_event_0.7']} of {n} | {s[f'{at}_blade_behind_0.7']} of {n} | {pair} "
+                f"| {of(f'{at}_event_0.7')} | {of(f'{at}_blade_behind_0.7')} | {of('then_R_0.7')} "
                 f"| {s.get('far_primitives_competent') or '-'} of 3 | {s['mean_trials']:.0f} |"
             )
     return "\n".join(rows)

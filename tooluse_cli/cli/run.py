@@ -46,8 +46,13 @@ def scene(
 ) -> None:  # noqa: B008
     """Render the four initial conditions (camera and filtered views, paper Fig. 3), an overview
     of the set-up, and scene.json (toy and tool-tip positions, mask pixel counts)."""
-    cfg = load_config(profile, config, set_ or [])
+    from tooluse_cli.plugins import check_plugin_names
     from tooluse_cli.scene_pictures import render_scene
+
+    # Colliding conditions are rendered (to look at them), but a config that names a plugin
+    # no one provides is malformed for every command.
+    cfg = load_config(profile, config, set_ or [])
+    check_plugin_names(cfg)
 
     summary = render_scene(cfg, output_dir(out))
     table = Table(title=f"Initial conditions ({out})")
