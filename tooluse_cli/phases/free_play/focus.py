@@ -180,7 +180,7 @@ class EventFocus:
         now = {c: kept[c][1] for c in play.states}
         best = competence_score(L, now)
         self.learned[name] = (
-            self.gate({c: th for c, (th, _) in kept.items()}),
+            self.kept_gate(kept),
             self.producers[name][0][0],
             best,
         )
@@ -217,30 +217,22 @@ class EventFocus:
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             kept[c] = (theta, np.nan)
             settled.add(c)
-            self.learned[name] = (self.gate_of(kept), first, None)
+            self.learned[name] = (self.kept_gate(kept), first, None)
             if settled >= set(play.states):
                 self.inhibited.add(name)
             return None
-        rate = competence(play, task, self.gate_of({**kept, c: (theta, 0.0)}), attempt, [c])[c]
+        rate = competence(play, task, self.kept_gate({**kept, c: (theta, 0.0)}), attempt, [c])[c]
         if c not in kept or rate > kept[c][1]:
             kept[c] = (theta, rate)
         if kept[c][1] >= L.competence.threshold or tries[c] > L.competence.refocus_limit or not own:
             settled.add(c)
         now = {d: kept[d][1] if d in kept else 0.0 for d in play.states}
         best = competence_score(L, now)
-        self.learned[name] = (self.gate_of(kept), first, best)
+        self.learned[name] = (self.kept_gate(kept), first, best)
         self.focuses.setdefault(name, []).append(now)
         if settled >= set(play.states):
             self.inhibited.add(name)
         return best
-
-    def gate_of(self, kept: dict[str, tuple[np.ndarray, float]]) -> GatedPrimitives:
-        """The primitives kept so far, gated by their conditions' postures (in the conditions'
-        order): from a posture without its own, the nearest one's runs."""
-        states = self.play.states
-        return GatedPrimitives.of(
-            [(st.posture, kept[c][0]) for c, st in states.items() if c in kept]
-        )
 
     def demonstrations(self, c: str, primitives: dict[str, np.ndarray], seen: set[str]) -> list:
         """The event's primitives of the conditions that produced it, each shown from c's
@@ -253,5 +245,13 @@ class EventFocus:
         ]
 
     def gate(self, thetas: dict[str, np.ndarray]) -> GatedPrimitives:
-        """An event skill's primitives, one per condition, gated by the conditions' postures."""
-        return GatedPrimitives.of([(st.posture, thetas[c]) for c, st in self.play.states.items()])
+        """An event skill's primitives, one per condition that has one (in the conditions'
+        order), gated by their postures: from a posture without its own, the nearest one's."""
+        states = self.play.states
+        return GatedPrimitives.of(
+            [(st.posture, thetas[c]) for c, st in states.items() if c in thetas]
+        )
+
+    def kept_gate(self, kept: dict[str, tuple[np.ndarray, float]]) -> GatedPrimitives:
+        """`gate` of the primitives kept, {condition: (theta, check rate)}."""
+        return self.gate({c: th for c, (th, _) in kept.items()})
