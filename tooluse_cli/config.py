@@ -353,6 +353,9 @@ class SearchConfig(_Section):
     # check's runs (unset: 0.2), and refinement starts from that mean; without checks, at the
     # first sample that produces it.
     discover_share: Optional[Annotated[float, Field(gt=0, le=1)]] = None
+    # false: a primitive whose discovery found nothing is not refined: it keeps its start (on
+    # seeds 0-9's S and W, none of 30 refinements after a failed discovery reached 0.8).
+    refine_unfound: Optional[bool] = None
     # The budget a primitive needs: with `check_every`, the mean is run `check_runs` times from
     # its condition on fresh noise every `check_every` updates (the curve of the mean), and the
     # search stops once it reaches `learning.competence.threshold` (unless `check_stops` is
@@ -366,6 +369,8 @@ class SearchConfig(_Section):
     # true: a check that reaches the threshold is confirmed on `check_runs` fresh runs more
     # before the search may stop on it, and counts the pooled share.
     check_confirm: Optional[bool] = None
+    # With checks: a refinement stops once this many checks in a row have not beaten its best.
+    check_patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     stale: Optional[Annotated[int, Field(ge=1, le=500)]] = None
 
 

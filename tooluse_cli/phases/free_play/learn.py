@@ -81,7 +81,9 @@ def learn(
         patience=S.patience,
         incumbent=bool(S.incumbent),
         fired=(lambda: hits[-1]) if own else None,
-        discovery=Discovery(S.discover_updates, sigma, S.discover_share or 0.2)
+        discovery=Discovery(
+            S.discover_updates, sigma, S.discover_share or 0.2, S.refine_unfound is not False
+        )
         if own and S.discover_updates
         else None,
         checks=mean_checks(play, task, primitive, key, t0, spent)
@@ -151,4 +153,5 @@ def mean_checks(play: Practice, task, primitive: str, key, t0: int, spent: list)
 
     stops = S.check_stops is None or S.check_stops
     threshold = play.L.competence.threshold if stops else np.inf
-    return Checks(S.check_every, run, threshold, block(0xC4ECD) if S.check_confirm else None)
+    confirm = block(0xC4ECD) if S.check_confirm else None
+    return Checks(S.check_every, run, threshold, confirm, S.check_patience if stops else None)

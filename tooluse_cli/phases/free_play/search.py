@@ -44,11 +44,14 @@ class Discovery:
     """Discovery before refinement: up to `updates` updates of a search with `sigma` (the wide
     one) until it has found the event: with checks of the mean, once its mean produces the
     event in `share` of a check's fresh runs (the mean is then refined); without, once a sample
-    produces it (that sample is then refined)."""
+    produces it (that sample is then refined). Without `refine_unfound`, a discovery that found
+    nothing ends the search: the start is kept unless a check found better (refining a start
+    that never produced the event never found it, docs/model.md)."""
 
     updates: int
     sigma: np.ndarray
     share: float = 0.2
+    refine_unfound: bool = True
 
 
 @dataclass(frozen=True)
@@ -57,12 +60,15 @@ class Checks:
     share` on fresh runs, the same draws every check; the search stops once a check reaches
     `threshold`, and keeps the best checked (`kept_by_checks`). With `confirm` (as `run`, on
     other fresh runs as many), a check that reaches the threshold counts the mean of the two
-    shares: a search stops on evidence, not on one lucky block of runs."""
+    shares: a search stops on evidence, not on one lucky block of runs. With `patience`, the
+    search also stops once that many checks of the refinement in a row have not beaten its best:
+    the mean has stopped climbing."""
 
     every: int
     run: Callable[[np.ndarray], float]
     threshold: float
     confirm: Callable[[np.ndarray], float] | None = None
+    patience: int | None = None
 
 
 def search_skill(
@@ -131,10 +137,16 @@ def search_skill(
     to_theta, opt = _optimiser(make_optimiser, origin, refine, basis)
     if checks is not None and not (trace.discovered and trace.checks):  # else just checked
         check(trace, checks, 0, origin)
-    plateau, quiet = Plateau(patience), 0
+    unfound = discovery is not None and trace.discovered is None
+    if unfound and not discovery.refine_unfound:
+        updates, trace.stopped = 0, "undiscovered"
+    plateau, quiet, flat = Plateau(patience), 0, _Flat(checks, len(trace.checks))
     for u in range(updates):
         if checks is not None and trace.checks[-1][1] >= checks.threshold:
             trace.stopped = "competent"
+            break
+        if flat.stalled(trace):
+            trace.stopped = "flat"
             break
         on_update(u)
         thetas = to_theta(opt.ask())
@@ -164,6 +176,22 @@ def search_skill(
         evaluate, trace.evaluated, to_theta(opt.mean), judged, candidates, repeats, others
     )
     return theta, trace
+
+
+class _Flat:
+    """Whether the refinement's checks (those from index `first` on) have not beaten their
+    best for `checks.patience` checks in a row."""
+
+    def __init__(self, checks: Checks | None, first: int):
+        self.patience = checks.patience if checks is not None else None
+        self.first = max(first - 1, 0)  # the check refinement starts from counts as its first
+
+    def stalled(self, trace: SearchTrace) -> bool:
+        if self.patience is None:
+            return False
+        shares = [share for _, share in trace.checks[self.first :]]
+        best = int(np.argmax(shares))  # the first of equals: a tie has not beaten it
+        return len(shares) - 1 - best >= self.patience
 
 
 def kept_by_checks(trace: SearchTrace) -> np.ndarray:
