@@ -179,6 +179,59 @@ def test_discovery_searches_wide_until_a_sample_produces_the_event_then_refines_
     assert trace.discovered is None
 
 
+def test_without_refine_unfound_a_discovery_that_found_nothing_ends_the_search():
+    """A discovery that found nothing in its budget: with `refine_unfound` the narrow search
+    then refines the start for its updates; without, the search stops there, keeping the start."""
+    calls = []
+
+    def evaluate(thetas, conditions, part):
+        calls.append(part)
+        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)
+
+    never = lambda: np.zeros(6)  # noqa: E731 - nothing ever produces the event
+    for refine in (True, False):
+        calls.clear()
+        blind = Discovery(updates=3, sigma=np.full(D, 0.5), refine_unfound=refine)
+        theta, trace = _search(
+            evaluate, np.ones(D), fired=never, discovery=blind, sigma=0.01, updates=5
+        )
+        assert calls.count("discover") == 3 and trace.discovered is None
+        if refine:
+            assert calls.count("search") == 1 + 5 and trace.stopped == "updates"
+        else:
+            assert calls.count("search") == 1 and trace.stopped == "undiscovered"
+
+
+def test_with_check_patience_a_refinement_stops_once_its_mean_stops_climbing():
+    """Checks every two updates, patience 3: a mean checked at 0.3 from the start on stops after
+    three checks that do not beat it (update 6); one that keeps climbing, below the threshold,
+    spends its whole budget; no patience, the whole budget."""
+    calls = []
+
+    def evaluate(thetas, conditions, part):
+        calls.append(part)
+        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)
+
+    flat = Checks(2, lambda theta: 0.3, 0.8, patience=3)
+    _, trace = _search(evaluate, np.ones(D), checks=flat, updates=12)
+    assert calls.count("search") == 1 + 6 and trace.stopped == "flat"
+    assert [u for u, _ in trace.checks] == [0, 2, 4, 6]
+
+    calls.clear()
+    climbing = iter(np.linspace(0.0, 0.7, 7))
+    _, trace = _search(
+        evaluate,
+        np.ones(D),
+        checks=Checks(2, lambda th: next(climbing), 0.8, patience=3),
+        updates=12,
+    )
+    assert calls.count("search") == 1 + 12 and trace.stopped == "updates"
+
+    calls.clear()
+    _, trace = _search(evaluate, np.ones(D), checks=Checks(2, lambda theta: 0.3, 0.8), updates=12)
+    assert calls.count("search") == 1 + 12 and trace.stopped == "updates"
+
+
 def test_sigma_at_the_blade_scales_to_the_centimetres_asked():
     """The refinement's sigma moves the blade the asked rms at a condition's posture, from the
     kinematics; today's search sigma moves it about ten times the motor noise's."""
@@ -312,13 +365,15 @@ def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("foreign", [False, True])
+@pytest.mark.parametrize("foreign,demo", [(False, False), (True, False), (False, True)])
 def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_foreign_the_rest(
-    foreign,
+    foreign, demo
 ):
     """A focus of c's primitive at an occurrence from c weighs, as starts, the primitive kept
     for c (a refocus), the actions that produced the event from c so far and, with
-    `learning.focus.foreign_starts`, those that produced it elsewhere."""
+    `learning.focus.foreign_starts`, those that produced it elsewhere; with
+    `learning.search.discover_demo`, a demonstration of each primitive kept elsewhere whose
+    check produced the event, shown from c."""
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
@@ -326,9 +381,11 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
     sets = [
         "learning.focus.per_posture=true",
         f"learning.focus.foreign_starts={str(foreign).lower()}",
+        f"learning.search.discover_demo={str(demo).lower()}",
     ]
     cfg = load_config(overrides=TINY + sets)
     weighed = {}  # (skill, search) -> the starts weighed, the first evaluation of its search
+    shown = {}  # (skill, search) -> the conditions whose primitives were demonstrated
     with LocalExecutor(cfg, 2) as ex:
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
         real = play.evaluate
@@ -339,7 +396,24 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
             return real(task, thetas, conditions, rng, part, *args, **kw)
 
         play.evaluate = watched
-        explored = Exploration(play).run()
+        exploration = Exploration(play)
+        focus_posture, demonstrations = exploration.focus_posture, exploration.demonstrations
+        focusing = []
+
+        def focused(name, c):
+            focusing[:] = [name]
+            return focus_posture(name, c)
+
+        def demonstrated(c, primitives, seen):
+            name = focusing[0]
+            kept = exploration.primitives[name]
+            assert all(d != c and kept[d][1] > 0 for d in primitives)
+            shown[(name, len(play.searches.get(name, [])))] = set(primitives)
+            return demonstrations(c, primitives, seen)
+
+        exploration.focus_posture = focused
+        exploration.demonstrations = demonstrated
+        explored = exploration.run()
     for name in TINY_DETECTORS:
         producers = explored.producers[name]
         focused = [e for e in explored.log if name in e.get("competence", {})]
@@ -348,4 +422,6 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
             c, so_far = entry["condition"], [p for p in producers if p[0] <= entry["trial"]]
             own = sum(where == c for *_, where in so_far)
             again = any(s["primitive"] == c for s in searches[:i])
-            assert weighed[(name, i)] == again + (len(so_far) if foreign else own)
+            demos = len(shown.get((name, i), ()))
+            assert weighed[(name, i)] == again + (len(so_far) if foreign else own) + demos
+    assert bool(shown) == demo and (not demo or any(shown.values()))
