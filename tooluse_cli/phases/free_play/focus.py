@@ -218,23 +218,21 @@ class EventFocus:
             play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
         )
         tries[c] = attempt + 1
-        first = producers[0][0]
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
-            kept[c] = (theta, np.nan)
+            kept[c], best = (theta, np.nan), None
             settled.add(c)
-            self.learned[name] = (self.kept_gate(kept), first, None)
-            if settled >= set(play.states):
-                self.inhibited.add(name)
-            return None
-        rate = competence(play, task, self.kept_gate({**kept, c: (theta, 0.0)}), attempt, [c])[c]
-        if c not in kept or rate > kept[c][1]:
-            kept[c] = (theta, rate)
-        if kept[c][1] >= L.competence.threshold or tries[c] > L.competence.refocus_limit or not own:
-            settled.add(c)
-        now = {d: kept[d][1] if d in kept else 0.0 for d in play.states}
-        best = competence_score(L, now)
-        self.learned[name] = (self.kept_gate(kept), first, best)
-        self.focuses.setdefault(name, []).append(now)
+        else:
+            gate = self.kept_gate({**kept, c: (theta, 0.0)})
+            rate = competence(play, task, gate, attempt, [c])[c]
+            if c not in kept or rate > kept[c][1]:
+                kept[c] = (theta, rate)
+            limit, threshold = L.competence.refocus_limit, L.competence.threshold
+            if kept[c][1] >= threshold or tries[c] > limit or not own:
+                settled.add(c)
+            now = {d: kept[d][1] if d in kept else 0.0 for d in play.states}
+            best = competence_score(L, now)
+            self.focuses.setdefault(name, []).append(now)
+        self.learned[name] = (self.kept_gate(kept), producers[0][0], best)
         if settled >= set(play.states):
             self.inhibited.add(name)
         return best
