@@ -232,6 +232,36 @@ def test_with_check_patience_a_refinement_stops_once_its_mean_stops_climbing():
     assert calls.count("search") == 1 + 12 and trace.stopped == "updates"
 
 
+def test_discovery_first_tries_its_demonstrations_and_refines_one_that_produces_the_event():
+    """Discovery's first step, the demonstrations: the cheapest that produces the event is
+    refined with no wide search; when none does, the wide search runs from the start."""
+    target = np.full(D, 1.0)
+    last = {}
+
+    def evaluate(thetas, conditions, part):
+        thetas = np.atleast_2d(thetas)
+        last["hits"] = (np.linalg.norm(thetas - target, axis=1) < 0.5).astype(float)
+        last.setdefault("parts", []).append(part)
+        last.setdefault("thetas", []).append((part, thetas.copy()))
+        return np.sum((thetas - target) ** 2, axis=1)
+
+    near, nearer, off = np.full(D, 0.9), np.full(D, 0.95), np.full(D, -1.0)
+    for demos, found in (((off, near, nearer), nearer), ((off,), None)):
+        last.clear()
+        shown = Discovery(updates=4, sigma=np.full(D, 1e-6), demos=demos)
+        _, trace = _search(
+            evaluate, np.zeros(D), fired=lambda: last["hits"], discovery=shown, sigma=0.01
+        )
+        if found is not None:
+            assert last["parts"].count("discover") == 1 and trace.demonstrated
+            assert trace.discovered == 0
+            refine = [th for part, th in last["thetas"] if part == "search"][1]
+            assert np.abs(refine - found).max() < 0.1  # the narrow search about the demo
+        else:
+            assert last["parts"].count("discover") == 1 + 4 and not trace.demonstrated
+            assert trace.discovered is None
+
+
 def test_sigma_at_the_blade_scales_to_the_centimetres_asked():
     """The refinement's sigma moves the blade the asked rms at a condition's posture, from the
     kinematics; today's search sigma moves it about ten times the motor noise's."""
@@ -372,8 +402,8 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
     """A focus of c's primitive at an occurrence from c weighs, as starts, the primitive kept
     for c (a refocus), the actions that produced the event from c so far and, with
     `learning.focus.foreign_starts`, those that produced it elsewhere; with
-    `learning.search.discover_demo`, a demonstration of each primitive kept elsewhere whose
-    check produced the event, shown from c."""
+    `learning.search.discover_demo`, a search whose start did not produce the event first
+    weighs a demonstration of each primitive kept elsewhere whose check produced it."""
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
@@ -382,9 +412,11 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
         "learning.focus.per_posture=true",
         f"learning.focus.foreign_starts={str(foreign).lower()}",
         f"learning.search.discover_demo={str(demo).lower()}",
+        "learning.search.discover_updates=1",
     ]
     cfg = load_config(overrides=TINY + sets)
     weighed = {}  # (skill, search) -> the starts weighed, the first evaluation of its search
+    discovering = {}  # (skill, search) -> the thetas of its discovery's first evaluation
     shown = {}  # (skill, search) -> the conditions whose primitives were demonstrated
     with LocalExecutor(cfg, 2) as ex:
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
@@ -393,6 +425,8 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
         def watched(task, thetas, conditions, rng, part="search", *args, **kw):
             i = len(play.searches.get(task.name, []))
             weighed.setdefault((task.name, i), len(np.atleast_2d(thetas)))
+            if part == "discover":
+                discovering.setdefault((task.name, i), len(np.atleast_2d(thetas)))
             return real(task, thetas, conditions, rng, part, *args, **kw)
 
         play.evaluate = watched
@@ -422,6 +456,9 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
             c, so_far = entry["condition"], [p for p in producers if p[0] <= entry["trial"]]
             own = sum(where == c for *_, where in so_far)
             again = any(s["primitive"] == c for s in searches[:i])
-            demos = len(shown.get((name, i), ()))
-            assert weighed[(name, i)] == again + (len(so_far) if foreign else own) + demos
+            assert weighed[(name, i)] == again + (len(so_far) if foreign else own)
+        for i, search in enumerate(searches):  # each search's discovery had its demos
+            assert search.get("demos", 0) == len(shown.get((name, i), ()))
+            if (name, i) in discovering and shown.get((name, i)):  # tried first, and alone
+                assert discovering[(name, i)] == len(shown[(name, i)])
     assert bool(shown) == demo and (not demo or any(shown.values()))

@@ -194,8 +194,8 @@ class EventFocus:
         from c, c's primitive is searched from the best of the one kept for c and the actions
         that produced the event from c (a discovery from that posture; with
         `learning.focus.foreign_starts`, and those from elsewhere; with
-        `learning.search.discover_demo`, the primitives kept elsewhere that produce it, shown
-        from c), on c's runs,
+        `learning.search.discover_demo`, discovery first tries the primitives kept elsewhere
+        that produce it, shown from c), on c's runs,
         and checked from c alone; it is settled once competent or out of refocuses, and the
         event inhibited once every posture's is. A posture the event was never produced from
         is learned once after exploration, from every action that produced it (`learn_the_rest`).
@@ -210,12 +210,21 @@ class EventFocus:
         # its own posture's actions (and, with `foreign_starts`, the others'), or the others'
         actions = own + others if own and L.focus.foreign_starts else own or others
         starts = ([kept[c][0]] if c in kept else []) + actions
-        if L.search.discover_demo:  # the primitives kept elsewhere that produce it, shown from c
-            working = {d: th for d, (th, rate) in kept.items() if rate > 0}
-            starts += self.demonstrations(c, working, set(working))
+        demos = []
+        if L.search.discover_demo:  # discovery's first step: the working primitives, from c
+            working = {d: th for d, (th, rate) in kept.items() if rate > 0 and d != c}
+            demos = self.demonstrations(c, working, set(working))
         runs = [c] * (1 + (L.focus.repeats if own else 0))
         theta = learn(
-            play, task, starts, runs, L.search.updates, attempt=attempt, event=True, primitive=c
+            play,
+            task,
+            starts,
+            runs,
+            L.search.updates,
+            attempt=attempt,
+            event=True,
+            primitive=c,
+            demos=demos,
         )
         tries[c] = attempt + 1
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it

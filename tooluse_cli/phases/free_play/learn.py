@@ -30,6 +30,7 @@ def learn(
     draw: tuple[list[str], int] | None = None,
     event: bool = False,
     primitive: str | None = None,
+    demos: list[np.ndarray] = (),
 ) -> np.ndarray:
     """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
     optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
@@ -43,7 +44,8 @@ def learn(
     primitive: the condition of an event skill's gated primitive (`learning.focus.gated`): its
     streams are its own, `conditions` are practised as given, and the settings of PI^BB as its
     authors run it apply (`learning.search.blade_cm`, `check_every`, `stale`, and
-    `discover_updates` where the chosen start's practice runs have not produced the event)."""
+    `discover_updates` where the chosen start's practice runs have not produced the event,
+    its first step `demos`, the demonstrations)."""
     code, L, S = name_code(task.name), play.L, play.L.search
     key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
     noise = play.stream(0x5C1, *key)
@@ -82,7 +84,11 @@ def learn(
         incumbent=bool(S.incumbent),
         fired=(lambda: hits[-1]) if own else None,
         discovery=Discovery(
-            S.discover_updates, sigma, S.discover_share or 0.2, S.refine_unfound is not False
+            S.discover_updates,
+            sigma,
+            S.discover_share or 0.2,
+            S.refine_unfound is not False,
+            tuple(demos),
         )
         if own and S.discover_updates
         else None,
@@ -107,6 +113,7 @@ def learn(
         # The curve of the mean: (trials this primitive had spent, its check's success share).
         curve = [(t, share) for t, (_, share) in zip(spent, trace.checks)]
         record |= {"mean_curve": curve, "discovered": trace.discovered, "stopped": trace.stopped}
+        record |= {"demos": len(demos), "demonstrated": trace.demonstrated}
         record["trials"] = play.trials - t0
     play.searches.setdefault(task.name, []).append(record)
     return theta

@@ -37,6 +37,7 @@ class SearchTrace:
     checks: list[tuple[int, float]] = field(default_factory=list)
     checked: list[np.ndarray] = field(default_factory=list)  # the theta of each check
     stopped: str = "updates"
+    demonstrated: bool = False  # discovery found the event with a demonstration
 
 
 @dataclass(frozen=True)
@@ -46,12 +47,14 @@ class Discovery:
     event in `share` of a check's fresh runs (the mean is then refined); without, once a sample
     produces it (that sample is then refined). Without `refine_unfound`, a discovery that found
     nothing ends the search: the start is kept unless a check found better (refining a start
-    that never produced the event never found it, docs/model.md)."""
+    that never produced the event never found it, docs/model.md). `demos`, its first step: the
+    cheapest of them that produces the event on the start's runs is refined, no wide search."""
 
     updates: int
     sigma: np.ndarray
     share: float = 0.2
     refine_unfound: bool = True
+    demos: tuple[np.ndarray, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -234,7 +237,17 @@ def discover(
 ) -> np.ndarray:
     """The wide search from `start` until it has found the event (`Discovery`); -> where
     refinement starts: the mean that passed its check, or the cheapest sample that produced the
-    event (its update in `trace.discovered`); `start` when discovery found nothing."""
+    event (its update in `trace.discovered`, 0 for a demonstration); `start` when discovery
+    found nothing."""
+    if discovery.demos:
+        demos = np.array(discovery.demos)
+        costs = np.asarray(evaluate(demos, conditions, "discover"), float)
+        hits = np.asarray(fired())
+        trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, demos)]
+        if hits.max() > 0:
+            trace.discovered, trace.demonstrated = 0, True
+            produced = np.flatnonzero(hits > 0)
+            return demos[produced[np.argmin(costs[produced])]].copy()
     to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
     for u in range(discovery.updates):
         thetas = to_theta(opt.ask())
