@@ -343,10 +343,12 @@ class SearchConfig(_Section):
     blade_cm: Optional[Annotated[float, Field(gt=0, le=50)]] = None
     # Discovery, for a primitive whose chosen start's own practice runs have not produced its
     # event: up to `discover_updates` updates of the wide search (the sigmas above) from its own
-    # condition, until it has found the event (`discover_share`). With `discover_demo`, a
-    # demonstration joins its starts first: the event's primitive from a condition where the
-    # event was produced, reached from this posture in one movement (the DMP fitted to the
-    # joint path "to that posture, then its primitive"; motor/blade.py).
+    # condition, until it has found the event (`discover_share`). With `discover_demo`,
+    # demonstrations: the event's primitives from conditions where it was produced, each reached
+    # from this posture in one movement (the DMP fitted to the joint path "to that posture, then
+    # its primitive"; motor/blade.py); with `learning.focus.per_posture` they are discovery's
+    # first step (the cheapest that produces the event is refined, no wide search), else they
+    # join the starts.
     discover_updates: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     discover_demo: Optional[bool] = None
     # With `check_every`, discovery ends once its mean produces the event in this share of a
