@@ -232,7 +232,8 @@ def primitive_curves(rows: list[dict]) -> dict[str, list[float]]:
 def mean_curves(rows: list[dict], check_runs: int | None, step: int = 40) -> dict:
     """The curve of the mean of each gated primitive, by condition, averaged over infants: the
     success share of its mean's check against the trials its search had spent, on a grid of
-    `step` trials, a stopped primitive keeping its last check (what it keeps). `check_runs`:
+    `step` trials, a stopped primitive keeping its last check (the kept primitive is the best
+    checked, so this is the mean's success, not the best check's). `check_runs`:
     the checks were measurement only (`check_stops` false), so their trials are taken out."""
     by: dict[str, list] = {}
     for r in rows:
