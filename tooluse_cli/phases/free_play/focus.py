@@ -157,17 +157,7 @@ class EventFocus:
                     self.demonstrations(c, {**{d: th for d, (th, _) in kept.items()}, **new}, seen)
                     + starts
                 )
-            runs = [c] * (1 + (L.focus.repeats if own else 0))
-            new[c] = learn(
-                play,
-                task,
-                starts,
-                runs,
-                L.search.updates,
-                attempt=attempt,
-                event=True,
-                primitive=c,
-            )
+            new[c] = self.search_primitive(task, c, starts, bool(own), attempt)
         gate = self.gate({**{c: th for c, (th, _) in kept.items()}, **new})
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             self.learned[name] = (gate, self.producers[name][0][0], None)
@@ -214,18 +204,7 @@ class EventFocus:
         if L.search.discover_demo:  # discovery's first step: the working primitives, from c
             working = {d: th for d, (th, rate) in kept.items() if rate > 0 and d != c}
             demos = self.demonstrations(c, working, set(working))
-        runs = [c] * (1 + (L.focus.repeats if own else 0))
-        theta = learn(
-            play,
-            task,
-            starts,
-            runs,
-            L.search.updates,
-            attempt=attempt,
-            event=True,
-            primitive=c,
-            demos=demos,
-        )
+        theta = self.search_primitive(task, c, starts, bool(own), attempt, demos)
         tries[c] = attempt + 1
         if L.competence.refocus_limit == 0:  # nothing to decide: no runs spent on it
             kept[c], best = (theta, np.nan), None
@@ -245,6 +224,23 @@ class EventFocus:
         if settled >= set(play.states):
             self.inhibited.add(name)
         return best
+
+    def search_primitive(self, task, c: str, starts: list, own: bool, attempt: int, demos=()):
+        """c's primitive searched on c's runs alone: the runs the ungated focus spends there,
+        one a sample and `learning.focus.repeats` more where an action produced the event from
+        c (`own`). -> its parameters."""
+        runs = [c] * (1 + (self.L.focus.repeats if own else 0))
+        return learn(
+            self.play,
+            task,
+            starts,
+            runs,
+            self.L.search.updates,
+            attempt=attempt,
+            event=True,
+            primitive=c,
+            demos=demos,
+        )
 
     def demonstrations(self, c: str, primitives: dict[str, np.ndarray], seen: set[str]) -> list:
         """The event's primitives of the conditions that produced it, each shown from c's

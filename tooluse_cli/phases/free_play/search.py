@@ -240,25 +240,17 @@ def discover(
     event (its update in `trace.discovered`, 0 for a demonstration); `start` when discovery
     found nothing."""
     if discovery.demos:
-        demos = np.array(discovery.demos)
-        costs = np.asarray(evaluate(demos, conditions, "discover"), float)
-        hits = np.asarray(fired())
-        trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, demos)]
-        if hits.max() > 0:
+        _, hit = _tried(evaluate, fired, np.array(discovery.demos), conditions, trace)
+        if hit is not None:
             trace.discovered, trace.demonstrated = 0, True
-            produced = np.flatnonzero(hits > 0)
-            return demos[produced[np.argmin(costs[produced])]].copy()
+            return hit
     to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
     for u in range(discovery.updates):
-        thetas = to_theta(opt.ask())
-        costs = np.asarray(evaluate(thetas, conditions, "discover"), float)
-        hits = np.asarray(fired())
-        trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
+        costs, hit = _tried(evaluate, fired, to_theta(opt.ask()), conditions, trace)
         opt.tell(costs)
-        if checks is None and hits.max() > 0:
+        if checks is None and hit is not None:
             trace.discovered = u + 1
-            produced = np.flatnonzero(hits > 0)
-            return thetas[produced[np.argmin(costs[produced])]].copy()
+            return hit
         if checks is not None and (u + 1) % checks.every == 0:
             mean = to_theta(opt.mean)
             share = check(trace, checks, -(u + 1), mean)  # discovery's: negative updates
@@ -266,6 +258,18 @@ def discover(
                 trace.discovered = u + 1
                 return mean
     return start
+
+
+def _tried(evaluate: Evaluate, fired, thetas: np.ndarray, conditions, trace: SearchTrace):
+    """Discovery's run of `thetas`, kept in the trace; -> (their costs, the cheapest of those
+    that produced the event, or None)."""
+    costs = np.asarray(evaluate(thetas, conditions, "discover"), float)
+    hits = np.asarray(fired())
+    trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
+    if hits.max() <= 0:
+        return costs, None
+    produced = np.flatnonzero(hits > 0)
+    return costs, thetas[produced[np.argmin(costs[produced])]].copy()
 
 
 def choose(
