@@ -15,6 +15,10 @@ the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh nois
 (phases/reliability.py; 0 skips them). 40 by default: near 0.8 a rate on n runs has a standard
 error of 0.4/sqrt(n), 0.13 on 10 runs, which is as wide as the margins the claim is about
 (seed 7's T read 0.8 on 10 runs and 0.775 on 40).
+
+With fresh runs it also counts the far primitives competent: an event skill's gated execution
+from a far condition runs that posture's primitive (motor/gated.py), so its rate there is that
+primitive's, and of the 5 x 3 far event primitives those at >= 0.8 are competent.
 """
 
 from __future__ import annotations
@@ -33,11 +37,19 @@ from tooluse_cli.store import RunStore
 from tooluse_cli.study.runner import ensure_library
 
 SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
+EVENT_SKILLS = ("S", "W", "N", "E", "T")
 
 
 def unreliable(rates: dict[str, dict[str, float]]) -> list[str]:
     """The skills that reach 0.8 from no condition."""
     return sorted(n for n, by_c in rates.items() if max(by_c.values()) < 0.8)
+
+
+def far_primitives(rates: dict[str, dict[str, float]], far: list[str]) -> dict:
+    """The event skills' far primitives competent (>= 0.8 on the fresh runs), by skill."""
+    return {
+        n: sorted(c for c in far if rates[n].get(c, 0.0) >= 0.8) for n in EVENT_SKILLS if n in rates
+    }
 
 
 def criteria(lib, far: list[str], rates: dict | None) -> dict:
@@ -58,6 +70,8 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
                 "every_skill_reliable_in_runs": not weak_in_runs,
                 "unreliable_in_runs": weak_in_runs,
                 "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())},
+                "rates_in_runs": rates,
+                "far_primitives_competent": far_primitives(rates, far),
             }
         ),
         "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
@@ -112,6 +126,20 @@ def main() -> None:
         "far_afford_hook_not_R",
     ) + (("every_skill_reliable_in_runs",) if runs else ())
     totals = {k: sum(bool(v[k]) for v in per_seed.values()) for k in keys}
+    far_prims = {}
+    if runs:  # the far event primitives on the fresh runs (docs/results.md, Free play)
+        comp = [v["far_primitives_competent"] for v in per_seed.values()]
+        per_infant = [sum(map(len, c.values())) for c in comp]
+        far_prims = {
+            "competent_mean_of_15": round(sum(per_infant) / len(comp), 2),
+            "competent_per_infant": per_infant,
+            "competent_by_skill_mean_of_3": {
+                n: round(sum(len(c.get(n, [])) for c in comp) / len(comp), 2) for n in EVENT_SKILLS
+            },
+            "infants_competent_from_some_far_posture": {
+                n: sum(bool(c.get(n)) for c in comp) for n in EVENT_SKILLS
+            },
+        }
     walls = [v["wall_s"] for v in per_seed.values()]
     result = {
         "benchmark": "free_play",
@@ -120,6 +148,7 @@ def main() -> None:
         "workers_when_learned": args.workers,
         "reliability_runs": runs,
         "infants_meeting": totals,
+        "far_primitives": far_prims,
         "wall_s_per_infant": {"mean": round(sum(walls) / len(walls), 1), "max": max(walls)},
         "trials_per_infant": round(sum(v["trials"] for v in per_seed.values()) / len(seeds)),
         "trials_by_kind_per_infant": mean_by_kind([v["trials_by_kind"] for v in per_seed.values()]),
@@ -130,7 +159,7 @@ def main() -> None:
         args, f"free_play_{args.profile}", "" if args.workers == 2 else f"_w{args.workers}"
     )
     out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps({"infants_meeting": totals, "of": len(seeds)}))
+    print(json.dumps({"infants_meeting": totals, "of": len(seeds), "far_primitives": far_prims}))
 
 
 if __name__ == "__main__":
