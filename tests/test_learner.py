@@ -2,6 +2,8 @@
 primitive needs, discovery, and the sigma sized at the blade. The loop's tests are numpy only;
 the last runs the tiny infant's free play."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -309,6 +311,7 @@ def test_discovery_runs_only_its_own_condition():
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
+    from tooluse_cli.report import trials_by_kind
 
     new = [
         "learning.search.incumbent=true",
@@ -342,6 +345,10 @@ def test_discovery_runs_only_its_own_condition():
     for s in play.searches["S"] + play.searches["T"]:  # the curve of the mean, against trials
         spent = [t for t, _ in s["mean_curve"]]
         assert spent and spent == sorted(spent) and all(0 <= v <= 1 for _, v in s["mean_curve"])
+    # the kinds the explore command prints cover discovery's and the checks' trials too
+    by_kind = trials_by_kind(SimpleNamespace(trials_by_part=play.spent))
+    assert by_kind["their discovery"] > 0 and by_kind["their checks of the mean"] > 0
+    assert sum(by_kind.values()) == play.trials
 
 
 def test_with_checks_the_kept_primitive_is_the_best_checked_never_worse_than_its_start():

@@ -163,6 +163,8 @@ def focuses(library, name: str) -> int:
 TRIAL_KINDS = {
     "explore": "exploration",
     "search": "event skills' search",
+    "discover": "their discovery",
+    "check": "their checks of the mean",
     "final": "their final candidates",
     "competence": "their competence checks",
     "R": "R",
@@ -173,8 +175,9 @@ TRIAL_KINDS = {
 
 def trials_by_kind(library) -> dict[str, int]:
     """Where an infant's trials went, summed over skills by kind (TRIAL_KINDS: exploration, the
-    event skills' search (starts and updates), their final candidates' repeats and competence
-    checks, all of R's and P's, the affordance runs); {} for a library that did not record it."""
+    event skills' search (starts and updates), their discovery, the checks of their mean, their
+    final candidates' repeats and competence checks, all of R's and P's, the affordance runs);
+    {} for a library that did not record it."""
     out = dict.fromkeys(TRIAL_KINDS.values(), 0)
     for part, n in library.trials_by_part.items():
         skill, _, kind = part.partition("/")
