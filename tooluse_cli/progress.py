@@ -19,8 +19,9 @@ from rich.progress import (
 
 from tooluse_cli import events
 
-# A paper infant's free play on a 2-core host, two side by side (benchmarks/README.md).
-MIN_AN_INFANT = 4
+# A paper infant's free play on a 2-core host, two side by side (benchmarks/README.md: the
+# ten shipped infants in 67 min on the AMD host).
+MIN_AN_INFANT = 7
 LINE_EVERY_S = 30.0  # without a terminal: at most one line this often, besides milestones
 HEARTBEAT_S = 60.0  # ... and at least one this often, while the work goes on between events
 
