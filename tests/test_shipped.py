@@ -35,7 +35,7 @@ def test_a_study_takes_a_shipped_infant_only_under_its_exact_key(
     tmp_path, monkeypatch, tiny_cfg, tiny_library
 ):
     from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
-    from tooluse_cli.progress import shipped_line
+    from tooluse_cli.progress import MIN_AN_INFANT, shipped_line
 
     monkeypatch.setattr(shipped, "ROOT", tmp_path / "shipped")
     key = library_key(tiny_cfg, TINY_SEED, TINY_DETECTORS)
@@ -46,7 +46,8 @@ def test_a_study_takes_a_shipped_infant_only_under_its_exact_key(
     assert seen == [events.ShippedLibraries((TINY_SEED,), ())]
     line = shipped_line((4,), ())
     assert "1 infant (seed 4) from the shipped libraries; `--relearn` learns them afresh" in line
-    assert "(about 4 min on 2 cores)" in line
+    assert f"(about {MIN_AN_INFANT} min on 2 cores)" in line
+    assert f"(about {2 * MIN_AN_INFANT} min on 2 cores)" in shipped_line((4, 5), ())
     # --relearn: not taken; another setting's key: not taken, and said so
     assert known_libraries(store, {TINY_SEED: key}, False, seen.append)[TINY_SEED] is None
     other = load_config(overrides=TINY + ["learning.search.decay=0.8"])
