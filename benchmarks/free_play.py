@@ -37,7 +37,6 @@ from tooluse_cli.store import RunStore
 from tooluse_cli.study.runner import ensure_library
 
 SEVEN = {"P", "R", "T", "N", "E", "W", "S"}
-EVENT_SKILLS = ("S", "W", "N", "E", "T")
 
 
 def unreliable(rates: dict[str, dict[str, float]]) -> list[str]:
@@ -45,11 +44,10 @@ def unreliable(rates: dict[str, dict[str, float]]) -> list[str]:
     return sorted(n for n, by_c in rates.items() if max(by_c.values()) < 0.8)
 
 
-def far_primitives(rates: dict[str, dict[str, float]], far: list[str]) -> dict:
+def far_primitives(lib, rates: dict[str, dict[str, float]], far: list[str]) -> dict:
     """The event skills' far primitives competent (>= 0.8 on the fresh runs), by skill."""
-    return {
-        n: sorted(c for c in far if rates[n].get(c, 0.0) >= 0.8) for n in EVENT_SKILLS if n in rates
-    }
+    events = sorted(n for n, s in lib.skills.items() if s.origin == "event")
+    return {n: sorted(c for c in far if rates[n].get(c, 0.0) >= 0.8) for n in events}
 
 
 def criteria(lib, far: list[str], rates: dict | None) -> dict:
@@ -71,7 +69,7 @@ def criteria(lib, far: list[str], rates: dict | None) -> dict:
                 "unreliable_in_runs": weak_in_runs,
                 "best_rate_in_runs": {n: max(by_c.values()) for n, by_c in sorted(rates.items())},
                 "rates_in_runs": rates,
-                "far_primitives_competent": far_primitives(rates, far),
+                "far_primitives_competent": far_primitives(lib, rates, far),
             }
         ),
         "close_affords_R_not_N_P": "R" in close and not ({"N", "P"} & close),
@@ -130,14 +128,15 @@ def main() -> None:
     if runs:  # the far event primitives on the fresh runs (docs/results.md, Free play)
         comp = [v["far_primitives_competent"] for v in per_seed.values()]
         per_infant = [sum(map(len, c.values())) for c in comp]
+        events = sorted({n for c in comp for n in c})
         far_prims = {
             "competent_mean_of_15": round(sum(per_infant) / len(comp), 2),
             "competent_per_infant": per_infant,
             "competent_by_skill_mean_of_3": {
-                n: round(sum(len(c.get(n, [])) for c in comp) / len(comp), 2) for n in EVENT_SKILLS
+                n: round(sum(len(c.get(n, [])) for c in comp) / len(comp), 2) for n in events
             },
             "infants_competent_from_some_far_posture": {
-                n: sum(bool(c.get(n)) for c in comp) for n in EVENT_SKILLS
+                n: sum(bool(c.get(n)) for c in comp) for n in events
             },
         }
     walls = [v["wall_s"] for v in per_seed.values()]
