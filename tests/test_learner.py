@@ -469,3 +469,55 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
             if (name, i) in discovering and shown.get((name, i)):  # tried first, and alone
                 assert discovering[(name, i)] == len(shown[(name, i)])
     assert bool(shown) == demo and (not demo or any(shown.values()))
+
+
+@pytest.mark.sim
+def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budget():
+    """With `learning.extrinsic.as_primitives`, R's primitives and P are learned as the event
+    primitives are: each checked from its own practice starts (R's `close` from `close`, its
+    hooked one from the hooked starts in turn, P from the far conditions), on at most
+    `learning.search.updates` updates, its curve of the mean recorded."""
+    from tooluse_cli.executors import SerialExecutor
+    from tooluse_cli.phases.free_play import FreePlay
+    from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
+
+    updates = 2
+    new = [
+        "learning.extrinsic.as_primitives=true",
+        "learning.search.incumbent=true",
+        "learning.search.blade_cm=1.5",
+        "learning.search.check_every=1",
+        "learning.search.check_runs=3",
+        f"learning.search.updates={updates}",
+    ]
+    cfg = load_config(overrides=TINY + new)
+    checked: list[tuple[str, list[str]]] = []
+    with SerialExecutor(cfg) as ex:
+        play = FreePlay(cfg, TINY_SEED, {}, ex)
+        real = play.evaluate
+
+        def evaluate(task, thetas, conditions, rng, part="search", *args, **kw):
+            if part == "check":
+                checked.append((task.name, list(conditions)))
+            return real(task, thetas, conditions, rng, part, *args, **kw)
+
+        play.evaluate = evaluate
+        explored = play.explore()
+        learn_extrinsic(play, explored, "R")
+        learn_extrinsic(play, explored, "P")
+    hooked, far = list(cfg.hooked_starts), [c for c in cfg.conditions if c != "close"]
+    own = {"close": ["close"] * 3, "hooked": hooked[:3], "P": far}
+    searches = play.searches["R"] + play.searches["P"]
+    assert [s["primitive"] for s in searches] == ["close", "hooked", "P"]
+    for s in searches:
+        name = "P" if s["primitive"] == "P" else "R"
+        runs = {tuple(c) for n, c in checked if n == name}
+        assert tuple(own[s["primitive"]]) in runs  # its checks: its own starts
+        assert len(s["shares"]) <= updates and s["mean_curve"]
+    # the single start run as R's ungated search runs it, a few times a sample
+    assert [s["runs"] for s in searches] == [
+        cfg.learning.practice.single_condition_repeats,
+        len(hooked),
+        len(far),
+    ]
+    assert play.spent.get("R/check", 0) > 0 and play.spent.get("P/check", 0) > 0

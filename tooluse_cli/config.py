@@ -438,6 +438,12 @@ class ExtrinsicConfig(_Section):
     starts: Count = 5
     # R's and P's samples on common motor-noise draws (unset: as `learning.search.common_noise`).
     common_noise: Optional[bool] = None
+    # R's and P's primitives learned as the event primitives are (docs/model.md, R and P): each
+    # on its own streams, up to `learning.search.updates`, with `search.blade_cm`, the checks of
+    # its mean on fresh runs from its practice starts (`check_every`, ...), `stale`, and, where
+    # no start has succeeded, `discover_updates` (R's hooked and moved primitives first shown
+    # R's `close` one, with `discover_demo`). Unset: `updates` PI^BB updates, the best kept.
+    as_primitives: Optional[bool] = None
 
 
 class RetrieveConfig(_Section):

@@ -11,8 +11,9 @@ import numpy as np
 from tooluse_cli import events
 from tooluse_cli.errors import ConfigError
 from tooluse_cli.motor import GatedPrimitives
+from tooluse_cli.motor.blade import demonstration
 from tooluse_cli.phases.free_play.learn import learn
-from tooluse_cli.phases.rollouts import name_code, start_view
+from tooluse_cli.phases.rollouts import dmp_of, name_code, start_view
 
 if TYPE_CHECKING:
     from tooluse_cli.phases.free_play.practice import Practice
@@ -33,14 +34,45 @@ def learn_extrinsic(play: Practice, explored, name: str):
     if name == "R":
         return learn_retrieve(play, starts)
     far = [c for c in play.states if c != "close"]
+    runs, primitive = as_primitive(play, name, far, far)
     return learn(
         play,
         play.tasks[name],
         starts,
-        far,
-        play.L.extrinsic.updates,
+        runs,
+        extrinsic_updates(play),
         samples=play.L.extrinsic.samples,
+        **primitive,
     )
+
+
+def extrinsic_updates(play: Practice) -> int:
+    """R's and P's most PI^BB updates: `learning.extrinsic.updates`, or with
+    `learning.extrinsic.as_primitives` an event primitive's budget, `learning.search.updates`."""
+    L = play.L
+    return L.search.updates if L.extrinsic.as_primitives else L.extrinsic.updates
+
+
+def as_primitive(play: Practice, name: str, conditions: list[str], at: list[str], demos=()):
+    """-> (the practice runs of R's or P's primitive `name` from `conditions`, what else
+    `learn` takes): with `learning.extrinsic.as_primitives`, learned as an event primitive is
+    (its own streams, checks from its practice starts `at`, blade sigma, discovery that first
+    tries `demos`), a single start run `learning.practice.single_condition_repeats` times a
+    sample as the other way runs it; without, (conditions, {})."""
+    if not play.L.extrinsic.as_primitives:
+        return conditions, {}
+    repeats = play.L.practice.single_condition_repeats if len(conditions) == 1 else 1
+    return conditions * repeats, {"primitive": name, "at": at, "demos": list(demos)}
+
+
+def retrieve_demos(play: Practice, at: list[str], learned: dict[str, np.ndarray]) -> list:
+    """R's `close` primitive shown from the posture of `at`'s first start (motor/blade.py's
+    demonstration, as an event primitive is shown another's), with
+    `learning.search.discover_demo`: where discovery looks first."""
+    if not (play.L.search.discover_demo and "close" in learned):
+        return []
+    y0, via = play.practice_states[at[0]].posture, play.states["close"].posture
+    return [demonstration(dmp_of(play.cfg), y0, via, learned["close"])]
 
 
 def retrieve_conditions(play: Practice) -> list[str]:
@@ -81,19 +113,22 @@ def learn_retrieve(play: Practice, starts: list[np.ndarray]):
         fixed, pool, drawn = kinds[where]
         kinds[where] = (fixed, pool + moved, drawn + k)
     own = L.retrieve.moved_updates
-    primitives = [
-        learn(
+    learned: dict[str, np.ndarray] = {}
+    for i, (kind, (fixed, pool, k)) in enumerate(kinds.items()):
+        demos = retrieve_demos(play, fixed + pool, learned) if kind != "close" else []
+        runs, primitive = as_primitive(play, kind, fixed, fixed + pool, demos)
+        learned[kind] = learn(
             play,
             task,
             starts,
-            fixed,
-            own if kind == "moved" and own is not None else L.extrinsic.updates,
+            runs,
+            own if kind == "moved" and own is not None else extrinsic_updates(play),
             attempt=i,
             samples=L.extrinsic.samples,
             draw=(pool, k) if pool else None,
+            **primitive,
         )
-        for i, (kind, (fixed, pool, k)) in enumerate(kinds.items())
-    ]
+    primitives = list(learned.values())
     # The moved primitive keyed by the eye's view of its starts (with `view_radius`).
     radius = L.retrieve.view_radius if "moved" in kinds else None
     seen = start_views(play, moved) if radius else {}

@@ -31,6 +31,7 @@ def learn(
     event: bool = False,
     primitive: str | None = None,
     demos: list[np.ndarray] = (),
+    at: list[str] | None = None,
 ) -> np.ndarray:
     """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
     optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
@@ -45,7 +46,10 @@ def learn(
     streams are its own, `conditions` are practised as given, and the settings of PI^BB as its
     authors run it apply (`learning.search.blade_cm`, `check_every`, `stale`, and
     `discover_updates` where the chosen start's practice runs have not produced the event,
-    its first step `demos`, the demonstrations)."""
+    its first step `demos`, the demonstrations).
+    at: such a primitive's practice starts (unset: [primitive], an event skill's condition;
+    R's hooked primitive names several): its checks cycle them, its sigma is sized at the
+    first's posture."""
     code, L, S = name_code(task.name), play.L, play.L.search
     key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
     noise = play.stream(0x5C1, *key)
@@ -67,7 +71,8 @@ def learn(
     directions = S.shape_directions if event else None
     basis = shape_basis(L.dmp.n_basis, directions) if directions else None
     own = primitive is not None
-    posture = play.practice_states[primitive].posture if own else None
+    at = at or [primitive]
+    posture = play.practice_states[at[0]].posture if own else None
     theta, trace = search_skill(
         lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
         evaluate,
@@ -92,9 +97,7 @@ def learn(
         )
         if own and S.discover_updates
         else None,
-        checks=mean_checks(play, task, primitive, key, t0, spent)
-        if own and S.check_every
-        else None,
+        checks=mean_checks(play, task, at, key, t0, spent) if own and S.check_every else None,
         stale=S.stale if own else None,
         on_update=lambda u: play.progress(
             events.SearchUpdate(task.name, u + 1, updates, play.trials)
@@ -134,14 +137,14 @@ def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key):
     return at
 
 
-def mean_checks(play: Practice, task, primitive: str, key, t0: int, spent: list) -> Checks:
+def mean_checks(play: Practice, task, at: list[str], key, t0: int, spent: list) -> Checks:
     """The checks of a primitive's mean: `learning.search.check_runs` runs (default 10) from its
-    condition on fresh noise (its own stream, the same draws at every check, so that checks
-    compare), every `check_every` updates; with `check_confirm`, a check that reaches the
-    threshold is confirmed on as many runs again (a second stream). The trials spent before
-    each check go into `spent` (the curve of the mean's x)."""
+    practice starts `at` in turn, on fresh noise (its own stream, the same draws at every
+    check, so that checks compare), every `check_every` updates; with `check_confirm`, a check
+    that reaches the threshold is confirmed on as many runs again (a second stream). The trials
+    spent before each check go into `spent` (the curve of the mean's x)."""
     S = play.L.search
-    conds = [primitive] * (S.check_runs or 10)
+    conds = [at[i % len(at)] for i in range(S.check_runs or 10)]
 
     def block(stream: int):
         def run(theta: np.ndarray) -> float:
