@@ -85,9 +85,12 @@ def probe_task(args) -> dict:
         **{k: new[k] for k in KEYS},
         "R_from_practice_starts": practice_rates(cfg, source.seed, gate, ex, runs),
         # each primitive's learning curve: the share of its practice runs that retrieved,
-        # before its updates and at each (attempt 0 `close`, 1 the hooked starts, 2 the moved)
+        # before its updates and at each (attempt 0 `close`, 1 the hooked starts, 2 the moved),
+        # and learned as an event primitive (`learning.extrinsic.as_primitives`), the curve of
+        # its mean (trials spent, its check's share), why it stopped and the trials it spent
         "R_curves": [
             {"attempt": s["attempt"], "start_share": s["start_share"], "shares": s["shares"]}
+            | {k: s[k] for k in ("mean_curve", "discovered", "stopped", "trials") if k in s}
             for s in searches
         ],
         "source": before,
@@ -149,9 +152,14 @@ def main() -> None:
         "mean_R_trials": round(float(np.mean([r["R_trials"] for r in rows]))),
     }
     moved = cfg.learning.retrieve.moved_from or list(cfg.moved_starts)
-    summary["R_from_moved_mean"] = round(
-        float(np.mean([r["R_from_practice_starts"][m] for r in rows for m in moved])), 3
-    )
+    for kind, starts_of in (
+        ("close", ["close"]),
+        ("hooked", list(cfg.hooked_starts)),
+        ("moved", moved),
+    ):
+        summary[f"R_from_{kind}_mean"] = round(
+            float(np.mean([r["R_from_practice_starts"][m] for r in rows for m in starts_of])), 3
+        )
     curves = [c for r in rows for c in r["R_curves"] if c["attempt"] == 2]
     if curves:  # the moved primitive's mean learning curve over the infants
         points = [[c["start_share"], *c["shares"]] for c in curves]
