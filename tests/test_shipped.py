@@ -58,3 +58,18 @@ def test_a_study_takes_a_shipped_infant_only_under_its_exact_key(
     assert "learned under other settings: learning them here" in shipped_line((), (4,))
     # the store's own copy comes first, and a shipped one is never written into the store
     assert store.get_library(key) is None
+
+
+def test_the_progress_estimate_of_an_infant_s_free_play_is_near_what_the_shipped_ones_took():
+    """The time left a study shows weighs an unfinished infant by `runner.free_play_trials`:
+    at the paper profile it is within a quarter of the mean trials the shipped infants took
+    (a learner whose budget changed without the estimate fails here)."""
+    import numpy as np
+
+    from tooluse_cli.study.runner import free_play_trials
+
+    cfg = load_config(shipped.PROFILE)
+    entries = shipped.manifest()["infants"].values()
+    took = np.mean([SkillLibrary.load(shipped.ROOT / e["key"]).trials for e in entries])
+    estimate = free_play_trials(cfg, len(resolve_detectors(cfg, None)))
+    assert abs(estimate - took) <= 0.25 * took, (estimate, took)
