@@ -472,11 +472,15 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
 
 
 @pytest.mark.sim
-def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budget():
+@pytest.mark.parametrize("blade_cm", [None, 0])
+def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budget(
+    blade_cm, monkeypatch
+):
     """With `learning.extrinsic.as_primitives`, R's primitives and P are learned as the event
     primitives are: each checked from its own practice starts (R's `close` from `close`, its
     hooked one from the hooked starts in turn, P from the far conditions), on at most
-    `learning.search.updates` updates, its curve of the mean recorded."""
+    `learning.search.updates` updates, its curve of the mean recorded; with
+    `learning.extrinsic.blade_cm` = 0, on their search sigma unscaled (never sized at the blade)."""
     from tooluse_cli.executors import SerialExecutor
     from tooluse_cli.phases.free_play import FreePlay
     from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
@@ -490,7 +494,13 @@ def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budg
         "learning.search.check_runs=3",
         f"learning.search.updates={updates}",
     ]
-    cfg = load_config(overrides=TINY + new)
+    from tooluse_cli.phases.free_play import learn
+
+    sized = []
+    real_sized = learn.blade_sigma
+    monkeypatch.setattr(learn, "blade_sigma", lambda *a: sized.append(1) or real_sized(*a))
+    extra = [] if blade_cm is None else [f"learning.extrinsic.blade_cm={blade_cm}"]
+    cfg = load_config(overrides=TINY + new + extra)
     checked: list[tuple[str, list[str]]] = []
     with SerialExecutor(cfg) as ex:
         play = FreePlay(cfg, TINY_SEED, {}, ex)
@@ -521,3 +531,4 @@ def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budg
         len(far),
     ]
     assert play.spent.get("R/check", 0) > 0 and play.spent.get("P/check", 0) > 0
+    assert len(sized) == (3 if blade_cm is None else 0)  # R's two primitives and P

@@ -444,6 +444,9 @@ class ExtrinsicConfig(_Section):
     # no start has succeeded, `discover_updates` (R's hooked and moved primitives first shown
     # R's `close` one, with `discover_demo`). Unset: `updates` PI^BB updates, the best kept.
     as_primitives: Optional[bool] = None
+    # With `as_primitives`, R's and P's sigma at the blade in cm (unset: `search.blade_cm`; 0:
+    # their search sigma unscaled, the wide one R and P are learned with otherwise).
+    blade_cm: Optional[Annotated[float, Field(ge=0, le=50)]] = None
 
 
 class RetrieveConfig(_Section):

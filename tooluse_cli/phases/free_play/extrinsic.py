@@ -56,13 +56,16 @@ def extrinsic_updates(play: Practice) -> int:
 def as_primitive(play: Practice, name: str, conditions: list[str], at: list[str], demos=()):
     """-> (the practice runs of R's or P's primitive `name` from `conditions`, what else
     `learn` takes): with `learning.extrinsic.as_primitives`, learned as an event primitive is
-    (its own streams, checks from its practice starts `at`, blade sigma, discovery that first
-    tries `demos`), a single start run `learning.practice.single_condition_repeats` times a
-    sample as the other way runs it; without, (conditions, {})."""
-    if not play.L.extrinsic.as_primitives:
+    (its own streams, checks from its practice starts `at`, sigma at the blade
+    `learning.extrinsic.blade_cm`, discovery that first tries `demos`), a single start run
+    `learning.practice.single_condition_repeats` times a sample as the other way runs it;
+    without, (conditions, {})."""
+    L = play.L
+    if not L.extrinsic.as_primitives:
         return conditions, {}
-    repeats = play.L.practice.single_condition_repeats if len(conditions) == 1 else 1
-    return conditions * repeats, {"primitive": name, "at": at, "demos": list(demos)}
+    repeats = L.practice.single_condition_repeats if len(conditions) == 1 else 1
+    own = {"primitive": name, "at": at, "demos": list(demos), "blade_cm": L.extrinsic.blade_cm}
+    return conditions * repeats, own
 
 
 def retrieve_demos(play: Practice, at: list[str], learned: dict[str, np.ndarray]) -> list:

@@ -32,6 +32,7 @@ def learn(
     primitive: str | None = None,
     demos: list[np.ndarray] = (),
     at: list[str] | None = None,
+    blade_cm: float | None = None,
 ) -> np.ndarray:
     """Search `task`'s parameters from the best of `starts` (`search_skill`), with the
     optimiser `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has
@@ -49,7 +50,8 @@ def learn(
     its first step `demos`, the demonstrations).
     at: such a primitive's practice starts (unset: [primitive], an event skill's condition;
     R's hooked primitive names several): its checks cycle them, its sigma is sized at the
-    first's posture."""
+    first's posture. blade_cm: its sigma at the blade (unset: `learning.search.blade_cm`; 0:
+    the search's sigma, unscaled)."""
     code, L, S = name_code(task.name), play.L, play.L.search
     key = (code, attempt) if primitive is None else (code, attempt, name_code(primitive))
     noise = play.stream(0x5C1, *key)
@@ -72,13 +74,14 @@ def learn(
     basis = shape_basis(L.dmp.n_basis, directions) if directions else None
     own = primitive is not None
     at = at or [primitive]
+    cm = S.blade_cm if blade_cm is None else blade_cm
     posture = play.practice_states[at[0]].posture if own else None
     theta, trace = search_skill(
         lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
         evaluate,
         starts,
         conditions,
-        sigma=blade_sigma(play, sigma, posture, basis, key) if own and S.blade_cm else sigma,
+        sigma=blade_sigma(play, sigma, posture, basis, key, cm) if own and cm else sigma,
         basis=basis,
         updates=updates,
         candidates=L.final.candidates,
@@ -122,11 +125,11 @@ def learn(
     return theta
 
 
-def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key):
-    """sigma(start): the search's sigma scaled to move the blade `learning.search.blade_cm` rms
+def blade_sigma(play: Practice, sigma: np.ndarray, posture, basis, key, cm: float):
+    """sigma(start): the search's sigma scaled to move the blade `cm` rms
     from the start's path at the primitive's posture (motor/blade.py; its own stream)."""
     dmp = dmp_of(play.cfg)
-    target = play.L.search.blade_cm / 100.0
+    target = cm / 100.0
 
     def at(start: np.ndarray) -> np.ndarray:
         rng = play.stream(0xB1ADE, *key)
