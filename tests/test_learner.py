@@ -482,7 +482,7 @@ def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budg
     `learning.search.updates` updates, its curve of the mean recorded; with
     `learning.extrinsic.blade_cm` = 0, on their search sigma unscaled (never sized at the blade)."""
     from tooluse_cli.executors import SerialExecutor
-    from tooluse_cli.phases.free_play import FreePlay
+    from tooluse_cli.phases.free_play import FreePlay, learn
     from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
 
     updates = 2
@@ -494,8 +494,6 @@ def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budg
         "learning.search.check_runs=3",
         f"learning.search.updates={updates}",
     ]
-    from tooluse_cli.phases.free_play import learn
-
     sized = []
     real_sized = learn.blade_sigma
     monkeypatch.setattr(learn, "blade_sigma", lambda *a: sized.append(1) or real_sized(*a))

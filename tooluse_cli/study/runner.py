@@ -206,12 +206,6 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     runs = conds + L.focus.repeats
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
     check = L.competence.runs // L.competence.check_rounds
-    focus = (
-        L.search.updates * L.search.samples * runs
-        + (L.final.candidates + 1) * L.final.repeats * runs
-        + check * conds * (L.competence.refocus_limit > 0)
-    )
-    refocused = 1 + L.competence.refocus_limit / 2
     if L.focus.gated and L.focus.per_posture and S.check_every:
         # A primitive a posture, each update its samples and the mean (one run each, more
         # where the posture produced the event: about half of them) and a share of a check;
@@ -219,7 +213,14 @@ def free_play_trials(cfg: Config, events_: int) -> int:
         # included (the paper infants: 11,232 trials an infant against this estimate's 12,089).
         update = (S.samples + bool(S.incumbent)) * (1 + L.focus.repeats / 2)
         update += (S.check_runs or 10) / S.check_every
-        focus, refocused = conds * S.updates / 2 * update + check, 1
+        focus, refocused = conds * S.updates / 2 * update + check, 1.0
+    else:
+        focus = (
+            S.updates * S.samples * runs
+            + (L.final.candidates + 1) * L.final.repeats * runs
+            + check * conds * (L.competence.refocus_limit > 0)
+        )
+        refocused = 1 + L.competence.refocus_limit / 2
     samples = L.extrinsic.samples or L.search.samples
     extrinsic = (
         L.extrinsic.updates
