@@ -46,15 +46,43 @@ def test_duration_scaling_is_resampling():
     np.testing.assert_allclose(fine[:, ::2], coarse, atol=1e-12)
 
 
-def test_pibb_minimises_a_known_cost():
+@pytest.mark.parametrize("weighting", ["exp", "rank"])
+def test_pibb_minimises_a_known_cost(weighting):
     rng = np.random.default_rng(0)
     target = np.array([1.0, -2.0, 0.5, 3.0])
-    opt = PIBB(np.zeros(4), 1.0, rng, n_samples=10, h=10.0, decay=0.95)
+    opt = PIBB(np.zeros(4), 1.0, rng, n_samples=10, h=10.0, decay=0.95, weighting=weighting)
     for _ in range(60):
         thetas = opt.ask()
         opt.tell(np.sum((thetas - target) ** 2, axis=1))
     assert np.linalg.norm(opt.mean - target) < 0.2
     assert opt.best_cost < 0.1
+
+
+def test_rank_weights_depend_on_the_order_alone_and_no_sample_takes_them_all():
+    rank = PIBB(np.zeros(2), 1.0, None, n_samples=8, weighting="rank")
+    costs = np.array([3.0, 0.5, 2.0, 9.0, 1.0, 4.0, 8.0, 7.0])
+    w = rank.weights(costs)
+    np.testing.assert_allclose(w, rank.weights(np.exp(costs)))  # a monotone map: same weights
+    assert w.sum() == pytest.approx(1.0) and np.count_nonzero(w) == 4
+    assert np.all(np.diff(w[np.argsort(costs)][:4]) < 0)  # the cheaper, the heavier
+    lucky = np.array([0.0] + [100.0 + i for i in range(7)])  # one run far cheaper than the rest
+    assert rank.weights(lucky)[0] < 0.6
+    assert PIBB(np.zeros(2), 1.0, None, n_samples=8, h=10.0).weights(lucky)[0] > 0.99
+    with pytest.raises(ValueError, match="weighting"):
+        PIBB(np.zeros(2), 1.0, None, weighting="softmax")
+
+
+def test_the_factory_reads_the_weighting_from_the_config():
+    from tooluse_cli.config import Config
+    from tooluse_cli.motor.optimisers import PibbFactory
+
+    def made(**pibb):
+        cfg = Config.model_validate({"learning": {"pibb": pibb}})
+        return PibbFactory().create(np.zeros(2), 1.0, None, 8, cfg).weighting
+
+    assert made() == "exp" and made(weighting="rank") == "rank"
+    with pytest.raises(ValueError, match="weighting"):
+        made(weighting="softmax")
 
 
 def test_tell_without_ask_is_an_error():

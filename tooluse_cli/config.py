@@ -381,6 +381,9 @@ class PibbConfig(_Section):
 
     # Eliteness: weights exp(-h (J - min) / (max - min)).
     h: Annotated[float, Field(gt=0, le=1000)] = 10.0
+    # "rank": the cheaper half weighted by rank alone (CMA-ES's log weights; h unused). None:
+    # the exponential weights above.
+    weighting: Optional[Literal["exp", "rank"]] = None
 
 
 class FinalConfig(_Section):

@@ -57,6 +57,7 @@ class PibbFactory:
             rng,
             n_samples=samples,
             h=s.pibb.h,
+            weighting=s.pibb.weighting or "exp",
             decay=s.search.decay,
             first_is_mean=bool(s.search.incumbent),
         )
