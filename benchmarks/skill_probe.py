@@ -355,12 +355,15 @@ def plot(files: list[Path], figure: Path) -> None:
         for f, r in zip(files, results)
         if any(r["summary"][n].get("mean_curve_by_primitive") for n in r["summary"])
     ]
-    # the focus curves, each gated result's curves by primitive, then the curves of the mean
-    rows = 1 + len(gated) + bool(means)
+    # the focus curves (left out where every result has curves of the mean: a per-posture
+    # focus's curve over all its runs is a point or two), each gated result's curves by
+    # primitive, then the curves of the mean
+    focus = len(means) < len(results)
+    rows = focus + len(gated) + bool(means)
     fig, axes = plt.subplots(
         rows, len(skills), figsize=(4.6 * len(skills), 4.2 * rows + 1.2), squeeze=False
     )
-    for ax, name in zip(axes[0], skills):
+    for ax, name in zip(axes[0] if focus else [], skills):
         for f, r in zip(files, results):
             curve = r["summary"].get(name, {}).get("first_focus_curve", [])
             if curve:
@@ -375,10 +378,10 @@ def plot(files: list[Path], figure: Path) -> None:
         ax.set_ylim(0, None)  # event shares of a focus are small: scale to them
         # the legend below the axes, off the curves
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.16))
-    for row, (f, r) in enumerate(gated, start=1):
+    for row, (f, r) in enumerate(gated, start=int(focus)):
         for ax, name in zip(axes[row], skills):
             by = r["summary"].get(name, {}).get("first_focus_curve_by_primitive", {})
-            for condition, curve in by.items():
+            for condition, curve in sorted(by.items()):  # the colours of the row below
                 ax.plot(range(len(curve)), curve, marker=".", label=condition)
             ax.set(
                 title=f"{name}, {r.get('label') or f.stem}: by primitive",
