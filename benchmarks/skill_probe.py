@@ -21,7 +21,7 @@ infant learns exactly the full infant's skill; no R, P or affordances). Per skil
         [--stored-r]   (instead: the R of the profile's stored infant; R does not depend on
                         the event settings, so it is the R the variant's infant would learn)
         [--skills-from RESULT.json]   (the event skills of an earlier probe, not relearned)
-    python benchmarks/skill_probe.py --plot A.json B.json [--figure FILE]
+    python benchmarks/skill_probe.py --plot A.json B.json [--figure FILE] [--skills S,W]
 
 Writes benchmarks/results/skill_probe_<profile>.json (a variant under results/variants/).
 """
@@ -335,7 +335,7 @@ def resummarised(result: dict) -> dict:
     return summary(result["infants"], skills, result.get("at", "far"), measured_checks(cfg))
 
 
-def plot(files: list[Path], figure: Path) -> None:
+def plot(files: list[Path], figure: Path, only: list[str] | None = None) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -344,7 +344,7 @@ def plot(files: list[Path], figure: Path) -> None:
     results = [json.loads(f.read_text()) for f in files]
     for r in results:
         r["summary"] = resummarised(r)
-    skills = sorted({s for r in results for s in r["summary"]})
+    skills = [s for s in sorted({s for r in results for s in r["summary"]}) if s in (only or [s])]
     gated = [
         (f, r)
         for f, r in zip(files, results)
@@ -441,7 +441,9 @@ def table(files: list[Path], results: list[dict], skills: list[str]) -> str:
 
 def main() -> None:
     def extra(ap):
-        ap.add_argument("--skills", default="S,W")
+        ap.add_argument(
+            "--skills", help="the skills to learn (default S,W) or, with --plot, to draw"
+        )
         ap.add_argument("--runs", type=int, default=10)
         ap.add_argument("--label", default="")
         ap.add_argument(
@@ -468,8 +470,8 @@ def main() -> None:
 
     args, seeds = study_args(__doc__, extra)
     if args.plot:
-        return plot(args.plot, args.figure)
-    cfg, skills = config(args), args.skills.split(",")
+        return plot(args.plot, args.figure, args.skills.split(",") if args.skills else None)
+    cfg, skills = config(args), (args.skills or "S,W").split(",")
     where = args.where or cfg.lab_far_condition
     if where not in cfg.conditions:
         raise SystemExit(f"--from {where!r}: not a condition ({', '.join(cfg.conditions)})")
