@@ -384,6 +384,8 @@ class PibbConfig(_Section):
     # "rank": the cheaper half weighted by rank alone (CMA-ES's log weights; h unused). None:
     # the exponential weights above.
     weighting: Optional[Literal["exp", "rank"]] = None
+    # The weighting of a gated primitive's discovery (its wide search; unset: `weighting`).
+    discover_weighting: Optional[Literal["exp", "rank"]] = None
 
 
 class FinalConfig(_Section):

@@ -76,8 +76,12 @@ def learn(
     at = at or [primitive]
     cm = S.blade_cm if blade_cm is None else blade_cm
     posture = play.practice_states[at[0]].posture if own else None
+
+    def make_optimiser(cfg):
+        return lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, cfg)
+
     theta, trace = search_skill(
-        lambda x0, s: factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg),
+        make_optimiser(play.cfg),
         evaluate,
         starts,
         conditions,
@@ -97,6 +101,7 @@ def learn(
             S.discover_share or 0.2,
             S.refine_unfound is not False,
             tuple(demos),
+            make_optimiser(discover_config(play.cfg)),
         )
         if own and S.discover_updates
         else None,
@@ -168,3 +173,14 @@ def mean_checks(play: Practice, task, at: list[str], key, t0: int, spent: list) 
     threshold = play.L.competence.threshold if stops else np.inf
     confirm = block(0xC4ECD) if S.check_confirm else None
     return Checks(S.check_every, run, threshold, confirm, S.check_patience if stops else None)
+
+
+def discover_config(cfg):
+    """The config discovery's optimiser is made with: PI^BB weighted by
+    `learning.pibb.discover_weighting` where set (a wide search for a sparse event, against
+    refinement's narrow one), else `cfg` itself."""
+    pibb = cfg.learning.pibb
+    if pibb.discover_weighting is None:
+        return cfg
+    pibb = pibb.model_copy(update={"weighting": pibb.discover_weighting})
+    return cfg.model_copy(update={"learning": cfg.learning.model_copy(update={"pibb": pibb})})

@@ -48,13 +48,16 @@ class Discovery:
     produces it (that sample is then refined). Without `refine_unfound`, a discovery that found
     nothing ends the search: the start is kept unless a check found better (refining a start
     that never produced the event never found it, docs/model.md). `demos`, its first step: the
-    cheapest of them that produces the event on the start's runs is refined, no wide search."""
+    cheapest of them that produces the event on the start's runs is refined, no wide search.
+    `make_optimiser`: the optimiser discovery searches with (unset: refinement's), e.g. PI^BB
+    weighted otherwise (`learning.pibb.discover_weighting`)."""
 
     updates: int
     sigma: np.ndarray
     share: float = 0.2
     refine_unfound: bool = True
     demos: tuple[np.ndarray, ...] = ()
+    make_optimiser: Callable[[np.ndarray, np.ndarray], object] | None = None
 
 
 @dataclass(frozen=True)
@@ -244,7 +247,8 @@ def discover(
         if hit is not None:
             trace.discovered, trace.demonstrated = 0, True
             return hit
-    to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
+    make = discovery.make_optimiser or make_optimiser
+    to_theta, opt = _optimiser(make, start, discovery.sigma, basis)
     for u in range(discovery.updates):
         costs, hit = _tried(evaluate, fired, to_theta(opt.ask()), conditions, trace)
         opt.tell(costs)
