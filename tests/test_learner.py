@@ -181,6 +181,52 @@ def test_discovery_searches_wide_until_a_sample_produces_the_event_then_refines_
     assert trace.discovered is None
 
 
+def test_discovery_searches_with_its_own_optimiser_and_refinement_with_the_search_s():
+    """`Discovery.make_optimiser` (discovery weighted apart, `learning.pibb.discover_weighting`):
+    discovery's asks come from it, refinement's from the search's; the config helper gives
+    discovery the weighting named and leaves everything else as it was."""
+    from tooluse_cli.phases.free_play.learn import discover_config
+
+    made, parts = [], []
+
+    def evaluate(thetas, conditions, part):
+        parts.append(part)
+        return np.sum((np.atleast_2d(thetas) - 1.0) ** 2, axis=1)
+
+    cfg = load_config(
+        overrides=["learning.pibb.weighting=rank", "learning.pibb.discover_weighting=exp"]
+    )
+    factory = PibbFactory()
+
+    def making(tag, config):
+        def make(x0, s):
+            made.append((tag, len(parts)))
+            return factory.create(x0, s, np.random.default_rng(7), 6, config)
+
+        return make
+
+    found = iter([0.0] * 3 + [1.0] + [1.0] * 50)  # discovery's third update finds the event
+    hits = lambda: np.full(6, next(found))  # noqa: E731
+    wide = Discovery(updates=5, sigma=np.full(D, 0.5), make_optimiser=making("discover", cfg))
+    search_skill(
+        making("refine", cfg),
+        evaluate,
+        [np.zeros(D)],
+        ["close"],
+        sigma=np.full(D, 0.01),
+        updates=2,
+        candidates=1,
+        repeats=2,
+        fired=hits,
+        discovery=wide,
+    )
+    assert [tag for tag, _ in made] == ["discover", "refine"]
+    assert "discover" not in parts[made[1][1] :]  # refinement's optimiser made after discovery
+    assert discover_config(cfg).learning.pibb.weighting == "exp"
+    assert discover_config(cfg).learning.search == cfg.learning.search
+    assert discover_config(load_config()) == load_config()
+
+
 def test_without_refine_unfound_a_discovery_that_found_nothing_ends_the_search():
     """A discovery that found nothing in its budget: with `refine_unfound` the narrow search
     then refines the start for its updates; without, the search stops there, keeping the start."""
