@@ -95,9 +95,8 @@ class PIBB(GaussianSearch):
             p = np.zeros_like(costs)
             # A stable sort: tied costs keep their sample order, so the weights are the same on
             # every machine.
-            p[np.argsort(costs, kind="stable")[:mu]] = np.log(mu + 0.5) - np.log(
-                np.arange(1, mu + 1)
-            )
+            cheapest = np.argsort(costs, kind="stable")[:mu]
+            p[cheapest] = np.log(mu + 0.5) - np.log(np.arange(1, mu + 1))
         else:
             span = costs.max() - costs.min()
             p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
