@@ -1,6 +1,6 @@
 """Free play across infants: the paper's Fig. 6 claims checked per infant, and wall time.
 
-    python benchmarks/free_play.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+    python benchmarks/free_play.py --seeds 0-9 [--workers 2] [--store DIR]
         [--reliability-runs 40] [--set KEY=VALUE ...] [--out FILE]
 
 Libraries come from the run store when they are there (the same keys `tooluse explore` uses),
@@ -10,8 +10,8 @@ library took when it was learned. Writes benchmarks/results/free_play_<profile>.
 the one-core measurement).
 
 Reliability (a skill achieves its outcome from some condition with >= 0.8 under motor noise) is
-judged twice: on the library's own rates (`learning.affordance.repeats` runs per condition, 3 in
-the paper profile, so only 3 of 3 passes) and on `--reliability-runs` fresh noisy runs
+judged twice: on the library's own rates (`learning.affordance.repeats` = 3 runs per condition,
+so only 3 of 3 passes) and on `--reliability-runs` fresh noisy runs
 (phases/reliability.py; 0 skips them). 40 by default: near 0.8 a rate on n runs has a standard
 error of 0.4/sqrt(n), 0.13 on 10 runs, which is as wide as the margins the claim is about
 (seed 7's T read 0.8 on 10 runs and 0.775 on 40).

@@ -2,7 +2,7 @@
 and with P, R, T only (paper Sections III-A, III-B), and the lab's targets (`claims.*`,
 study/measures.py); wall time per lab job.
 
-    python benchmarks/lab.py --profile paper --seeds 0-9 [--workers 2] [--store DIR]
+    python benchmarks/lab.py --seeds 0-9 [--workers 2] [--store DIR]
         [--settings planning_0,...] [--set KEY=VALUE ...] [--out FILE]
 
 `--settings` runs only those settings (the targets then are not judged), e.g. a lab parameter's

@@ -8,7 +8,7 @@ the infant saw, `--imagined-runs` sequences: how often its chains worked in free
 with `--tests` > 0, the lab's real test after that planning (the number `tooluse test-lab`
 and the study get for the setting).
 
-    python benchmarks/planning_probe.py --profile paper --seeds 0-9 [--sequences 0,10,...,100]
+    python benchmarks/planning_probe.py --seeds 0-9 [--sequences 0,10,...,100]
         [--condition far] [--tests 10] [--imagined-runs 200] [--workers 2] [--store DIR]
         [--set KEY=VALUE ...] [--out FILE]
 

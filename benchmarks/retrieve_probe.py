@@ -7,7 +7,7 @@ the far posture every skill then R (study/measures.infant_routes), beside the st
 own (kept under the store too, measured once). Also R's success from each of its practice
 starts (`close`, the hooked and the moved starts of the variant's config).
 
-    python benchmarks/retrieve_probe.py --profile paper --seeds 0-9 [--runs 20]
+    python benchmarks/retrieve_probe.py --seeds 0-9 [--runs 20]
         [--source-set KEY=VALUE ...] [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
 
 The stored infants are those of the config with `--source-set` (learned first where absent);
@@ -85,12 +85,9 @@ def probe_task(args) -> dict:
         **{k: new[k] for k in KEYS},
         "R_from_practice_starts": practice_rates(cfg, source.seed, gate, ex, runs),
         # each primitive's learning curve: the share of its practice runs that retrieved,
-        # before its updates and at each (attempt 0 `close`, 1 the hooked starts, 2 the moved),
-        # and learned as an event primitive (`learning.extrinsic.as_primitives`), the curve of
-        # its mean (trials spent, its check's share), why it stopped and the trials it spent
+        # before its updates and at each (attempt 0 `close`, 1 the hooked starts)
         "R_curves": [
             {"attempt": s["attempt"], "start_share": s["start_share"], "shares": s["shares"]}
-            | {k: s[k] for k in ("mean_curve", "discovered", "stopped", "trials") if k in s}
             for s in searches
         ],
         "source": before,
@@ -151,20 +148,14 @@ def main() -> None:
         ],
         "mean_R_trials": round(float(np.mean([r["R_trials"] for r in rows]))),
     }
-    moved = cfg.learning.retrieve.moved_from or list(cfg.moved_starts)
     for kind, starts_of in (
         ("close", ["close"]),
         ("hooked", list(cfg.hooked_starts)),
-        ("moved", moved),
+        ("moved", list(cfg.moved_starts)),
     ):
         summary[f"R_from_{kind}_mean"] = round(
             float(np.mean([r["R_from_practice_starts"][m] for r in rows for m in starts_of])), 3
         )
-    curves = [c for r in rows for c in r["R_curves"] if c["attempt"] == 2]
-    if curves:  # the moved primitive's mean learning curve over the infants
-        points = [[c["start_share"], *c["shares"]] for c in curves]
-        n = min(map(len, points))  # a search that stopped early: the points all of them have
-        summary["moved_curve_mean"] = np.round(np.mean([p[:n] for p in points], 0), 3).tolist()
     for seed, r in per_seed.items():
         print(
             seed,

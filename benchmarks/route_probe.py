@@ -4,7 +4,7 @@ and every other skill `close` affords followed by R,
 each on `--runs` noisy executions (phases/routes.py, study/measures.py), and what the far
 conditions afford; the targets' thresholds are `claims.route_*`.
 
-    python benchmarks/route_probe.py --profile paper --seeds 0-9 [--runs 20] [--workers 2]
+    python benchmarks/route_probe.py --seeds 0-9 [--runs 20] [--workers 2]
         [--store DIR] [--set KEY=VALUE ...] [--out FILE]
 
 Libraries come from the run store (learned first where absent, with the keys `tooluse explore`

@@ -181,12 +181,7 @@ def parameters_entry(theta) -> dict:
     """A skill's parameters as a result's entry: "theta", or for gated primitives "gate" (the
     practice postures and each one's DMP)."""
     if isinstance(theta, GatedPrimitives):
-        gate = {"postures": theta.postures.tolist(), "thetas": theta.thetas.tolist()}
-        if theta.views is not None:  # NaN (a start keyed by posture) written as null
-            rows = theta.views.tolist()
-            gate["views"] = [[None if np.isnan(v) else v for v in row] for row in rows]
-            gate["radius"] = theta.radius
-        return {"gate": gate}
+        return {"gate": {"postures": theta.postures.tolist(), "thetas": theta.thetas.tolist()}}
     return {"theta": np.asarray(theta).tolist()}
 
 
@@ -194,13 +189,7 @@ def parameters_of(entry: dict):
     """The parameters `parameters_entry` wrote."""
     if "gate" in entry:
         gate = entry["gate"]
-        views = gate.get("views")
-        return GatedPrimitives(
-            np.array(gate["postures"]),
-            np.array(gate["thetas"]),
-            None if views is None else np.array(views, dtype=float),
-            gate.get("radius", 0.0),
-        )
+        return GatedPrimitives(np.array(gate["postures"]), np.array(gate["thetas"]))
     return np.array(entry["theta"])
 
 
@@ -229,20 +218,16 @@ def primitive_curves(rows: list[dict]) -> dict[str, list[float]]:
     return {c: np.round(ragged_mean(v), 3).tolist() for c, v in by.items()}
 
 
-def mean_curves(rows: list[dict], check_runs: int | None, step: int = 40) -> dict:
+def mean_curves(rows: list[dict], step: int = 40) -> dict:
     """The curve of the mean of each gated primitive, by condition, averaged over infants: the
     success share of its mean's check against the trials its search had spent, on a grid of
     `step` trials, a stopped primitive keeping its last check (the kept primitive is the best
-    checked, so this is the mean's success, not the best check's). `check_runs`:
-    the checks were measurement only (`check_stops` false), so their trials are taken out."""
+    checked, so this is the mean's success, not the best check's)."""
     by: dict[str, list] = {}
     for r in rows:
         for s in r["searches"]:
             if s["attempt"] == 0 and s.get("mean_curve"):
-                points = [
-                    (t - i * (check_runs or 0), v) for i, (t, v) in enumerate(s["mean_curve"])
-                ]
-                by.setdefault(s["primitive"], []).append(points)
+                by.setdefault(s["primitive"], []).append([tuple(p) for p in s["mean_curve"]])
     out = {}
     for c, curves in by.items():
         grid = np.arange(0, max(t for pts in curves for t, _ in pts) + step, step)
@@ -280,7 +265,7 @@ def ends_key(cfg, where: str) -> str:
     return "far" if where == cfg.lab_far_condition else where
 
 
-def summary(infants: dict, skills: list[str], at: str = "far", measured_checks=None) -> dict:
+def summary(infants: dict, skills: list[str], at: str = "far") -> dict:
     out = {}
     for name in skills:
         rows = [v[name] for v in infants.values() if v[name]["found"]]
@@ -303,7 +288,7 @@ def summary(infants: dict, skills: list[str], at: str = "far", measured_checks=N
                 any(v >= 0.8 for c, v in r.get("primitive_rates", {}).items() if c != "close")
                 for r in rows
             ),
-            "mean_curve_by_primitive": mean_curves(rows, measured_checks),
+            "mean_curve_by_primitive": mean_curves(rows),
         }
     return out
 
@@ -317,22 +302,13 @@ def competent_by_condition(rows: list[dict]) -> dict[str, int]:
     return counts
 
 
-def measured_checks(cfg) -> int | None:
-    """The check runs of a result whose checks only measured (`check_stops` false)."""
-    S = cfg.learning.search
-    return (S.check_runs or 10) if S.check_every and S.check_stops is False else None
-
-
 def resummarised(result: dict) -> dict:
-    """A result's summary made anew from its infants by today's `summary` (its resolved
-    config from its provenance): files made before a summary field existed get it."""
-    from tooluse_cli.config import Config
-
-    cfg = Config.model_validate(result["provenance"]["config"])
+    """A result's summary made anew from its infants by today's `summary`: files made before
+    a summary field existed get it."""
     skills = sorted(
         {n for inf in result["infants"].values() for n, v in inf.items() if isinstance(v, dict)}
     )
-    return summary(result["infants"], skills, result.get("at", "far"), measured_checks(cfg))
+    return summary(result["infants"], skills, result.get("at", "far"))
 
 
 def plot(files: list[Path], figure: Path, only: list[str] | None = None) -> None:
@@ -530,7 +506,7 @@ def main() -> None:
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1))  # the infants first: a summary's bug loses nothing
-    result["summary"] = summary(infants, skills, at, measured_checks(cfg))
+    result["summary"] = summary(infants, skills, at)
     out.write_text(json.dumps(result, indent=1))
     print(json.dumps(result["summary"], indent=1))
     print(f"wrote {out}")

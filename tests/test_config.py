@@ -14,6 +14,25 @@ def test_defaults_validate_and_profiles_exist():
         load_config(name)
 
 
+def test_the_defaults_are_the_paper_profile_and_quick_only_shrinks_budgets():
+    """`paper` names the defaults (broken: a profile that sets a value the defaults do not
+    have); `quick` differs from them only in budgets, every key it sets in the schema."""
+    assert load_config("paper").model_dump() == load_config().model_dump()
+    assert profiles()["paper"] == {}
+    quick, full = load_config("quick").model_dump(), load_config().model_dump()
+
+    def changed(a, b, at=""):
+        if isinstance(a, dict):
+            return [k for key in a for k in changed(a[key], b[key], f"{at}{key}.")]
+        return [at[:-1]] if a != b else []
+
+    budgets = {"trials", "samples", "updates", "check_runs", "discover_updates"}
+    budgets |= {"check_patience", "stale", "single_condition_repeats", "runs", "repeats"}
+    budgets |= {"infants"}
+    moved = changed(quick, full)
+    assert moved and all(key.rsplit(".", 1)[-1] in budgets for key in moved), moved
+
+
 def test_precedence_profile_file_then_set(tmp_path):
     f = tmp_path / "c.toml"
     f.write_text("[lab]\ntests = 7\n[physics]\ntime_step = 0.002\n")
@@ -68,8 +87,8 @@ def test_partial_condition_refines_defaults():
             r"`physics.kd.0`: Input should be greater than or equal to 0",
         ),
         (
-            "learning.search.patience=0",
-            r"`learning.search.patience`: Input should be greater than or equal to 1",
+            "learning.search.check_every=0",
+            r"`learning.search.check_every`: Input should be greater than or equal to 1",
         ),
         # no silent coercion
         (
@@ -102,15 +121,12 @@ def test_partial_condition_refines_defaults():
         ),
         ("lab.beta_q=8\nlab.alpha=1", r"holds a line break"),
         (
-            "learning.pibb_samples=4",
-            r"unknown key `learning.pibb_samples` \(since library schema 5 it is "
-            r"`learning.search.samples`\)",
+            "learning.search.incumbent=false",
+            r"`learning.search.incumbent` was retired with the variants it switched: today's "
+            r"model is the one the paper profile ran \(CHANGELOG.md, the model is the defaults\)",
         ),
-        (
-            "learning.pibb.samples=4",
-            r"unknown key `learning.pibb.samples` \(since library schema 5 it is "
-            r"`learning.search.samples`, for any optimiser\)",
-        ),
+        ("learning.retrieve.moved_per_update=2", r"`learning.retrieve` was retired"),
+        ("learning.pibb.weighting='rank'", r"`learning.pibb.weighting` was retired"),
     ],
 )
 def test_bad_values_name_the_key(override, message):

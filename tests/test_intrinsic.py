@@ -15,7 +15,6 @@ from tooluse_cli.errors import UserError
 from tooluse_cli.executors import LocalExecutor, SerialExecutor
 from tooluse_cli.phases.free_play import FreePlay
 from tooluse_cli.phases.free_play.competence import check_hits, competence_score
-from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
 from tooluse_cli.phases.free_play.learn import learn
 from tooluse_cli.phases.free_play.search import choose
 from tooluse_cli.plugins import resolve_detectors
@@ -151,35 +150,33 @@ def _occurrences(lib):  # exploration does not depend on what was learned, only 
 
 
 def _check_focus(library, L):
-    """The log follows the focus rule. An event is novel from its first occurrence until it is
-    inhibited; it is focused on at its `learning.focus.starts`-th occurrence and, with refocus, at
-    each later novel one, until a focus reaches the competence threshold or 1 +
-    `learning.competence.refocus_limit` focuses were spent."""
+    """The log follows the focus rule, posture by posture. An event is novel from a condition
+    from its first occurrence there until that condition's primitive is settled; it is focused
+    on at its `learning.focus.starts`-th occurrence there and at each later novel one, at most
+    1 + `learning.competence.refocus_limit` times; each focus logs the event skill's
+    competence, a share of a check's runs."""
     for name in set(library.skills) - {"P", "R"}:
         seen = [e for e in library.event_log if name in e["events"]]
-        novel = [e for e in seen if name in e["novel"]]
         assert library.skills[name].discovered_at_trial == seen[0]["trial"]
-        assert novel == seen[: len(novel)]
-        if L.competence.refocus_limit == 0:
-            assert len(novel) == min(L.focus.starts, len(seen)), (name, len(seen), len(novel))
-            assert not any("competence" in e for e in seen)
-            continue
-        assert not any(name in e.get("competence", {}) for e in novel[: L.focus.starts - 1])
-        rates = [e["competence"][name] for e in novel[L.focus.starts - 1 :]]
-        # every novel occurrence from the starts-th on is a focus: a check that falls short
-        # leaves the event novel, and its next occurrence makes the infant focus again
-        assert len(rates) == len(novel) - (L.focus.starts - 1), (name, len(novel), rates)
-        assert len(rates) <= 1 + L.competence.refocus_limit
-        assert all(r < L.competence.threshold for r in rates[:-1]), (name, rates)
-        # one condition's share of its runs (a curtailed check's: of up to competence_runs)
-        assert all(
-            any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence.runs + 1))
-            for r in rates
-        )
-        if len(novel) < len(seen):  # inhibited: competent, or out of refocuses
-            assert (
-                rates[-1] >= L.competence.threshold or len(rates) == 1 + L.competence.refocus_limit
-            ), (name, rates)
+        for c in {e["condition"] for e in seen}:
+            here = [e for e in seen if e["condition"] == c]
+            novel = [e for e in here if name in e["novel"]]
+            assert novel == here[: len(novel)], (name, c)
+            if L.competence.refocus_limit == 0:
+                assert len(novel) == min(L.focus.starts, len(here)), (name, c, len(novel))
+                assert not any("competence" in e for e in here)
+                continue
+            early = novel[: L.focus.starts - 1]
+            assert not any(name in e.get("competence", {}) for e in early)
+            # every novel occurrence from the starts-th on is a focus: a check that falls short
+            # leaves the posture novel, and its next occurrence there is a refocus
+            rates = [e["competence"][name] for e in novel[L.focus.starts - 1 :]]
+            assert len(rates) == len(novel) - len(early), (name, c, len(novel), rates)
+            assert len(rates) <= 1 + L.competence.refocus_limit, (name, c, rates)
+            assert all(
+                any(abs(r * k - round(r * k)) < 1e-9 for k in range(1, L.competence.runs + 1))
+                for r in rates
+            )
 
 
 def _learn(overrides):
@@ -338,36 +335,6 @@ def test_success_rates_come_from_fresh_noisy_runs(serial_library, tiny_cfg):
     assert any(v > 0 for name, r in rates.items() if name != "S" for v in r.values())
 
 
-def test_an_event_skill_is_practised_most_where_its_event_was_seen(serial_library, tiny_cfg):
-    """Every PI^BB sample (and the final check) runs once from every condition and
-    `learning.focus.repeats` times more from the condition whose action produced the event."""
-
-    class Recording(SerialExecutor):
-        def map(self, fn, items):
-            items = list(items)
-            self.starts += [start.posture.tobytes() for _, start, _ in items]
-            return super().map(fn, items)
-
-    L = tiny_cfg.learning
-    for repeats in (0, 2):
-        cfg = load_config(overrides=TINY + [f"learning.focus.repeats={repeats}"])
-        with Recording(cfg) as ex:
-            ex.starts = []
-            fp = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
-            learn(
-                fp,
-                fp.tasks["S"],
-                [serial_library.skills["S"].theta],
-                list(fp.states),
-                L.search.updates,
-                seen_in=["far_side"],
-            )
-        runs = L.search.updates * L.search.samples + (L.final.candidates + 1) * L.final.repeats
-        by_condition = {c: ex.starts.count(st.posture.tobytes()) for c, st in fp.states.items()}
-        # the start itself is evaluated once from every condition, before PI^BB
-        assert by_condition == {c: 1 + runs * (1 + repeats * (c == "far_side")) for c in fp.states}
-
-
 def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cfg):
     """docs/model.md, R and P: R's parameters are gated primitives, one DMP learned from `close` and
     one from the hooked starts; an execution runs the one practised nearest its start posture. The
@@ -389,7 +356,7 @@ def test_R_is_one_skill_with_a_primitive_per_kind_of_start(tiny_library, tiny_cf
 
 
 def test_an_event_skill_runs_the_primitive_of_the_nearest_condition(tiny_library, tiny_cfg):
-    """learning.focus.gated (the default): an event skill is one skill (one affordance, one
+    """An event skill is one skill (one affordance, one
     forward model) holding one DMP per initial condition; an execution from a condition runs
     that condition's DMP, and from any other posture the DMP of the condition nearest it."""
     from tooluse_cli.bodies.state import condition_state
@@ -400,7 +367,6 @@ def test_an_event_skill_runs_the_primitive_of_the_nearest_condition(tiny_library
         s = tiny_library.skills[name]
         assert s.gate is not None and len(s.gate.postures) == len(postures)
         assert s.affordance is not None and s.forward_model is not None
-        assert s.gate.primitives > 1  # the conditions' searches differ (seed and config fix it)
         rows = {c: i for i, c in enumerate(postures)}
         for c, q in postures.items():
             start = condition_state(tiny_cfg, c)
@@ -415,13 +381,15 @@ def test_an_event_skill_runs_the_primitive_of_the_nearest_condition(tiny_library
                         s.gate.at(at), s.gate.thetas[rows[near]], err_msg=(c, other, f)
                     )
         np.testing.assert_array_equal(s.theta, s.gate.thetas[0])  # theta: the first's
+    # the conditions' searches differ for some skill (seed and config fix it)
+    assert any(tiny_library.skills[n].gate.primitives > 1 for n in TINY_DETECTORS)
 
 
-def test_a_gated_primitive_is_searched_on_its_own_conditions_runs(tiny_library, tiny_cfg):
-    """A focus of a gated event skill searches one primitive per condition: every run a
-    primitive's search (its start, its updates, its final choice) makes starts from its
-    condition, with `learning.focus.repeats` more a sample where the event was seen, and its
-    costs are those runs' alone (each search's curve is the share of its own runs)."""
+def test_a_primitive_is_searched_and_checked_on_its_own_conditions_runs(tiny_library, tiny_cfg):
+    """A focus of an event skill's primitive for condition c: every run its search (its start,
+    discovery, its updates, its checks) and its competence check make starts from c, with
+    `learning.focus.repeats` more a sample where the event was seen from c, and its curve is the
+    share of its own runs."""
     from tooluse_cli.phases.free_play import Exploration
 
     class Recording(SerialExecutor):
@@ -432,34 +400,38 @@ def test_a_gated_primitive_is_searched_on_its_own_conditions_runs(tiny_library, 
 
     L = tiny_cfg.learning
     with Recording(tiny_cfg) as ex:
-        ex.batches = []
         play = FreePlay(tiny_cfg, TINY_SEED, resolve_detectors(tiny_cfg, ["S"]), ex)
         explored = Exploration(play)
         theta = tiny_library.skills["S"].gate.thetas[0]
         explored.producers["S"] = [(1, theta, "far_side")]
-        explored.focus_primitives("S", [(theta, "far_side")], 0)
-    where = {st.posture.tobytes(): c for c, st in play.states.items()}
-    conds = list(play.states)
+        sizes = {}
+        real = play.evaluate
+
+        def evaluate(task, thetas, conditions, rng, part="search", *args, **kw):
+            if part == "search":
+                sizes.setdefault(len(play.searches.get("S", [])), set()).add(len(conditions))
+            return real(task, thetas, conditions, rng, part, *args, **kw)
+
+        play.evaluate = evaluate
+        where = {st.posture.tobytes(): c for c, st in play.states.items()}
+        for c in play.states:
+            ex.batches = []
+            explored.focus_posture("S", c)
+            assert ex.batches and {where[p] for b in ex.batches for p in b} == {c}, c
     searches = play.searches["S"]
-    assert [s["primitive"] for s in searches] == conds
-    per_search = 1 + L.search.updates + L.final.repeats  # the start, the updates, the final
-    search_batches = ex.batches[: per_search * len(conds)]
-    for i, c in enumerate(conds):
-        own = search_batches[i * per_search : (i + 1) * per_search]
-        assert {where[p] for batch in own for p in batch} == {c}, c
+    assert [s["primitive"] for s in searches] == list(play.states)
+    for i, c in enumerate(play.states):
         runs = 1 + L.focus.repeats * (c == "far_side")
-        assert searches[i]["runs"] == runs
-        assert [len(b) for b in own] == [runs] + [L.search.samples * runs] * L.search.updates + [
-            (L.final.candidates + 1) * runs
-        ] * L.final.repeats
+        assert searches[i]["runs"] == runs and sizes[i] == {runs}, c
 
 
 def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg):
     """Exploration is its budget, the affordance runs are every skill from every condition
-    plus every skill after each event skill's first run, every skill has its search and final
-    parts, and the kinds the explore command prints cover every part. (That the parts sum to
-    the trials is their definition, FreePlay.trials; that a void trial is counted in its part
-    is test_physics' void-trial test.)"""
+    plus every skill after each event skill's first run, every skill has its search part, an
+    event skill its checks of the mean and competence (kept by its checks, no final choice), R
+    and P their final choice, and the kinds the explore command prints cover every part. (That
+    the parts sum to the trials is their definition, FreePlay.trials; that a void trial is
+    counted in its part is test_physics' void-trial test.)"""
     from tooluse_cli.report import trials_by_kind
 
     lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)
@@ -470,8 +442,10 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
         events
     ) * conds * len(lib.skills)
     for name in lib.skills:
-        assert parts[f"{name}/search"] > 0 and parts[f"{name}/final"] > 0
+        assert parts[f"{name}/search"] > 0
+        assert (f"{name}/final" in parts) == (name not in events)
         assert (f"{name}/competence" in parts) == (name in events)
+        assert (parts.get(f"{name}/check", 0) > 0) == (name in events)
     assert sum(trials_by_kind(lib).values()) == lib.trials
 
 
@@ -507,43 +481,6 @@ def test_a_curtailed_competence_check_settles_what_the_full_check_settles(tiny_l
     assert short_trials < full_trials or all(len(h) == n for h in short.values())
 
 
-def test_the_search_stops_early_once_its_mean_cost_stops_falling(tiny_library):
-    """learning.search.patience: the updates end at the first one whose samples' mean cost has
-    not fallen below the lowest so far for `patience` updates (recomputed here from the costs the
-    optimiser saw)."""
-    from tooluse_cli.motor import Plateau
-
-    cfg, play = _play(["learning.search.updates=6", "learning.search.patience=1"])
-    task, seen = play.tasks["T"], []
-
-    class Watched:  # the real task, its costs recorded as PI^BB gets them
-        name = task.name
-
-        def cost(self, r):
-            seen.append(task.cost(r))
-            return seen[-1]
-
-        def success(self, r):
-            return task.success(r)
-
-    conds = list(play.states)
-    with play.ex:
-        learn(play, Watched(), [tiny_library.skills["T"].theta], conds, cfg.learning.search.updates)
-    per_update = cfg.learning.search.samples * len(conds)
-    final = (cfg.learning.final.candidates + 1) * cfg.learning.final.repeats * len(conds)
-    updates = (len(seen) - len(conds) - final) // per_update
-    assert len(conds) + updates * per_update + final == len(seen)
-    means = [
-        np.mean(seen[len(conds) + u * per_update : len(conds) + (u + 1) * per_update])
-        for u in range(updates)
-    ]
-    plateau = Plateau(1)
-    expected = next(
-        (u + 1 for u, m in enumerate(means) if plateau.stalled(m)), cfg.learning.search.updates
-    )
-    assert updates == expected and 2 <= updates <= 6
-
-
 def test_a_replayed_focus_is_the_skill_the_infant_learned(tiny_library, tiny_cfg):
     """Exploration.replay: one event's focuses from the infant's logged exploration (no
     exploratory trials run) give exactly the skill its free play learned, its check rates and
@@ -562,74 +499,6 @@ def test_a_replayed_focus_is_the_skill_the_infant_learned(tiny_library, tiny_cfg
             k: v for k, v in tiny_library.trials_by_part.items() if k.startswith(f"{name}/")
         }
         assert play.spent == focus_parts, (play.spent, focus_parts)
-
-
-def test_R_practises_from_the_moved_starts_with_a_third_primitive(tiny_cfg):
-    """learning.retrieve.moved_per_update: R gains a primitive practised from the moved starts
-    (that many drawn each update), and the gate runs it from every moved start."""
-    cfg = load_config(overrides=TINY + ["learning.retrieve.moved_per_update=2"])
-    with SerialExecutor(cfg) as ex:
-        play = FreePlay(cfg, TINY_SEED, {}, ex)
-        explored = play.explore()
-        gate = learn_extrinsic(play, explored, "R")
-    # three searches, one a kind of start (each may keep its start unchanged: two kinds can
-    # then hold equal parameters, so the kinds are told apart by what the gate runs where)
-    assert len(play.searches["R"]) == 3
-    hooked_n, moved_n = len(cfg.hooked_starts), len(cfg.moved_starts)
-    assert len(gate.postures) == 1 + hooked_n + moved_n
-    moved = {tuple(gate.at(play.practice_states[m].posture)) for m in cfg.moved_starts}
-    hooked = {tuple(gate.at(play.practice_states[h].posture)) for h in cfg.hooked_starts}
-    assert len(moved) == 1 and len(hooked) == 1  # one primitive for each kind of start
-    assert 2 <= gate.primitives <= 3
-    # PI^BB's runs: each primitive's starts judged on all its practice starts (close repeated),
-    # then each update's samples from close (repeated), every hooked start, two moved starts.
-    L, k = cfg.learning, max(1, len(explored.extrinsic_start["R"]))
-    n, repeats = L.extrinsic.samples or L.search.samples, L.practice.single_condition_repeats
-    assert play.spent["R/search"] == (
-        k * (repeats + hooked_n + moved_n) + L.extrinsic.updates * n * (repeats + hooked_n + 2)
-    )
-
-
-def test_R_hooked_primitive_practises_k_of_its_starts_an_update(tiny_cfg):
-    """learning.retrieve.hooked_per_update = k: each update's samples run from `close`
-    (repeated) and k hooked starts drawn from the primitive's stream, different ones across
-    updates; the start and final choice are judged on every hooked start, and the gate still
-    runs the hooked primitive from each of them."""
-    k, updates = 2, 3
-    cfg = load_config(
-        overrides=TINY
-        + [f"learning.retrieve.hooked_per_update={k}", f"learning.extrinsic.updates={updates}"]
-    )
-    with SerialExecutor(cfg) as ex:
-        play = FreePlay(cfg, TINY_SEED, {}, ex)
-        practised: list[list[str]] = []
-        real = play.evaluate
-
-        def evaluate(task, thetas, conditions, rng, part="search", shares=None, **kw):
-            if part == "search" and task.name == "R":
-                practised.append(list(conditions))
-            return real(task, thetas, conditions, rng, part, shares, **kw)
-
-        play.evaluate = evaluate
-        explored = play.explore()
-        gate = learn_extrinsic(play, explored, "R")
-    hooked = list(cfg.hooked_starts)
-    assert len(hooked) > k
-    # per primitive: the start choice, then its updates (close first, then the hooked one)
-    close_runs, hooked_runs = practised[: 1 + updates], practised[1 + updates :]
-    assert all(c == ["close"] for c in close_runs)
-    assert sorted(hooked_runs[0]) == sorted(hooked)  # the starts judged on all of them
-    drawn = hooked_runs[1:]
-    assert len(drawn) == updates
-    assert all(len(d) == k and len(set(d)) == k and set(d) <= set(hooked) for d in drawn)
-    assert len({tuple(d) for d in drawn}) > 1  # drawn anew each update
-    assert len({tuple(gate.at(play.practice_states[h].posture)) for h in hooked}) == 1
-    L, n = cfg.learning, cfg.learning.extrinsic.samples or cfg.learning.search.samples
-    starts, repeats = (
-        max(1, len(explored.extrinsic_start["R"])),
-        L.practice.single_condition_repeats,
-    )
-    assert play.spent["R/search"] == starts * (repeats + len(hooked)) + updates * n * (repeats + k)
 
 
 class Recorded:
@@ -687,8 +556,7 @@ def test_a_second_optimiser_runs_through_the_seam_on_the_same_motor_noise(tiny_l
 def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_library):
     """learning.search.common_noise: within one update every sample's run from a practice
     start has the same motor noise (the job's parameters minus the asked ones), which differs
-    from run to run; without it, two samples meet different noise.
-    learning.extrinsic.common_noise overrides it for R and P only."""
+    from run to run; without it, two samples meet different noise; R and P alike."""
 
     class Jobs(SerialExecutor):
         def map(self, fn, items):
@@ -697,19 +565,9 @@ def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_librar
             return super().map(fn, items)
 
     theta = tiny_library.skills["T"].theta
-    cases = [  # (search.common_noise, extrinsic.common_noise, skill, common?)
-        ("true", None, "T", True),
-        ("false", None, "T", False),
-        ("true", None, "R", True),
-        ("true", "false", "R", False),
-        ("true", "false", "T", True),
-        ("false", "true", "R", True),
-    ]
-    for search, extrinsic, skill, common in cases:
-        overrides = TINY + [f"learning.search.common_noise={search}"]
-        if extrinsic is not None:
-            overrides.append(f"learning.extrinsic.common_noise={extrinsic}")
-        cfg = load_config(overrides=overrides)
+    cases = [("true", "T", True), ("false", "T", False), ("true", "R", True), ("false", "R", False)]
+    for search, skill, common in cases:
+        cfg = load_config(overrides=TINY + [f"learning.search.common_noise={search}"])
         ex = Jobs(cfg)
         ex.thetas = []
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
@@ -720,23 +578,23 @@ def test_common_noise_gives_every_sample_of_an_update_the_same_draws(tiny_librar
         # the jobs: the start's runs, then the update's (sample-major), then the final's
         update = np.array(ex.thetas[conds : conds + len(seen.asked[0]) * conds])
         noise = update.reshape(len(seen.asked[0]), conds, -1) - seen.asked[0][:, None]
-        assert np.allclose(noise[0], noise[1]) == common, (search, extrinsic, skill)
+        assert np.allclose(noise[0], noise[1]) == common, (search, skill)
         assert not np.allclose(noise[0, 0], noise[0, 1])  # each run its own draw
 
 
-def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter(tiny_library):
-    """learning.search.shape_directions = 2 (the default): an event skill's focus asks its
+def test_an_event_primitive_searches_the_shape_subspace_and_R_every_parameter(tiny_library):
+    """learning.search.shape_directions = 2 (the default): an event primitive's search asks its
     optimiser for 7 x 2 shapes + 7 goals, and every parameter vector it runs is the start plus
-    their span; R and P (event=False) and shape_directions = 0 search all 77 parameters."""
+    their span; R and P (no primitive) and shape_directions = 0 search all 77 parameters."""
     from tooluse_cli.motor.subspace import shape_basis
 
     theta = tiny_library.skills["T"].theta
-    for directions, event, dims in ((2, True, 21), (2, False, 77), (0, True, 77)):
+    for directions, primitive, dims in ((2, "far_side", 21), (2, None, 77), (0, "far_side", 77)):
         cfg, play = _play([f"learning.search.shape_directions={directions}"])
         seen = Recorded(play)
         with play.ex:
-            learn(play, play.tasks["T"], [theta], list(play.states), 1, event=event)
-        assert seen.asked[0].shape[1] == dims, (directions, event)
+            learn(play, play.tasks["T"], [theta], ["far_side"], 1, primitive=primitive)
+        assert seen.asked[0].shape[1] == dims, (directions, primitive)
     B = shape_basis(cfg.learning.dmp.n_basis, 2)
     _, play = _play([])
     seen = Recorded(play)
@@ -744,18 +602,20 @@ def test_an_event_skills_focus_searches_the_shape_subspace_and_R_every_parameter
     class Jobs(SerialExecutor):
         def map(self, fn, items):
             items = list(items)
-            self.thetas += [t for t, *_ in items]
+            self.batches.append([t for t, *_ in items])
             return super().map(fn, items)
 
     play.ex = Jobs(play.cfg)
-    play.ex.thetas = []
+    play.ex.batches = []
+    runs = ["far_side", "far_side"]
     with play.ex:
-        learn(play, play.tasks["T"], [theta], list(play.states), 1, event=True)
-    conds = len(play.states)
-    runs = np.array(play.ex.thetas[conds : conds + seen.asked[0].shape[0] * conds])
+        learn(play, play.tasks["T"], [theta], runs, 1, primitive="far_side")
+    n = seen.asked[0].shape[0]
+    jobs = np.array(next(b for b in play.ex.batches if len(b) == n * len(runs)))  # its runs
     asked = theta + seen.asked[0] @ B.T  # each sample in theta space
-    noise = runs.reshape(len(asked), conds, -1) - asked[:, None]
+    noise = jobs.reshape(n, len(runs), -1) - asked[:, None]
     assert np.allclose(noise[0], noise[1])  # the samples' runs differ by the asked shapes alone
+    assert not np.allclose(noise[0, 0], noise[0, 1])  # each run its own draw
 
 
 def test_competence_is_the_best_far_the_best_or_the_worst_far_condition():
@@ -765,65 +625,3 @@ def test_competence_is_the_best_far_the_best_or_the_worst_far_condition():
     for over, score in expected.items():
         _, play = _play([f"learning.competence.over={over}"])
         assert competence_score(play.L, rates) == score, over
-
-
-MOVED_PRIMITIVE = [
-    "learning.retrieve.moved_per_update=4",
-    "learning.retrieve.moved_with='moved'",
-    "learning.retrieve.moved_from=['w_2', 'w_4', 'e_2', 'e_4']",
-    "learning.retrieve.moved_updates=1",
-    "learning.retrieve.view_radius=0.04",
-]
-
-
-@pytest.mark.sim
-def test_R_moved_primitive_runs_where_the_eye_sees_the_toy_beside_the_blade(ik):
-    """R's primitive for the moved toy (`learning.retrieve.view_radius`) is keyed by where the
-    eye sees the toy against the blade: it runs after a scripted sideways push from `close`
-    (a push of a depth no practice start has), while `close` runs the `close` primitive and the
-    state a scripted hook leaves from `far_side` (the blade behind the toy, the arm's posture
-    like the moved starts') a primitive keyed by posture, as without it: the moved primitive
-    does not take the far route's hooks."""
-    from tooluse_cli.bodies.state import WorldState, condition_state, toy_rest_pose
-    from tooluse_cli.phases.rollouts import eye_view
-    from tooluse_cli.sim import scripted
-    from tooluse_cli.sim.world import World
-
-    cfg = load_config(overrides=TINY + MOVED_PRIMITIVE)
-    with SerialExecutor(cfg) as ex:
-        play = FreePlay(cfg, TINY_SEED, {}, ex)
-        gate = learn_extrinsic(play, play.explore(), "R")
-    assert gate.needs_view and len(play.searches["R"]) == 3
-    practised = ["close", *cfg.hooked_starts, *cfg.learning.retrieve.moved_from]
-    assert len(gate.postures) == len(practised)
-    moved = {i for i, c in enumerate(practised) if c in cfg.learning.retrieve.moved_from}
-
-    world = World(cfg)
-
-    def runs(state) -> str:
-        """The practice start whose primitive the gate runs from `state`."""
-        return practised[gate.index(state.posture, eye_view(world, state))]
-
-    close = world.condition_state("close")
-    xy = cfg.conditions["close"].toy_xy
-    for direction in ("W", "E"):
-        push = scripted.path_around(ik, close.posture, xy, scripted.moved_push(direction, 0.05))
-        end = world.run_trial(push, close, images=False).end
-        assert runs(end) in cfg.learning.retrieve.moved_from, (direction, runs(end))
-    assert runs(close) == "close"
-    side = world.condition_state("far_side")
-    hook = scripted.path_around(
-        ik, side.posture, cfg.conditions["far_side"].toy_xy, [(0.04, 0, 0.09), (0.037, 0, 0.02)]
-    )
-    hooked = world.run_trial(hook, side, images=False).end
-    assert runs(hooked) not in cfg.learning.retrieve.moved_from, runs(hooked)
-    # A moved start's posture with the toy behind the blade, as at `close`: by posture alone
-    # the moved primitive; as the eye sees it, the blade is behind the toy.
-    w_2 = condition_state(cfg, "w_2")
-    tip = world.tip_position(w_2.posture)[:2]
-    behind = WorldState(w_2.posture, toy_rest_pose(tip + (-0.042, 0.0)))
-    assert min(world.clearance(behind).values()) > 0
-    assert runs(behind) not in cfg.learning.retrieve.moved_from, runs(behind)
-    # the moved starts keyed by the eye, the others by posture
-    assert np.isfinite(gate.views[sorted(moved)]).all()
-    assert np.isnan(gate.views[[i for i in range(len(practised)) if i not in moved]]).all()

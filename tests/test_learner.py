@@ -8,26 +8,22 @@ import numpy as np
 import pytest
 
 from tests.settings import TINY, TINY_DETECTORS, TINY_SEED
-from tooluse_cli.config import load_config
+from tooluse_cli.config import FinalConfig, load_config
 from tooluse_cli.motor.optimisers import PibbFactory
-from tooluse_cli.phases.free_play.search import Checks, Discovery, search_skill
+from tooluse_cli.phases.free_play.search import Checks, Discovery, Plan, search_skill
 
 D = 12
 
 
-def _search(evaluate, start, cfg_overrides=(), **kw):
-    cfg = load_config(overrides=list(cfg_overrides))
-    factory = PibbFactory()
+def _search(evaluate, start, *, sigma=0.5, updates=6, fired=None, discovery=None, checks=None):
+    cfg, factory = load_config(), PibbFactory()
     return search_skill(
+        Plan([start], ["close"], np.full(D, sigma), updates, fired=fired),
         lambda x0, s: factory.create(x0, s, np.random.default_rng(7), 6, cfg),
         evaluate,
-        [start],
-        ["close"],
-        sigma=np.full(D, kw.pop("sigma", 0.5)),
-        updates=kw.pop("updates", 6),
-        candidates=1,
-        repeats=2,
-        **kw,
+        FinalConfig(candidates=1, repeats=2),
+        discovery=discovery,
+        checks=checks,
     )
 
 
@@ -50,31 +46,22 @@ def _noisy_bowl(seed: int, best: np.ndarray, finals: list, unlucky_start: float 
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_the_kept_primitive_is_never_worse_than_its_start_on_the_same_draws(seed):
-    """With the incumbent the start is a final candidate: whatever the samples did, the skill
-    kept costs at most what its start costs on the final choice's fresh runs, which every
-    candidate meets alike. On a start at the optimum whose one run was unlucky, with a sigma far
-    wider than the bowl, the loop without the incumbent keeps something worse."""
+def test_the_kept_skill_is_never_worse_than_its_start_on_the_same_draws(seed):
+    """Without checks (R and P) the start is a final candidate: whatever the samples did, the
+    skill kept costs at most what its start costs on the final choice's fresh runs, which every
+    candidate meets alike, even from a start at the optimum whose one run was unlucky, with a
+    sigma far wider than the bowl (broken, the start left out: something worse is kept)."""
     best = np.zeros(D)
-    for incumbent in (True, False):
-        finals = []
-        kept, _ = _search(
-            _noisy_bowl(seed, best, finals, unlucky_start=0.5),
-            best.copy(),
-            ["learning.search.incumbent=true"] if incumbent else [],
-            incumbent=incumbent,
-        )
-        thetas = finals[0][0]
-        mean_costs = np.mean([costs for _, costs in finals], axis=0)
-        k = int(np.flatnonzero(np.all(thetas == kept, axis=1))[0])
-        start = [i for i, th in enumerate(thetas) if np.array_equal(th, best)]
-        if incumbent:
-            assert start and mean_costs[k] <= mean_costs[start[0]]
-        else:
-            assert not start and np.sum(kept**2) > 0
+    finals = []
+    kept, _ = _search(_noisy_bowl(seed, best, finals, unlucky_start=0.5), best.copy())
+    thetas = finals[0][0]
+    mean_costs = np.mean([costs for _, costs in finals], axis=0)
+    k = int(np.flatnonzero(np.all(thetas == kept, axis=1))[0])
+    start = [i for i, th in enumerate(thetas) if np.array_equal(th, best)]
+    assert start and mean_costs[k] <= mean_costs[start[0]]
 
 
-def test_the_mean_is_the_first_sample_of_every_update_with_the_incumbent():
+def test_the_mean_is_the_first_sample_of_every_update():
     """dmpbbo's first_is_mean: each update runs the optimiser's mean beside its samples."""
     asked = []
     finals = []
@@ -85,7 +72,7 @@ def test_the_mean_is_the_first_sample_of_every_update_with_the_incumbent():
             asked.append(np.atleast_2d(thetas).copy())
         return bowl(thetas, conditions, part)
 
-    _search(evaluate, np.zeros(D), ["learning.search.incumbent=true"], incumbent=True, updates=4)
+    _search(evaluate, np.zeros(D), updates=4)
     updates = asked[1:]  # the first call is the start choice
     assert len(updates) == 4
     np.testing.assert_array_equal(updates[0][0], np.zeros(D))  # the mean at the start
@@ -121,7 +108,8 @@ def test_a_primitive_stops_at_its_budget_and_once_its_check_passes():
         fired[0] = np.zeros(len(np.atleast_2d(thetas))) if part == "search" and calls else fired[0]
         return evaluate(thetas, conditions, part)
 
-    _, trace = _search(quiet, np.ones(D), fired=lambda: fired[0], stale=3, updates=20)
+    silent = Checks(2, lambda theta: 0.0, 0.8, stale=3)
+    _, trace = _search(quiet, np.ones(D), fired=lambda: fired[0], checks=silent, updates=20)
     assert calls.count("search") == 1 + 3 and trace.stopped == "stale" and trace.discovered == 0
 
 
@@ -144,110 +132,60 @@ def test_a_passing_check_is_confirmed_on_fresh_runs_before_the_search_stops():
     assert trace.stopped == "competent" and trace.checks == [(0, pytest.approx(0.85))]
 
 
-def test_discovery_searches_wide_until_a_sample_produces_the_event_then_refines_it():
-    """A start that has not produced the event: the wide search runs until one of its samples
-    does (here the first within 0.6 of a far target), and the refinement starts from that
-    sample; with no hit in its budget, from the start."""
+def _near(target, radius):
+    """A check of the mean: half its runs produce the event within `radius` of `target` (enough
+    for discovery's share, short of competence)."""
+    return lambda theta: 0.5 if np.linalg.norm(theta - target) < radius else 0.0
+
+
+def test_discovery_searches_wide_until_its_mean_produces_the_event_then_refines_it():
+    """A start that has not produced the event: the wide search runs until a check of its mean
+    reaches the discovery share (here the mean within 2 of a far target), and the refinement
+    starts from that mean; with nothing found in its budget, the search ends on the start."""
     target = np.full(D, 1.0)
     last = {}
 
     def evaluate(thetas, conditions, part):
         thetas = np.atleast_2d(thetas)
-        last["hits"] = (np.linalg.norm(thetas - target, axis=1) < 1.6).astype(float)
+        last["hits"] = np.zeros(len(thetas))  # no sample's own runs count here: the mean's do
         last.setdefault("parts", []).append((part, thetas.copy()))
         return np.sum((thetas - target) ** 2, axis=1)
 
+    run = _near(target, 2.0)
     wide = Discovery(updates=30, sigma=np.full(D, 0.6))
     _, trace = _search(
         evaluate,
         np.zeros(D),
         fired=lambda: last["hits"],
         discovery=wide,
+        checks=Checks(2, run, 0.8),
         sigma=0.01,
         updates=2,
     )
-    assert trace.discovered is not None and trace.discovered >= 1
-    discover = [th for part, th in last["parts"] if part == "discover"]
-    near = np.linalg.norm(discover[-1] - target, axis=1)
-    found = discover[-1][np.argmin(np.where(near < 1.6, near, np.inf))]  # the cheapest hit
+    assert trace.discovered is not None and trace.discovered >= 2
+    passed = max(i for i, (u, _) in enumerate(trace.checks) if u < 0)  # discovery's last
+    assert trace.checks[passed] == (-trace.discovered, 0.5)
+    found = trace.checked[passed]
+    assert np.linalg.norm(found - target) < 2.0
     refine = [th for part, th in last["parts"] if part == "search"][1]
     assert np.linalg.norm(refine - found, axis=1).max() < 0.1  # narrow sigma about the find
 
     last.clear()
+    run = _near(target, 2.0)
     none = Discovery(updates=2, sigma=np.full(D, 1e-6))
-    _, trace = _search(
-        evaluate, np.zeros(D), fired=lambda: last["hits"], discovery=none, sigma=0.01, updates=1
-    )
-    assert trace.discovered is None
-
-
-def test_discovery_searches_with_its_own_optimiser_and_refinement_with_the_search_s():
-    """`Discovery.make_optimiser` (discovery weighted apart, `learning.pibb.discover_weighting`):
-    discovery's asks come from it, refinement's from the search's; the config helper gives
-    discovery the weighting named and leaves everything else as it was."""
-    from tooluse_cli.phases.free_play.learn import discover_config
-
-    made, parts = [], []
-
-    def evaluate(thetas, conditions, part):
-        parts.append(part)
-        return np.sum((np.atleast_2d(thetas) - 1.0) ** 2, axis=1)
-
-    cfg = load_config(
-        overrides=["learning.pibb.weighting=rank", "learning.pibb.discover_weighting=exp"]
-    )
-    factory = PibbFactory()
-
-    def making(tag, config):
-        def make(x0, s):
-            made.append((tag, len(parts)))
-            return factory.create(x0, s, np.random.default_rng(7), 6, config)
-
-        return make
-
-    found = iter([0.0] * 3 + [1.0] + [1.0] * 50)  # discovery's third update finds the event
-    hits = lambda: np.full(6, next(found))  # noqa: E731
-    wide = Discovery(updates=5, sigma=np.full(D, 0.5), make_optimiser=making("discover", cfg))
-    search_skill(
-        making("refine", cfg),
+    theta, trace = _search(
         evaluate,
-        [np.zeros(D)],
-        ["close"],
-        sigma=np.full(D, 0.01),
-        updates=2,
-        candidates=1,
-        repeats=2,
-        fired=hits,
-        discovery=wide,
+        np.zeros(D),
+        fired=lambda: last["hits"],
+        discovery=none,
+        checks=Checks(2, run, 0.8),
+        sigma=0.01,
+        updates=5,
     )
-    assert [tag for tag, _ in made] == ["discover", "refine"]
-    assert "discover" not in parts[made[1][1] :]  # refinement's optimiser made after discovery
-    assert discover_config(cfg).learning.pibb.weighting == "exp"
-    assert discover_config(cfg).learning.search == cfg.learning.search
-    assert discover_config(load_config()) == load_config()
-
-
-def test_without_refine_unfound_a_discovery_that_found_nothing_ends_the_search():
-    """A discovery that found nothing in its budget: with `refine_unfound` the narrow search
-    then refines the start for its updates; without, the search stops there, keeping the start."""
-    calls = []
-
-    def evaluate(thetas, conditions, part):
-        calls.append(part)
-        return np.sum(np.atleast_2d(thetas) ** 2, axis=1)
-
-    never = lambda: np.zeros(6)  # noqa: E731 - nothing ever produces the event
-    for refine in (True, False):
-        calls.clear()
-        blind = Discovery(updates=3, sigma=np.full(D, 0.5), refine_unfound=refine)
-        theta, trace = _search(
-            evaluate, np.ones(D), fired=never, discovery=blind, sigma=0.01, updates=5
-        )
-        assert calls.count("discover") == 3 and trace.discovered is None
-        if refine:
-            assert calls.count("search") == 1 + 5 and trace.stopped == "updates"
-        else:
-            assert calls.count("search") == 1 and trace.stopped == "undiscovered"
+    assert trace.discovered is None and trace.stopped == "undiscovered"
+    # broken (refining what was never found): the narrow search's updates run
+    assert [part for part, _ in last["parts"]].count("search") == 1
+    np.testing.assert_array_equal(theta, np.zeros(D))
 
 
 def test_with_check_patience_a_refinement_stops_once_its_mean_stops_climbing():
@@ -297,8 +235,14 @@ def test_discovery_first_tries_its_demonstrations_and_refines_one_that_produces_
     for demos, found in (((off, near, nearer), nearer), ((off,), None)):
         last.clear()
         shown = Discovery(updates=4, sigma=np.full(D, 1e-6), demos=demos)
+        never = Checks(2, lambda theta: 0.0, 0.8)
         _, trace = _search(
-            evaluate, np.zeros(D), fired=lambda: last["hits"], discovery=shown, sigma=0.01
+            evaluate,
+            np.zeros(D),
+            fired=lambda: last["hits"],
+            discovery=shown,
+            checks=never,
+            sigma=0.01,
         )
         if found is not None:
             assert last["parts"].count("discover") == 1 and trace.demonstrated
@@ -317,7 +261,7 @@ def test_sigma_at_the_blade_scales_to_the_centimetres_asked():
     from tooluse_cli.motor.blade import blade_rms, scale_at_blade
     from tooluse_cli.phases.rollouts import dmp_of, param_sigma
 
-    cfg = load_config(profile="paper")
+    cfg = load_config()
     L, dmp = cfg.learning, dmp_of(cfg)
     posture = condition_state(cfg, "far_side").posture
     theta = np.r_[np.zeros(70), posture]
@@ -338,7 +282,7 @@ def test_a_demonstration_reaches_the_primitive_from_another_posture():
     from tooluse_cli.motor.blade import blade_path, demonstration
     from tooluse_cli.phases.rollouts import dmp_of
 
-    cfg = load_config(profile="paper")
+    cfg = load_config()
     dmp, rng = dmp_of(cfg), np.random.default_rng(2)
     here = condition_state(cfg, "far_side").posture
     there = condition_state(cfg, "close").posture
@@ -359,15 +303,7 @@ def test_discovery_runs_only_its_own_condition():
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.report import trials_by_kind
 
-    new = [
-        "learning.search.incumbent=true",
-        "learning.search.blade_cm=1.5",
-        "learning.search.discover_updates=2",
-        "learning.search.check_every=1",
-        "learning.search.check_runs=2",
-        "learning.search.updates=2",
-    ]
-    cfg = load_config(overrides=TINY + new)
+    cfg = load_config(overrides=TINY + ["learning.search.discover_updates=2"])
     runs = []
     with LocalExecutor(cfg, 2) as ex:
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
@@ -412,8 +348,8 @@ def test_with_checks_the_kept_primitive_is_the_best_checked_never_worse_than_its
 
 
 @pytest.mark.sim
-def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced_the_event():
-    """With `learning.focus.per_posture`, an event produced from c makes the infant search c's
+def test_a_focus_searches_the_primitive_of_the_posture_that_produced_the_event():
+    """An event produced from c makes the infant search c's
     primitive alone, from c's runs, while c's is unsettled: each focus of exploration (a
     competence entry of the log) is the search of its trial's condition; each primitive is
     searched at most 1 + refocus_limit times; after exploration every posture has one."""
@@ -421,7 +357,7 @@ def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
 
-    cfg = load_config(overrides=TINY + ["learning.focus.per_posture=true"])
+    cfg = load_config(overrides=TINY)
     practised = []
     with LocalExecutor(cfg, 2) as ex:
         play = FreePlay(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), ex)
@@ -448,26 +384,16 @@ def test_per_posture_a_focus_searches_the_primitive_of_the_posture_that_produced
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("foreign,demo", [(False, False), (True, False), (False, True)])
-def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_foreign_the_rest(
-    foreign, demo
-):
+def test_a_primitive_starts_from_the_actions_that_produced_the_event_and_discovers_by_demos():
     """A focus of c's primitive at an occurrence from c weighs, as starts, the primitive kept
-    for c (a refocus), the actions that produced the event from c so far and, with
-    `learning.focus.foreign_starts`, those that produced it elsewhere; with
-    `learning.search.discover_demo`, a search whose start did not produce the event first
-    weighs a demonstration of each primitive kept elsewhere whose check produced it."""
+    for c (a refocus) and the actions that produced the event so far, from c and elsewhere; a
+    search whose start did not produce the event first weighs a demonstration of each primitive
+    kept elsewhere whose check produced it."""
     from tooluse_cli.executors import LocalExecutor
     from tooluse_cli.phases.free_play import Exploration, FreePlay
     from tooluse_cli.plugins import resolve_detectors
 
-    sets = [
-        "learning.focus.per_posture=true",
-        f"learning.focus.foreign_starts={str(foreign).lower()}",
-        f"learning.search.discover_demo={str(demo).lower()}",
-        "learning.search.discover_updates=1",
-    ]
-    cfg = load_config(overrides=TINY + sets)
+    cfg = load_config(overrides=TINY)
     weighed = {}  # (skill, search) -> the starts weighed, the first evaluation of its search
     discovering = {}  # (skill, search) -> the thetas of its discovery's first evaluation
     shown = {}  # (skill, search) -> the conditions whose primitives were demonstrated
@@ -491,12 +417,12 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
             focusing[:] = [name]
             return focus_posture(name, c)
 
-        def demonstrated(c, primitives, seen):
+        def demonstrated(c, primitives):
             name = focusing[0]
             kept = exploration.primitives[name]
             assert all(d != c and kept[d][1] > 0 for d in primitives)
             shown[(name, len(play.searches.get(name, [])))] = set(primitives)
-            return demonstrations(c, primitives, seen)
+            return demonstrations(c, primitives)
 
         exploration.focus_posture = focused
         exploration.demonstrations = demonstrated
@@ -507,72 +433,10 @@ def test_per_posture_a_primitive_starts_from_its_posture_s_actions_and_with_fore
         searches = play.searches[name]
         for i, entry in enumerate(focused):
             c, so_far = entry["condition"], [p for p in producers if p[0] <= entry["trial"]]
-            own = sum(where == c for *_, where in so_far)
             again = any(s["primitive"] == c for s in searches[:i])
-            assert weighed[(name, i)] == again + (len(so_far) if foreign else own)
+            assert weighed[(name, i)] == again + len(so_far)
         for i, search in enumerate(searches):  # each search's discovery had its demos
             assert search.get("demos", 0) == len(shown.get((name, i), ()))
             if (name, i) in discovering and shown.get((name, i)):  # tried first, and alone
                 assert discovering[(name, i)] == len(shown[(name, i)])
-    assert bool(shown) == demo and (not demo or any(shown.values()))
-
-
-@pytest.mark.sim
-@pytest.mark.parametrize("blade_cm", [None, 0])
-def test_as_primitives_R_and_P_are_checked_from_their_own_starts_within_the_budget(
-    blade_cm, monkeypatch
-):
-    """With `learning.extrinsic.as_primitives`, R's primitives and P are learned as the event
-    primitives are: each checked from its own practice starts (R's `close` from `close`, its
-    hooked one from the hooked starts in turn, P from the far conditions), on at most
-    `learning.search.updates` updates, its curve of the mean recorded; with
-    `learning.extrinsic.blade_cm` = 0, on their search sigma unscaled (never sized at the blade)."""
-    from tooluse_cli.executors import SerialExecutor
-    from tooluse_cli.phases.free_play import FreePlay, learn
-    from tooluse_cli.phases.free_play.extrinsic import learn_extrinsic
-
-    updates = 2
-    new = [
-        "learning.extrinsic.as_primitives=true",
-        "learning.search.incumbent=true",
-        "learning.search.blade_cm=1.5",
-        "learning.search.check_every=1",
-        "learning.search.check_runs=3",
-        f"learning.search.updates={updates}",
-    ]
-    sized = []
-    real_sized = learn.blade_sigma
-    monkeypatch.setattr(learn, "blade_sigma", lambda *a: sized.append(1) or real_sized(*a))
-    extra = [] if blade_cm is None else [f"learning.extrinsic.blade_cm={blade_cm}"]
-    cfg = load_config(overrides=TINY + new + extra)
-    checked: list[tuple[str, list[str]]] = []
-    with SerialExecutor(cfg) as ex:
-        play = FreePlay(cfg, TINY_SEED, {}, ex)
-        real = play.evaluate
-
-        def evaluate(task, thetas, conditions, rng, part="search", *args, **kw):
-            if part == "check":
-                checked.append((task.name, list(conditions)))
-            return real(task, thetas, conditions, rng, part, *args, **kw)
-
-        play.evaluate = evaluate
-        explored = play.explore()
-        learn_extrinsic(play, explored, "R")
-        learn_extrinsic(play, explored, "P")
-    hooked, far = list(cfg.hooked_starts), [c for c in cfg.conditions if c != "close"]
-    own = {"close": ["close"] * 3, "hooked": hooked[:3], "P": far}
-    searches = play.searches["R"] + play.searches["P"]
-    assert [s["primitive"] for s in searches] == ["close", "hooked", "P"]
-    for s in searches:
-        name = "P" if s["primitive"] == "P" else "R"
-        runs = {tuple(c) for n, c in checked if n == name}
-        assert tuple(own[s["primitive"]]) in runs  # its checks: its own starts
-        assert len(s["shares"]) <= updates and s["mean_curve"]
-    # the single start run as R's ungated search runs it, a few times a sample
-    assert [s["runs"] for s in searches] == [
-        cfg.learning.practice.single_condition_repeats,
-        len(hooked),
-        len(far),
-    ]
-    assert play.spent.get("R/check", 0) > 0 and play.spent.get("P/check", 0) > 0
-    assert len(sized) == (3 if blade_cm is None else 0)  # R's two primitives and P
+    assert any(shown.values()), "the tiny infant's discovery is shown a working primitive"

@@ -84,26 +84,6 @@ def test_library_round_trip(tmp_path):
         )
 
 
-def test_a_gate_keyed_by_the_eye_round_trips_and_runs_its_primitive_by_what_is_seen(tmp_path):
-    """R with a primitive keyed by the eye (the toy against the blade, motor/gated.py): stored
-    and loaded with its views and radius; a seen offset within the radius of a keyed start's
-    runs that start's primitive, whatever the posture; elsewhere (or unseen) the posture gate
-    runs, over the starts keyed by posture only."""
-    rng = np.random.default_rng(2)
-    close, moved = rng.random(77), rng.random(77)
-    gate = GatedPrimitives.of([(np.zeros(7), close), (np.ones(7), moved, (0.0, 0.08))], radius=0.04)
-    lib = _library()
-    lib.skills["R"] = dataclasses.replace(lib.skills["R"], theta=close, gate=gate)
-    lib.save(tmp_path / "lib")
-    back = SkillLibrary.load(tmp_path / "lib").skills["R"].gate
-    np.testing.assert_array_equal(back.views, gate.views)
-    assert back.radius == 0.04 and back.needs_view
-    np.testing.assert_array_equal(back.at(np.zeros(7), (0.01, 0.06)), moved)  # seen beside
-    np.testing.assert_array_equal(back.at(np.ones(7), (-0.04, 0.0)), close)  # seen behind
-    np.testing.assert_array_equal(back.at(np.ones(7)), close)  # unseen: posture, unkeyed only
-    assert not _gate(rng).needs_view
-
-
 def test_gated_primitives_run_the_one_practised_nearest_the_start():
     gate = _gate(np.random.default_rng(1))
     assert gate.primitives == 2

@@ -46,11 +46,10 @@ def test_duration_scaling_is_resampling():
     np.testing.assert_allclose(fine[:, ::2], coarse, atol=1e-12)
 
 
-@pytest.mark.parametrize("weighting", ["exp", "rank"])
-def test_pibb_minimises_a_known_cost(weighting):
+def test_pibb_minimises_a_known_cost():
     rng = np.random.default_rng(0)
     target = np.array([1.0, -2.0, 0.5, 3.0])
-    opt = PIBB(np.zeros(4), 1.0, rng, n_samples=10, h=10.0, decay=0.95, weighting=weighting)
+    opt = PIBB(np.zeros(4), 1.0, rng, n_samples=10, h=10.0, decay=0.95)
     for _ in range(60):
         thetas = opt.ask()
         opt.tell(np.sum((thetas - target) ** 2, axis=1))
@@ -58,48 +57,23 @@ def test_pibb_minimises_a_known_cost(weighting):
     assert opt.best_cost < 0.1
 
 
-def test_rank_weights_depend_on_the_order_alone_and_no_sample_takes_them_all():
-    rank = PIBB(np.zeros(2), 1.0, None, n_samples=8, weighting="rank")
-    costs = np.array([3.0, 0.5, 2.0, 9.0, 1.0, 4.0, 8.0, 7.0])
-    w = rank.weights(costs)
-    np.testing.assert_allclose(w, rank.weights(np.exp(costs)))  # a monotone map: same weights
-    assert w.sum() == pytest.approx(1.0) and np.count_nonzero(w) == 4
-    assert np.all(np.diff(w[np.argsort(costs)][:4]) < 0)  # the cheaper, the heavier
-    lucky = np.array([0.0] + [100.0 + i for i in range(7)])  # one run far cheaper than the rest
-    assert rank.weights(lucky)[0] < 0.6
-    assert PIBB(np.zeros(2), 1.0, None, n_samples=8, h=10.0).weights(lucky)[0] > 0.99
-    with pytest.raises(ValueError, match="weighting"):
-        PIBB(np.zeros(2), 1.0, None, weighting="softmax")
+def test_the_built_in_optimisers_run_their_mean_first_in_every_ask():
+    """The incumbent (dmpbbo's first_is_mean): both built-ins' first sample is their mean."""
+    from tooluse_cli.motor.optimisers import BUILT_IN
 
-
-def test_the_factory_reads_the_weighting_from_the_config():
-    from tooluse_cli.config import Config
-    from tooluse_cli.motor.optimisers import PibbFactory
-
-    def made(**pibb):
-        cfg = Config.model_validate({"learning": {"pibb": pibb}})
-        return PibbFactory().create(np.zeros(2), 1.0, None, 8, cfg).weighting
-
-    assert made() == "exp" and made(weighting="rank") == "rank"
-    with pytest.raises(ValueError, match="weighting"):
-        made(weighting="softmax")
+    cfg = load_config()
+    for factory in BUILT_IN:
+        opt = factory.create(np.ones(3), 0.5, np.random.default_rng(0), 6, cfg)
+        for _ in range(3):
+            thetas = opt.ask()
+            np.testing.assert_array_equal(thetas[0], opt.mean)
+            assert not np.array_equal(thetas[1], opt.mean)
+            opt.tell(np.sum(thetas**2, axis=1))
 
 
 def test_tell_without_ask_is_an_error():
     with pytest.raises(RuntimeError, match="without ask"):
         PIBB(np.zeros(2), 1.0, np.random.default_rng(0)).tell([1.0, 2.0])
-
-
-def test_plateau_stops_once_the_cost_has_not_fallen_for_patience_updates():
-    from tooluse_cli.motor import Plateau
-
-    def stops(patience, costs=(5.0, 4.0, 4.5, 3.9, 4.0, 4.1, 3.0)):
-        plateau = Plateau(patience)
-        return next((i + 1 for i, c in enumerate(costs) if plateau.stalled(c)), None)
-
-    assert stops(1) == 3  # 4.5 is not below 4.0
-    assert stops(2) == 6  # 4.0 and 4.1 are not below 3.9
-    assert stops(3) is None and stops(None) is None
 
 
 def test_random_search_minimises_a_known_cost_and_both_optimisers_fit_the_seam():
@@ -144,9 +118,10 @@ def test_a_subspace_search_keeps_the_start_and_moves_only_in_its_span():
     """search_skill with a basis: every evaluated vector is the start plus a combination of the
     basis' directions (the start itself kept exactly), and the search lowers a cost whose best
     lies in the span."""
+    from tooluse_cli.config import FinalConfig
     from tooluse_cli.motor.optimisers import PibbFactory
     from tooluse_cli.motor.subspace import shape_basis
-    from tooluse_cli.phases.free_play.search import search_skill
+    from tooluse_cli.phases.free_play.search import Plan, search_skill
 
     cfg = load_config()
     B = shape_basis(10, 2)
@@ -161,15 +136,10 @@ def test_a_subspace_search_keeps_the_start_and_moves_only_in_its_span():
 
     factory = PibbFactory()
     theta, trace = search_skill(
+        Plan([start], ["close"], np.full(77, 0.25), 20, B),
         lambda x0, s: factory.create(x0, s, np.random.default_rng(4), 8, cfg),
         evaluate,
-        [start],
-        ["close"],
-        sigma=np.full(77, 0.25),
-        basis=B,
-        updates=20,
-        candidates=1,
-        repeats=1,
+        FinalConfig(candidates=1, repeats=1),
     )
     np.testing.assert_array_equal(seen[0], start)
     z, *_ = np.linalg.lstsq(B, np.array(seen).T - start[:, None], rcond=None)

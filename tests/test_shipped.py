@@ -62,7 +62,7 @@ def test_a_study_takes_a_shipped_infant_only_under_its_exact_key(
 
 def test_the_progress_estimate_of_an_infant_s_free_play_is_near_what_the_shipped_ones_took():
     """The time left a study shows weighs an unfinished infant by `runner.free_play_trials`:
-    at the paper profile it is within a quarter of the mean trials the shipped infants took
+    at the defaults it is within a quarter of the mean trials the shipped infants took
     (a learner whose budget changed without the estimate fails here)."""
     import numpy as np
 

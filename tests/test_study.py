@@ -48,10 +48,12 @@ def test_designs_share_identical_settings_and_seeds_follow_the_design():
     assert keys[("h1-planning", 24, "far")] == keys[("h2-planning", 24, "far")]
     assert keys[("h1-planning", 14, "far")] != keys[("h2-planning", 14, "far")]
     assert len({c.job.key() for c in cs}) < len(cs)
-    distinct = cross_section_seeds(cfg, 100)
-    assert sorted(s for v in distinct.values() for s in v) == list(range(100, 160))
-    shared = cross_section_seeds(load_config(overrides=["study.cross_section_seeds='shared'"]), 5)
+    shared = cross_section_seeds(cfg, 5)  # the default: the longitudinal ten at every age
     assert all(v == list(range(5, 15)) for v in shared.values())
+    distinct = cross_section_seeds(
+        load_config(overrides=["study.cross_section_seeds='distinct'"]), 100
+    )
+    assert sorted(s for v in distinct.values() for s in v) == list(range(100, 160))
 
 
 def _cross(far_young, far_old, close=1.0, te=None):

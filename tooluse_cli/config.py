@@ -224,8 +224,8 @@ def default_hooked_starts() -> dict[str, ConditionConfig]:
 
 def default_moved_starts() -> dict[str, ConditionConfig]:
     """States like those an event skill leaves from `close`: the toy pushed 2 or 4 cm north,
-    west or east with the tool at it (S's are the hooked starts), from which R practises too
-    (docs/model.md, R and P: R retrieves whatever is at the tool). Solved by
+    west or east with the tool at it (S's are the hooked starts), from which R is measured
+    (benchmarks/retrieve_probe.py, hook_ends.py; docs/model.md, R and P). Solved by
     `sim.scripted.solve_moved_starts` (scripted pushes from `close`, the blade backed off 4 mm)."""
     solved = {
         "n_2": ((-11.6, 30.6, 27.6, 39.9, 16.9, -35.7, -13.6), (0.573, -0.263)),
@@ -264,24 +264,15 @@ class FocusConfig(_Section):
 
     # The event's occurrences before the infant focuses on it (1: at its first, as the paper).
     starts: Count = 1
-    # Each PI^BB sample runs once from every condition and this many times more from the one
-    # where its start produced the event (0: every condition alike).
+    # A primitive's sample runs once from its posture, and this many times more where an action
+    # produced the event from that posture.
     repeats: Annotated[int, Field(ge=0, le=50)] = 2
-    # An event skill as gated primitives, one DMP per initial condition (the paper's Fig. 5:
-    # "four sets of trajectories related to different initial postures"): each searched on its
-    # own condition's runs of the focus, with that condition's cost alone; an execution runs
-    # the primitive whose condition's posture is nearest the arm's (motor/gated.py, as R's).
-    # false: one DMP for every condition, its cost the mean over them.
-    gated: bool = True
-    # Gated primitives focused posture by posture (docs/model.md, Free play): an event produced
-    # from a condition makes the infant focus on that condition's primitive, from the actions
-    # that produced it there, until that primitive is competent or out of refocuses; a posture
-    # it was never produced from is learned after exploration from the others' actions.
-    # Unset/false: every primitive at each focus of the event, inhibited by `competence.over`.
-    per_posture: Optional[bool] = None
-    # With `per_posture`: a posture's primitive also starts from the actions that produced the
-    # event from the other postures (the start choice, on that posture's runs, picks).
-    foreign_starts: Optional[bool] = None
+    # An event skill is gated primitives, one DMP per initial posture (the paper's Fig. 5: "four
+    # sets of trajectories related to different initial postures"), focused posture by posture:
+    # an event produced from a condition makes the infant focus on that condition's primitive,
+    # from every action that produced the event (its own posture's first), until it is competent
+    # or out of refocuses; a posture it was never produced from is learned after exploration
+    # from the others' actions (docs/model.md, Free play).
 
 
 class CompetenceConfig(_Section):
@@ -316,14 +307,12 @@ class SearchConfig(_Section):
     # or one a plugin provides (`tooluse plugins`; docs/plugins.md).
     optimiser: str = "pibb"
     samples: Annotated[int, Field(ge=2, le=256)] = 8
-    updates: Annotated[int, Field(ge=0, le=500)] = 6
+    updates: Annotated[int, Field(ge=0, le=500)] = 40
     # Exploration noise: per-parameter sigma on weights and on the goal (rad), decayed by
     # `decay` per update.
     weight_sigma: Sigma = 0.25
     goal_sigma: Sigma = 0.15
     decay: Annotated[float, Field(gt=0, le=1)] = 0.9
-    # Stop once the samples' mean cost has not fallen for this many updates (unset: never).
-    patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
     # Common random numbers: the samples of one update see the same motor-noise draws (one per
     # practice run), so the optimiser ranks parameters, not noise.
     common_noise: bool = True
@@ -333,47 +322,28 @@ class SearchConfig(_Section):
     # origin); the sigmas are per direction. 0: every parameter (7 x n_basis weights and the
     # goal). R and P, with `learning.extrinsic.updates`, search every parameter.
     shape_directions: Annotated[int, Field(ge=0, le=50)] = 2
-    # PI^BB as its authors run it (docs/model.md, Motor skills), each unset = off:
-    # `incumbent`: the first sample of every update is the optimiser's mean (dmpbbo's
-    # first_is_mean), and the start is a final candidate, so the skill kept is never worse than
-    # its start on the final choice's fresh runs.
-    incumbent: Optional[bool] = None
-    # `blade_cm`: an event primitive refines with its sigma scaled so that a sample moves the
-    # blade this much (cm, rms over the path, from the kinematics) instead of the sigmas above.
-    blade_cm: Optional[Annotated[float, Field(gt=0, le=50)]] = None
-    # Discovery, for a primitive whose chosen start's own practice runs have not produced its
-    # event: up to `discover_updates` updates of the wide search (the sigmas above) from its own
-    # condition, until it has found the event (`discover_share`). With `discover_demo`,
-    # demonstrations: the event's primitives from conditions where it was produced, each reached
-    # from this posture in one movement (the DMP fitted to the joint path "to that posture, then
-    # its primitive"; motor/blade.py); with `learning.focus.per_posture` they are discovery's
-    # first step (the cheapest that produces the event is refined, no wide search), else they
-    # join the starts.
-    discover_updates: Optional[Annotated[int, Field(ge=1, le=500)]] = None
-    discover_demo: Optional[bool] = None
-    # With `check_every`, discovery ends once its mean produces the event in this share of a
-    # check's runs (unset: 0.2), and refinement starts from that mean; without checks, at the
-    # first sample that produces it.
-    discover_share: Optional[Annotated[float, Field(gt=0, le=1)]] = None
-    # false: a primitive whose discovery found nothing is not refined: it keeps its start (on
-    # seeds 0-9's S and W, none of 30 refinements after a failed discovery reached 0.8).
-    refine_unfound: Optional[bool] = None
-    # The budget a primitive needs: with `check_every`, the mean is run `check_runs` times from
-    # its condition on fresh noise every `check_every` updates (the curve of the mean), and the
-    # search stops once it reaches `learning.competence.threshold` (unless `check_stops` is
-    # false); `updates` is then the most it may spend. With `stale`, it stops once no sample
-    # has produced the event for that many updates after discovery.
-    check_every: Optional[Annotated[int, Field(ge=1, le=500)]] = None
-    check_runs: Optional[Annotated[int, Field(ge=1, le=100)]] = None
-    # false: the checks only draw the curve of the mean (their own stream: the search is the
-    # same as without them), and the search runs all its updates.
-    check_stops: Optional[bool] = None
-    # true: a check that reaches the threshold is confirmed on `check_runs` fresh runs more
-    # before the search may stop on it, and counts the pooled share.
-    check_confirm: Optional[bool] = None
-    # With checks: a refinement stops once this many checks in a row have not beaten its best.
-    check_patience: Optional[Annotated[int, Field(ge=1, le=500)]] = None
-    stale: Optional[Annotated[int, Field(ge=1, le=500)]] = None
+    # An event primitive is learned as PI^BB's authors run it (docs/model.md, Motor skills): the
+    # optimiser's mean is the first sample of every update (the incumbent); a sample moves the
+    # blade `blade_cm` rms over the path (cm, from the kinematics), not the sigmas above.
+    blade_cm: Annotated[float, Field(gt=0, le=50)] = 1.5
+    # Discovery, where the chosen start's own practice runs have not produced the event: first
+    # demonstrations (the event's primitives from conditions where it was produced, each reached
+    # from this posture in one movement, motor/blade.py), then up to `discover_updates` updates
+    # of the wide search (the sigmas above), until its mean produces the event in
+    # `discover_share` of a check's runs. A primitive whose discovery found nothing keeps its
+    # start (on seeds 0-9's S and W, none of 30 refinements after a failed discovery reached 0.8).
+    discover_updates: Annotated[int, Field(ge=0, le=500)] = 10
+    discover_share: Annotated[float, Field(gt=0, le=1)] = 0.2
+    # The budget a primitive needs: its mean is run `check_runs` times from its condition on
+    # fresh noise every `check_every` updates (the curve of the mean), a check reaching
+    # `learning.competence.threshold` confirmed on as many fresh runs more; the search stops once
+    # the pooled share reaches the threshold, once `check_patience` checks in a row have not
+    # beaten its best, once no sample has produced the event for `stale` updates, or after
+    # `updates`.
+    check_every: Annotated[int, Field(ge=1, le=500)] = 2
+    check_runs: Annotated[int, Field(ge=1, le=100)] = 10
+    check_patience: Annotated[int, Field(ge=1, le=500)] = 8
+    stale: Annotated[int, Field(ge=1, le=500)] = 10
 
 
 class PibbConfig(_Section):
@@ -381,11 +351,6 @@ class PibbConfig(_Section):
 
     # Eliteness: weights exp(-h (J - min) / (max - min)).
     h: Annotated[float, Field(gt=0, le=1000)] = 10.0
-    # "rank": the cheaper half weighted by rank alone (CMA-ES's log weights; h unused). None:
-    # the exponential weights above.
-    weighting: Optional[Literal["exp", "rank"]] = None
-    # The weighting of a gated primitive's discovery (its wide search; unset: `weighting`).
-    discover_weighting: Optional[Literal["exp", "rank"]] = None
 
 
 class FinalConfig(_Section):
@@ -441,48 +406,6 @@ class ExtrinsicConfig(_Section):
     samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
     # PI^BB starts from the best of this many of the best exploratory actions under its cost.
     starts: Count = 5
-    # R's and P's samples on common motor-noise draws (unset: as `learning.search.common_noise`).
-    common_noise: Optional[bool] = None
-    # R's and P's primitives learned as the event primitives are (docs/model.md, R and P): each
-    # on its own streams, up to `learning.search.updates`, with `search.blade_cm`, the checks of
-    # its mean on fresh runs from its practice starts (`check_every`, ...), `stale`, and, where
-    # no start has succeeded, `discover_updates` (R's hooked and moved primitives first shown
-    # R's `close` one, with `discover_demo`). Unset: `updates` PI^BB updates, the best kept.
-    as_primitives: Optional[bool] = None
-    # With `as_primitives`, R's and P's sigma at the blade in cm (unset: `search.blade_cm`; 0:
-    # their search sigma unscaled, the wide one R and P are learned with otherwise).
-    blade_cm: Optional[Annotated[float, Field(ge=0, le=50)]] = None
-
-
-class RetrieveConfig(_Section):
-    """Where R practises (docs/model.md, R and P)."""
-
-    # From `close` and every `hooked_starts` state (false: `close` alone).
-    from_hooked: bool = True
-    # As gated primitives: one DMP from `close`, one from the hooked starts, an execution
-    # running the one whose practice start is nearest (false: one DMP for every start).
-    gated: bool = True
-    # With gated primitives, the hooked primitive practises this many of the hooked starts each
-    # update, drawn from the infant's stream (unset: every one of them; its start and final
-    # choice are judged on all of them either way): a spread of hooks for the trials of a few.
-    hooked_per_update: Optional[Annotated[int, Field(ge=1, le=50)]] = None
-    # With one DMP for every start: `close` counted this many times among them.
-    close_weight: Annotated[int, Field(ge=1, le=10)] = 4
-    # With gated primitives, R practises also from the `moved_starts` (the toy moved with the
-    # tool, as an event skill leaves it from `close`), this many of them drawn each update from
-    # the infant's stream (0: not at all), with the primitive of `close`, of the hooked starts,
-    # or one of their own ("moved").
-    moved_per_update: Annotated[int, Field(ge=0, le=20)] = 0
-    moved_with: Literal["close", "hooked", "moved"] = "moved"
-    # R's primitive for the moved toy (`moved_with = "moved"`): the moved starts it practises
-    # (unset: all of them; after a push north no posture puts the blade behind the toy,
-    # tests/test_physics.py), its own PI^BB updates (unset: `learning.extrinsic.updates`), and
-    # its gate: it runs where the eye sees the toy against the blade within `view_radius` (m)
-    # of where it lies at one of its practice starts (unset: the arm's posture gates it as it
-    # gates the others; motor/gated.py).
-    moved_from: Optional[list[str]] = None
-    moved_updates: Optional[Annotated[int, Field(ge=0, le=500)]] = None
-    view_radius: Optional[Annotated[float, Field(gt=0, le=0.5)]] = None
 
 
 class PracticeConfig(_Section):
@@ -542,7 +465,6 @@ class LearningConfig(_Section):
     final: FinalConfig = FinalConfig()
     event: EventConfig = EventConfig()
     extrinsic: ExtrinsicConfig = ExtrinsicConfig()
-    retrieve: RetrieveConfig = RetrieveConfig()
     practice: PracticeConfig = PracticeConfig()
     motor_noise: MotorNoiseConfig = MotorNoiseConfig()
     affordance: AffordanceConfig = AffordanceConfig()
@@ -559,54 +481,35 @@ class LearningConfig(_Section):
         return self
 
 
-# The flat keys of library schema 3 and their homes since schema 4, for the error that meets
-# an old config file or --set.
-RENAMED_LEARNING_KEYS = {
-    "n_basis": "dmp.n_basis",
-    "dmp_samples": "dmp.samples",
-    "explore_trials": "explore.trials",
-    "explore_weight_sigma": "explore.weight_sigma",
-    "explore_goal_sigma": "explore.goal_sigma",
-    "explore_batch": "explore.batch",
-    "event_starts": "focus.starts",
-    "focus_repeats": "focus.repeats",
-    "refocus_limit": "competence.refocus_limit",
-    "competence_runs": "competence.runs",
-    "competence_rounds": "competence.rounds",
-    "competence_threshold": "competence.threshold",
-    "competence_over": "competence.over",
-    "pibb_samples": "search.samples",
-    "pibb_updates": "search.updates",
-    "pibb_h": "pibb.h",
-    "pibb_decay": "search.decay",
-    "pibb_patience": "search.patience",
-    "pibb_weight_sigma": "search.weight_sigma",
-    "pibb_goal_sigma": "search.goal_sigma",
-    "final_candidates": "final.candidates",
-    "final_repeats": "final.repeats",
-    "event_shaping_cap": "event.shaping_cap",
-    "event_push_limit": "event.push_limit",
-    "event_push_penalty": "event.push_penalty",
-    "event_tool_margin": "event.tool_margin",
-    "retrieve_from_hooked": "retrieve.from_hooked",
-    "retrieve_gated": "retrieve.gated",
-    "retrieve_close_weight": "retrieve.close_weight",
-    "extrinsic_updates": "extrinsic.updates",
-    "extrinsic_samples": "extrinsic.samples",
-    "extrinsic_starts": "extrinsic.starts",
-    "practice_with_noise": "practice.noise",
-    "single_condition_repeats": "practice.single_condition_repeats",
-    "motor_noise_weight": "motor_noise.weight",
-    "motor_noise_goal": "motor_noise.goal",
-    "affordance_repeats": "affordance.repeats",
-    "affordance_threshold": "affordance.threshold",
-    "kernel_bandwidth": "affordance.kernel_bandwidth",
-    "pull_toy_tolerance": "pull.toy_tolerance",
-    "pull_max_lift": "pull.max_lift",
-    "pull_max_detour": "pull.max_detour",
+# Settings retired with the variants they switched (CHANGELOG.md, "the model is the defaults"),
+# each with the value it had in the model that kept running: a config that still sets one is
+# told so, and the library key still counts the value (store.py), so the libraries learned
+# before keep their keys.
+RETIRED: dict[str, Any] = {
+    "learning.focus.gated": True,
+    "learning.focus.per_posture": True,
+    "learning.focus.foreign_starts": True,
+    "learning.search.incumbent": True,
+    "learning.search.discover_demo": True,
+    "learning.search.refine_unfound": False,
+    "learning.search.check_confirm": True,
+    "learning.search.check_stops": None,
+    "learning.search.patience": None,
+    "learning.pibb.weighting": None,
+    "learning.pibb.discover_weighting": None,
+    "learning.extrinsic.as_primitives": None,
+    "learning.extrinsic.blade_cm": None,
+    "learning.extrinsic.common_noise": None,
+    "learning.retrieve.from_hooked": True,
+    "learning.retrieve.gated": True,
+    "learning.retrieve.hooked_per_update": None,
+    "learning.retrieve.close_weight": 4,
+    "learning.retrieve.moved_per_update": 0,
+    "learning.retrieve.moved_with": "moved",
+    "learning.retrieve.moved_from": None,
+    "learning.retrieve.moved_updates": None,
+    "learning.retrieve.view_radius": None,
 }
-# PI^BB's budget and noise became the search's, whatever the optimiser (library schema 5).
-MOVED_TO_SEARCH = ("samples", "updates", "weight_sigma", "goal_sigma", "decay", "patience")
 
 
 class PlanningConfig(_Section):
@@ -664,9 +567,10 @@ class StudyConfig(_Section):
     infants: Count = 10
     # The designs `compare` runs, as hypothesis:strategy (paper Figs. 8a, 8b, 9, 11a-c).
     designs: tuple[str, ...] = ("h1:planning", "h2:planning", "h2:trial-and-error")
-    # Cross-section infants: distinct seeds at every age (independent groups, as in the infant
-    # study), or the longitudinal group at every age ("shared": a sixth of the free play).
-    cross_section_seeds: Literal["distinct", "shared"] = "distinct"
+    # Cross-section infants: the longitudinal group at every age ("shared", as the paper's
+    # figures allow: ten simulated infants per age, a sixth of the free play), or distinct seeds
+    # at every age (independent groups, as in the infant study: sixty infants to learn).
+    cross_section_seeds: Literal["distinct", "shared"] = "shared"
     # Suddenness: an individual far curve must rise at least this much to count; bootstrap size.
     min_rise: Annotated[float, Field(gt=0, le=1)] = 0.2
     bootstrap: Annotated[int, Field(ge=100, le=1_000_000)] = 2000
@@ -754,10 +658,10 @@ class Config(_Section):
     study: StudyConfig = StudyConfig()
     claims: ClaimsConfig = ClaimsConfig()
     conditions: dict[str, ConditionConfig] = Field(default_factory=default_conditions)
-    # The states besides `close` that R practises from (learning.retrieve.from_hooked) ...
+    # The states besides `close` that R's hooked primitive practises from ...
     hooked_starts: dict[str, ConditionConfig] = Field(default_factory=default_hooked_starts)
-    # ... and those where an event skill left the toy from `close`
-    # (learning.retrieve.moved_per_update).
+    # ... and those where an event skill leaves the toy from `close`: R is measured from them
+    # (benchmarks/retrieve_probe.py, hook_ends.py), not practised.
     moved_starts: dict[str, ConditionConfig] = Field(default_factory=default_moved_starts)
     # Which condition the lab calls `far` (the paper uses the fourth posture).
     lab_far_condition: str = "far_side"
@@ -797,12 +701,6 @@ class Config(_Section):
                         f"{TABLE_CENTRE_XY[0] + half[0]:.3f}, y {TABLE_CENTRE_XY[1] - half[1]:.3f} "
                         f"to {TABLE_CENTRE_XY[1] + half[1]:.3f})"
                     )
-        unknown = sorted(set(self.learning.retrieve.moved_from or ()) - set(self.moved_starts))
-        if unknown:
-            raise ConfigError(
-                f"config: `learning.retrieve.moved_from` names {', '.join(unknown)}, not a moved "
-                f"start ({', '.join(self.moved_starts) or 'none'})"
-            )
         duration = self.trial.duration
         if duration < self.physics.time_step:
             raise ConfigError(
@@ -872,11 +770,11 @@ def _describe(err: ValidationError) -> str:
             else []
         )
         hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
-        old = e["loc"][-1]
-        if list(e["loc"][:-1]) == ["learning"] and old in RENAMED_LEARNING_KEYS:
-            hint = f" (since library schema 5 it is `learning.{RENAMED_LEARNING_KEYS[old]}`)"
-        if list(e["loc"][:-1]) == ["learning", "pibb"] and old in MOVED_TO_SEARCH:
-            hint = f" (since library schema 5 it is `learning.search.{old}`, for any optimiser)"
+        if loc in RETIRED or loc == "learning.retrieve":
+            return (
+                f"config: `{loc}` was retired with the variants it switched: today's model is "
+                f"the one the paper profile ran (CHANGELOG.md, the model is the defaults)"
+            )
         return f"config: unknown key `{loc}`{hint}"
     msg = e["msg"].removeprefix("Value error, ")
     got = e.get("input")

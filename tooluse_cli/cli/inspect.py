@@ -246,7 +246,7 @@ def store_ship(
     workers: WorkersOpt = None,
 ) -> None:
     """Re-make the shipped paper infants (the libraries a study takes instead of learning them)
-    from the paper profile's defaults: seeds 0-9, every detector, learned here or taken from
+    at the defaults: seeds 0-9, every detector, learned here or taken from
     the store (never from the shipped set itself), written into this checkout's package data.
     Run it when a change alters what free play learns (the test that the shipped keys match
     today's defaults fails until then), and commit the result."""

@@ -57,15 +57,8 @@ class Skill:
 
 
 def _gate(arrays: dict, name: str) -> GatedPrimitives:
-    """A skill's stored gated primitives (keyed by the eye too where views were stored)."""
-    key = f"gate/{name}/views"
-    views = arrays[key] if key in arrays else None
-    return GatedPrimitives(
-        arrays[f"gate/{name}/postures"],
-        arrays[f"gate/{name}/thetas"],
-        views,
-        float(arrays[f"gate/{name}/radius"]) if views is not None else 0.0,
-    )
+    """A skill's stored gated primitives."""
+    return GatedPrimitives(arrays[f"gate/{name}/postures"], arrays[f"gate/{name}/thetas"])
 
 
 @dataclass
@@ -169,9 +162,6 @@ class SkillLibrary:
             if s.gate is not None:
                 arrays[f"gate/{name}/postures"] = s.gate.postures
                 arrays[f"gate/{name}/thetas"] = s.gate.thetas
-                if s.gate.views is not None:  # keyed by the eye too (R's moved primitive)
-                    arrays[f"gate/{name}/views"] = s.gate.views
-                    arrays[f"gate/{name}/radius"] = np.array(s.gate.radius)
             for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
@@ -314,17 +304,6 @@ class SkillLibrary:
                     and len(s.gate.postures) == len(s.gate.thetas)
                     and s.gate.thetas.shape[1] == s.theta.size,
                     f"gate of {name} (shapes)",
-                )
-                views = s.gate.views
-                check(
-                    views is None
-                    or (
-                        views.shape == (len(s.gate.postures), 2)
-                        and not np.isinf(views).any()
-                        and np.isfinite(s.gate.radius)
-                        and s.gate.radius >= 0
-                    ),
-                    f"gate views of {name} (one place a start, a radius)",
                 )
             check(
                 set(s.success) == conds

@@ -12,6 +12,6 @@ Parameters theta = [w (7 x n_basis, joint-major), g (7)] as one flat vector.
 
 from tooluse_cli.motor.dmp import DMP
 from tooluse_cli.motor.gated import GatedPrimitives, parameters_at
-from tooluse_cli.motor.pibb import PIBB, Plateau
+from tooluse_cli.motor.pibb import PIBB
 
-__all__ = ["DMP", "GatedPrimitives", "PIBB", "Plateau", "parameters_at"]
+__all__ = ["DMP", "GatedPrimitives", "PIBB", "parameters_at"]

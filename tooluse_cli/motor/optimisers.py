@@ -12,8 +12,8 @@ theta the start (D,), sigma per-parameter exploration noise (D,), rng its own ra
     tell(costs)             their mean costs (samples,), lower is better,
     mean -> (D,)            its current estimate (a final candidate of the loop),
     samples                 how many vectors an ask returns (its budget per update).
-With `learning.search.incumbent` the first vector of every ask is to be the optimiser's mean
-(the built-ins read it from the config): the loop counts it as the incumbent's run."""
+The first vector of every ask is to be the optimiser's mean (the incumbent, as dmpbbo's PI^BB
+runs it): the loop counts it as the mean's run."""
 
 from __future__ import annotations
 
@@ -57,9 +57,8 @@ class PibbFactory:
             rng,
             n_samples=samples,
             h=s.pibb.h,
-            weighting=s.pibb.weighting or "exp",
             decay=s.search.decay,
-            first_is_mean=bool(s.search.incumbent),
+            first_is_mean=True,
         )
 
 
@@ -69,9 +68,7 @@ class RandomSearchFactory:
 
     def create(self, theta, sigma, rng, samples, config):
         s = config.learning.search
-        return RandomSearch(
-            theta, sigma, rng, samples=samples, decay=s.decay, first_is_mean=bool(s.incumbent)
-        )
+        return RandomSearch(theta, sigma, rng, samples=samples, decay=s.decay, first_is_mean=True)
 
 
 BUILT_IN = (PibbFactory(), RandomSearchFactory())

@@ -63,10 +63,8 @@ class GaussianSearch:
 
 
 class PIBB(GaussianSearch):
-    """Weight the samples by P_k ~ exp(-h (J_k - min J) / (max J - min J)), or with `weighting
-    "rank"` by their rank alone: the cheaper half weighted log(mu + 1/2) - log(i) (i = 1..mu,
-    mu = K // 2, as CMA-ES does), the rest 0, so one lucky run cannot take all the weight however
-    far its cost lies from the others'; theta <- sum_k P_k theta_k; sigma decays."""
+    """Weight the samples by P_k ~ exp(-h (J_k - min J) / (max J - min J)); theta <- sum_k P_k
+    theta_k; sigma decays."""
 
     def __init__(
         self,
@@ -78,41 +76,18 @@ class PIBB(GaussianSearch):
         h: float = 10.0,
         decay: float = 0.9,
         first_is_mean: bool = False,
-        weighting: str = "exp",
     ):
         super().__init__(
             theta, sigma, rng, samples=n_samples, decay=decay, first_is_mean=first_is_mean
         )
-        if weighting not in ("exp", "rank"):
-            raise ValueError(f"unknown PI^BB weighting {weighting!r} (exp or rank)")
-        self.h, self.weighting = h, weighting
+        self.h = h
 
     def weights(self, costs: np.ndarray) -> np.ndarray:
         """The samples' weights (K,), summing to 1."""
         costs = np.asarray(costs, float)
-        if self.weighting == "rank":
-            mu = max(1, costs.size // 2)
-            p = np.zeros_like(costs)
-            # A stable sort: tied costs keep their sample order, so the weights are the same on
-            # every machine.
-            cheapest = np.argsort(costs, kind="stable")[:mu]
-            p[cheapest] = np.log(mu + 0.5) - np.log(np.arange(1, mu + 1))
-        else:
-            span = costs.max() - costs.min()
-            p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
+        span = costs.max() - costs.min()
+        p = np.exp(-self.h * (costs - costs.min()) / span) if span > 0 else np.ones_like(costs)
         return p / p.sum()
 
     def _move(self, costs: np.ndarray, samples: np.ndarray) -> np.ndarray:
         return self.weights(costs) @ samples
-
-
-class Plateau:
-    """Early stopping: `stalled(cost)` turns true once `patience` costs in a row have not
-    fallen below the lowest seen (patience None: never)."""
-
-    def __init__(self, patience: int | None):
-        self.patience, self.lowest, self.stale = patience, np.inf, 0
-
-    def stalled(self, cost: float) -> bool:
-        self.lowest, self.stale = (cost, 0) if cost < self.lowest else (self.lowest, self.stale + 1)
-        return self.patience is not None and self.stale >= self.patience

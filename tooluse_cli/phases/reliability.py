@@ -2,7 +2,7 @@
 every condition.
 
 A library's own `success` rates come from the executions that trained its affordances
-(`learning.affordance.repeats`, 3 in the paper profile), too few to tell a skill that works 8
+(`learning.affordance.repeats` = 3), too few to tell a skill that works 8
 times in 10 from one that works every time; this measures with as many runs as asked, each
 with its own noise stream, so the numbers do not depend on the workers or on each other."""
 

@@ -17,7 +17,7 @@ from tooluse_cli.bodies.tool import footprint_gap
 from tooluse_cli.errors import SimulationError
 from tooluse_cli.executors import worker_world
 from tooluse_cli.mind.tasks import EXTRINSIC
-from tooluse_cli.motor import DMP, GatedPrimitives, parameters_at
+from tooluse_cli.motor import DMP, parameters_at
 
 if TYPE_CHECKING:
     from tooluse_cli.bodies.state import WorldState
@@ -66,16 +66,6 @@ def name_code(name: str) -> int:
     return zlib.crc32(name.encode())
 
 
-@dataclass(frozen=True)
-class SeenChoice:
-    """An execution of gated primitives keyed by the eye (motor/gated.py): the primitive is
-    chosen in the worker, from the eye's view of the start, and `noise` (the motor noise, drawn
-    where the job was made) is added to it."""
-
-    gate: GatedPrimitives
-    noise: np.ndarray
-
-
 def skill_job(
     name: str,
     parameters,
@@ -87,39 +77,11 @@ def skill_job(
 ) -> tuple:
     """The run_dmp job of one execution of skill `name` from `start` with the infant's motor
     noise (none with noise=False); after P and R the arm returns to `home` (the condition's
-    posture), as in the lab. `parameters`: a theta, or gated primitives (the one for `start`;
-    chosen in the worker where the gate needs the eye's view, `SeenChoice`)."""
+    posture), as in the lab. `parameters`: a theta, or gated primitives (the one for `start`)."""
     back = home if name in EXTRINSIC else None
-    if isinstance(parameters, GatedPrimitives) and parameters.needs_view:
-        zero = np.zeros(parameters.thetas.shape[1])
-        drawn = with_motor_noise(zero, rng, learning) if noise else zero
-        return SeenChoice(parameters, drawn), start, back
     theta = parameters_at(parameters, start.posture)
     theta = with_motor_noise(theta, rng, learning) if noise else theta
     return theta, start, back
-
-
-def eye_view(world, state) -> np.ndarray | None:
-    """Where the toy lies against the tool tip in `state`, as the eye sees it (the
-    abstraction's toy and tip; `perception.geometry.toy_from_tip`)."""
-    from tooluse_cli.perception.filters import abstraction  # OpenCV: in the workers only
-    from tooluse_cli.perception.geometry import toy_from_tip
-
-    cfg = world.cfg
-    image = abstraction(world.cameras.eye(state), world.cameras.change(state), cfg.perception)
-    return toy_from_tip(cfg.camera, image, world.scene.toy_height / 2)
-
-
-def start_view(state) -> np.ndarray | None:
-    """eye_view of `state` in an executor worker's World."""
-    return eye_view(worker_world(), state)
-
-
-def _chosen(world, theta, start) -> np.ndarray:
-    """A job's parameters: theta itself, or a SeenChoice's primitive for what the eye sees."""
-    if not isinstance(theta, SeenChoice):
-        return theta
-    return theta.gate.at(start.posture, eye_view(world, start)) + theta.noise
 
 
 def repeated_jobs(
@@ -164,7 +126,6 @@ def run_job(world, job, frames: bool = False) -> tuple[Rollout, list | None]:
     """run_dmp's work in a given World; with `frames`, also the state at every record period
     (what a replay shows). -> (rollout, states or None)"""
     theta, start, return_to = job
-    theta = _chosen(world, theta, start)  # the eye's view is rendered (and kept) before the trial
     # After a return the eye's after-picture is of the returned arm (rollout_of), not rendered
     # at the acted end.
     shown = dict(frames=frames, end_eye=return_to is None)

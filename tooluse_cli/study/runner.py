@@ -203,39 +203,21 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     limit): what the progress bar weighs a library by, against a lab job's trials, so that its
     time left holds from the first minutes, before any infant has finished."""
     L, S, conds = cfg.learning, cfg.learning.search, len(cfg.conditions)
-    runs = conds + L.focus.repeats
     # A curtailed check mostly settles in its first round (a skill short of the threshold).
     check = L.competence.runs // L.competence.check_rounds
-    if L.focus.gated and L.focus.per_posture and S.check_every:
-        # A primitive a posture, each update its samples and the mean (one run each, more
-        # where the posture produced the event: about half of them) and a share of a check;
-        # it stops once competent, flat or silent, at about half its updates, refocuses
-        # included (the paper infants: 11,232 trials an infant against this estimate's 12,089).
-        update = (S.samples + bool(S.incumbent)) * (1 + L.focus.repeats / 2)
-        update += (S.check_runs or 10) / S.check_every
-        focus, refocused = conds * S.updates / 2 * update + check, 1.0
-    else:
-        focus = (
-            S.updates * S.samples * runs
-            + (L.final.candidates + 1) * L.final.repeats * runs
-            + check * conds * (L.competence.refocus_limit > 0)
-        )
-        refocused = 1 + L.competence.refocus_limit / 2
+    # A primitive a posture, each update its samples and the mean (one run each, more where
+    # the posture produced the event: about half of them) and a share of a check; it stops once
+    # competent, flat or silent, at about half its updates, refocuses included (the paper
+    # infants: 11,232 trials an infant against this estimate's 12,089).
+    update = (S.samples + 1) * (1 + L.focus.repeats / 2) + S.check_runs / S.check_every
+    focus = conds * S.updates / 2 * update + check
+    # R from `close` (one start, repeated) and the hooked starts; P from the far conditions.
     samples = L.extrinsic.samples or L.search.samples
-    extrinsic = (
-        L.extrinsic.updates
-        * samples
-        * (
-            L.practice.single_condition_repeats
-            + len(cfg.hooked_starts)
-            + L.retrieve.moved_per_update
-            + conds
-            - 1
-        )
-    )
+    starts = L.practice.single_condition_repeats + len(cfg.hooked_starts) + conds - 1
+    extrinsic = L.extrinsic.updates * samples * starts
     return int(
         L.explore.trials
-        + events_ * focus * refocused
+        + events_ * focus
         + extrinsic
         + (events_ + 2) * conds * L.affordance.repeats * (1 + events_)
     )

@@ -1,4 +1,4 @@
-"""The paper infants, shipped: the skill libraries of the paper profile's ten longitudinal
+"""The paper infants, shipped: the skill libraries of the paper study's ten longitudinal
 infants (seeds 0-9, every detector), learned at the defaults and kept with the package, so that
 the study's first run spends its time in the lab instead of free play.
 

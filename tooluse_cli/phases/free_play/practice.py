@@ -103,7 +103,7 @@ class Practice:
         n, runs, dims = len(thetas), len(conditions), thetas.shape[1]
         if not self.L.practice.noise:
             noise = np.zeros((1, runs, dims))
-        elif self.common_noise(task.name):
+        elif self.L.search.common_noise:
             noise = self.practice_noise(rng, (runs, dims))[None]
         else:
             noise = self.practice_noise(rng, (n * runs, dims)).reshape(n, runs, dims)
@@ -124,11 +124,6 @@ class Practice:
             if hits is not None:
                 hits.append(success.mean(1))
         return np.array([task.cost(r) for r in rs]).reshape(n, runs).mean(1)
-
-    def common_noise(self, name: str) -> bool:
-        """Do the samples of one of `name`'s updates meet the same motor-noise draws?"""
-        own = self.L.extrinsic.common_noise if name in EXTRINSIC else None
-        return self.L.search.common_noise if own is None else own
 
     def practice_noise(self, rng: np.random.Generator, shape: tuple[int, int]) -> np.ndarray:
         """Motor noise for `shape` = (practice runs, parameters): one draw per run."""

@@ -17,7 +17,6 @@ from typing import Callable
 
 import numpy as np
 
-from tooluse_cli.motor import Plateau
 from tooluse_cli.motor.subspace import subspace_sigma
 
 Evaluate = Callable[[np.ndarray, list[str], str], np.ndarray]
@@ -41,112 +40,94 @@ class SearchTrace:
 
 
 @dataclass(frozen=True)
+class Plan:
+    """What a search refines: the best of `starts` (parameter vectors), practised from
+    `conditions` (one entry a run of each sample) for at most `updates` updates, with exploration
+    noise `sigma` (per parameter, or `sigma(start)`: sized where the search starts); with
+    `basis` (B, motor/subspace.py) in the subspace theta = start + B z, from z = 0 with each
+    direction's share of the sigma. `fired()`, an event skill's: the share of each theta's runs
+    in the last evaluation that produced the event."""
+
+    starts: list[np.ndarray]
+    conditions: list[str]
+    sigma: np.ndarray | Callable[[np.ndarray], np.ndarray]
+    updates: int
+    basis: np.ndarray | None = None
+    fired: Callable[[], np.ndarray] | None = None
+
+
+@dataclass(frozen=True)
 class Discovery:
-    """Discovery before refinement: up to `updates` updates of a search with `sigma` (the wide
-    one) until it has found the event: with checks of the mean, once its mean produces the
-    event in `share` of a check's fresh runs (the mean is then refined); without, once a sample
-    produces it (that sample is then refined). Without `refine_unfound`, a discovery that found
-    nothing ends the search: the start is kept unless a check found better (refining a start
-    that never produced the event never found it, docs/model.md). `demos`, its first step: the
-    cheapest of them that produces the event on the start's runs is refined, no wide search.
-    `make_optimiser`: the optimiser discovery searches with (unset: refinement's), e.g. PI^BB
-    weighted otherwise (`learning.pibb.discover_weighting`)."""
+    """Discovery before refinement, where the start has not produced the event: first `demos`
+    (the cheapest of them that produces the event on the start's runs is refined), then up to
+    `updates` updates of a search with `sigma` (the wide one), until its mean produces the
+    event in `share` of a check's fresh runs (the mean is then refined). A discovery that found
+    nothing ends the search: the start is kept (refining a start that never produced the event
+    never found it, docs/model.md)."""
 
     updates: int
     sigma: np.ndarray
     share: float = 0.2
-    refine_unfound: bool = True
     demos: tuple[np.ndarray, ...] = ()
-    make_optimiser: Callable[[np.ndarray, np.ndarray], object] | None = None
 
 
 @dataclass(frozen=True)
 class Checks:
     """The mean checked every `every` updates (and at the start) by `run(theta) -> success
-    share` on fresh runs, the same draws every check; the search stops once a check reaches
-    `threshold`, and keeps the best checked (`kept_by_checks`). With `confirm` (as `run`, on
-    other fresh runs as many), a check that reaches the threshold counts the mean of the two
-    shares: a search stops on evidence, not on one lucky block of runs. With `patience`, the
-    search also stops once that many checks of the refinement in a row have not beaten its best:
-    the mean has stopped climbing."""
+    share` on fresh runs, the same draws every check; a check that reaches `threshold` counts
+    the mean of its share and `confirm`'s (as `run`, on as many other fresh runs), so a search
+    stops on evidence, not on one lucky block of runs. The search stops once a check reaches the
+    threshold, once `patience` checks of the refinement in a row have not beaten its best (the
+    mean has stopped climbing), or once no sample has produced the event for `stale` updates;
+    it keeps the best checked (`kept_by_checks`)."""
 
     every: int
     run: Callable[[np.ndarray], float]
     threshold: float
     confirm: Callable[[np.ndarray], float] | None = None
     patience: int | None = None
+    stale: int | None = None
 
 
 def search_skill(
+    plan: Plan,
     make_optimiser: Callable[[np.ndarray, np.ndarray], object],
     evaluate: Evaluate,
-    starts: list[np.ndarray],
-    conditions: list[str],
+    final,
     *,
-    sigma: np.ndarray | Callable[[np.ndarray], np.ndarray],
-    updates: int,
-    candidates: int,
-    repeats: int,
-    focus: tuple[list[str], int] | None = None,
-    draw: tuple[list[str], int, np.random.Generator] | None = None,
-    patience: int | None = None,
-    basis: np.ndarray | None = None,
-    incumbent: bool = False,
-    fired: Callable[[], np.ndarray] | None = None,
     discovery: Discovery | None = None,
     checks: Checks | None = None,
-    stale: int | None = None,
     on_update: Callable[[int], None] = lambda u: None,
 ) -> tuple[np.ndarray, SearchTrace]:
-    """Search a skill's parameters from the best of `starts`; -> (the parameters kept, trace).
-
-    make_optimiser(x0, sigma): the optimiser, started from the chosen start with per-parameter
-    exploration noise `sigma` (or `sigma(start)`, sized where the search starts); with `basis`
-    (B, motor/subspace.py) it searches z, theta = start + B z, from z = 0 with each direction's
-    share of `sigma`.
-    focus: (the condition each start produced its event in, k): the updates practise the chosen
-    start's condition k more times per sample.
-    draw: (pool, k, rng): each update practises `conditions` and k of `pool`, drawn from rng (the
-    start and the final choice are judged on all of them).
-    patience: stop once the samples' mean cost has not fallen for that many updates.
-    incumbent: the optimiser's first sample is its mean, and the start is a final candidate.
-    fired, discovery, checks, stale: with `fired`, a `discovery` from a start that has not
-    produced the event; `checks` of the mean; a stop once no sample has produced the event for
-    `stale` updates.
-    candidates, repeats: the final choice (`choose`)."""
-    pool, k_drawn, draw_rng = draw or ([], 0, None)
-    fixed, judged = list(conditions), list(conditions) + list(pool)
+    """Refine a skill's parameters from the best of the plan's starts, discovering the event
+    first where the start has not produced it, until the checks stop it; -> (the parameters
+    kept, trace). make_optimiser(x0, sigma): the optimiser, started at x0 with exploration noise
+    sigma (its first sample is its mean, the incumbent). With `checks`, the skill kept is the
+    best checked mean; without (R and P), the final choice (`choose`, `final`'s candidates and
+    repeats) among the cheapest evaluated, the optimiser's mean and the start."""
+    conditions, basis, fired = list(plan.conditions), plan.basis, plan.fired
     trace = SearchTrace()
-    start_costs = evaluate(np.array(starts), judged, "search")
+    start_costs = evaluate(np.array(plan.starts), conditions, "search")
     k = int(np.argmin(start_costs))
     trace.start_cost = float(start_costs[k])
-    if focus is not None:
-        seen_in, extra = focus
-        judged = [seen_in[k]] * extra + judged
-        fixed = [seen_in[k]] * extra + fixed
-    start = np.asarray(starts[k], float)
+    start = np.asarray(plan.starts[k], float)
     trace.evaluated.append((trace.start_cost, start))
     origin = start
     if fired is not None and fired()[k] > 0:
         trace.discovered = 0
-    elif discovery is not None and fired is not None:
+    elif discovery is not None:
+        assert fired is not None and checks is not None, "discovery needs the event and checks"
         origin = discover(
-            make_optimiser, evaluate, fired, start, judged, basis, discovery, trace, checks
+            make_optimiser, evaluate, fired, start, conditions, basis, discovery, trace, checks
         )
-
-    def practised() -> list[str]:
-        if draw is None:
-            return judged
-        return fixed + [pool[i] for i in sorted(draw_rng.choice(len(pool), k_drawn, False))]
-
-    refine = sigma(origin) if callable(sigma) else sigma
-    to_theta, opt = _optimiser(make_optimiser, origin, refine, basis)
+    sigma = plan.sigma(origin) if callable(plan.sigma) else plan.sigma
+    to_theta, opt = _optimiser(make_optimiser, origin, sigma, basis)
     if checks is not None and not (trace.discovered and trace.checks):  # else just checked
         check(trace, checks, 0, origin)
-    unfound = discovery is not None and trace.discovered is None
-    if unfound and not discovery.refine_unfound:
+    updates = plan.updates
+    if discovery is not None and trace.discovered is None:
         updates, trace.stopped = 0, "undiscovered"
-    plateau, quiet, flat = Plateau(patience), 0, _Flat(checks, len(trace.checks))
+    quiet, flat = 0, _Flat(checks, len(trace.checks))
     for u in range(updates):
         if checks is not None and trace.checks[-1][1] >= checks.threshold:
             trace.stopped = "competent"
@@ -156,32 +137,25 @@ def search_skill(
             break
         on_update(u)
         thetas = to_theta(opt.ask())
-        costs = np.asarray(evaluate(thetas, practised(), "search"), float)
+        costs = np.asarray(evaluate(thetas, conditions, "search"), float)
         opt.tell(costs)
         trace.update_costs.append(float(costs.mean()))
         trace.evaluated += [(float(c), th.copy()) for c, th in zip(costs, thetas)]
         if checks is not None and (u + 1) % checks.every == 0:
             check(trace, checks, u + 1, to_theta(opt.mean))
         quiet = 0 if fired is None or fired().max() > 0 else quiet + 1
-        if stale is not None and quiet >= stale:
+        if checks is not None and checks.stale is not None and quiet >= checks.stale:
             trace.stopped = "stale"
             break
-        if plateau.stalled(float(costs.mean())):  # the samples' mean cost stopped falling
-            trace.stopped = "plateau"
-            break
-    if (
-        trace.stopped == "updates"
-        and checks is not None
-        and trace.checks[-1][1] >= checks.threshold
-    ):
+    if checks is None:
+        mean = to_theta(opt.mean)
+        theta = choose(
+            evaluate, trace.evaluated, mean, conditions, final.candidates, final.repeats, [start]
+        )
+        return theta, trace
+    if trace.stopped == "updates" and trace.checks[-1][1] >= checks.threshold:
         trace.stopped = "competent"
-    if checks is not None and np.isfinite(checks.threshold):  # not measurement only: the best
-        return kept_by_checks(trace).copy(), trace  # of the checks, all on the same fresh draws
-    others = [start] if incumbent else []
-    theta = choose(
-        evaluate, trace.evaluated, to_theta(opt.mean), judged, candidates, repeats, others
-    )
-    return theta, trace
+    return kept_by_checks(trace).copy(), trace  # the best of the checks, all on the same draws
 
 
 class _Flat:
@@ -236,26 +210,21 @@ def discover(
     basis,
     discovery: Discovery,
     trace: SearchTrace,
-    checks: Checks | None = None,
+    checks: Checks,
 ) -> np.ndarray:
     """The wide search from `start` until it has found the event (`Discovery`); -> where
-    refinement starts: the mean that passed its check, or the cheapest sample that produced the
-    event (its update in `trace.discovered`, 0 for a demonstration); `start` when discovery
-    found nothing."""
+    refinement starts: the demonstration that produced the event (`trace.discovered` 0) or the
+    mean that passed its check (its update); `start` when discovery found nothing."""
     if discovery.demos:
         _, hit = _tried(evaluate, fired, np.array(discovery.demos), conditions, trace)
         if hit is not None:
             trace.discovered, trace.demonstrated = 0, True
             return hit
-    make = discovery.make_optimiser or make_optimiser
-    to_theta, opt = _optimiser(make, start, discovery.sigma, basis)
+    to_theta, opt = _optimiser(make_optimiser, start, discovery.sigma, basis)
     for u in range(discovery.updates):
-        costs, hit = _tried(evaluate, fired, to_theta(opt.ask()), conditions, trace)
+        costs, _ = _tried(evaluate, fired, to_theta(opt.ask()), conditions, trace)
         opt.tell(costs)
-        if checks is None and hit is not None:
-            trace.discovered = u + 1
-            return hit
-        if checks is not None and (u + 1) % checks.every == 0:
+        if (u + 1) % checks.every == 0:
             mean = to_theta(opt.mean)
             share = check(trace, checks, -(u + 1), mean)  # discovery's: negative updates
             if share >= discovery.share:
