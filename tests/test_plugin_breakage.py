@@ -181,3 +181,58 @@ def test_debug_switch_reraises_with_the_traceback(tmp_path):
         and "Traceback" in out.stderr
         and "no_such_module_anywhere" in out.stderr
     )
+
+
+OPTIMISER = HEAD + textwrap.dedent("""
+    import numpy as np
+    class Bad:
+        def __init__(self, theta, samples):
+            self.theta, self.samples = np.asarray(theta, float), samples
+        @property
+        def mean(self):
+            return self.theta
+        def ask(self):
+            {ask}
+        def tell(self, costs):
+            {tell}
+    class Factory:
+        name, description = "bad", "a broken optimiser"
+        def create(self, theta, sigma, rng, samples, config):
+            return Bad(theta, samples)
+    @hookimpl
+    def tooluse_skill_optimisers(config):
+        return [Factory()]
+""")
+FINE = "return np.tile(self.theta, (self.samples, 1))"
+
+
+@pytest.mark.parametrize(
+    "ask, tell, message",
+    [
+        ("return np.full((self.samples, self.theta.size), np.nan)", "pass", r"ask\(\) gave NaN"),
+        ("return np.zeros((self.samples, 3))", "pass", r"ask\(\) gave shape \(2, 3\), not \(2, "),
+        (FINE, "raise RuntimeError('diverged')", r"raised in tell\(\): RuntimeError: diverged"),
+    ],
+)
+def test_an_optimiser_that_returns_nan_the_wrong_shape_or_raises_is_one_error(
+    tmp_path, ask, tell, message
+):
+    """A third-party skill optimiser's answers are checked (plugins.CheckedOptimiser): NaN, a
+    wrong shape or an exception ends `explore` with one line naming it and its plugin, and no
+    library is stored (broken, the check removed: a traceback, or NaN skills stored)."""
+    import re
+
+    from tests.settings import TINY
+
+    source = OPTIMISER.replace("{ask}", ask).replace("{tell}", tell)
+    path = plugin_dir(tmp_path, {"third": source})
+    sets = [a for s in TINY for a in ("--set", s)]
+    sets += ["--set", "learning.explore.trials=4", "--set", "learning.search.optimiser=bad"]
+    store = tmp_path / "store"
+    out = tooluse(path, "explore", "--detectors", "none", "--store", str(store), *sets)
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr
+    last = out.stderr.strip().splitlines()[-1]
+    assert re.match(r"error: skill optimiser 'bad' of plugin 'third'(:| raised)", last), last
+    assert re.search(message, last), last
+    assert not (store / "libraries").exists() or not any((store / "libraries").iterdir())

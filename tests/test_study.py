@@ -118,6 +118,28 @@ def test_claims_hold_and_fail_on_the_numbers():
     assert not analysis.claims(cfg, _cross(0.1, 0.8), undefined)["h2_more_sudden_than_h1"]["holds"]
 
 
+def test_a_plugin_s_design_is_listed_beside_the_paper_s_and_judged_apart():
+    """A third design (a plugin's h3) appears in the claims' lines beside h1 and h2, and the
+    paper's claims are still judged on h1 and h2 (broken: h3's low `close` or flat far, or its
+    suddenness, deciding a verdict)."""
+    cfg = load_config(
+        overrides=["study.ages=[14, 24]", "study.h1_sequences=[0, 50]", "study.h2_skills=[3, 7]"]
+    )
+    rising = {"mean": 0.5, "ci_low": 0.4, "ci_high": 0.6, "infants_rising": 8, "infants": 10}
+    sudden = {
+        "h1-planning": rising,
+        "h2-planning": {**rising, "mean": 0.9, "ci_low": 0.8, "ci_high": 1.0},
+        "h3-planning": {**rising, "mean": 0.3, "ci_low": 0.2, "ci_high": 0.4},
+    }
+    cross = _cross(0.1, 0.8, te=0.1)
+    cross["h3-planning"] = _cross(0.5, 0.5, close=0.2)["h1-planning"]
+    out = analysis.claims(cfg, cross, sudden)
+    assert all(c["holds"] for c in out.values()), out
+    assert "h3-planning lowest close 0.20" in out["close_high_at_every_age"]["because"]
+    assert "h3-planning far 0.50" in out["far_rises_with_age"]["because"]
+    assert "beside: h3-planning 0.30 [0.20, 0.40]" in out["h2_more_sudden_than_h1"]["because"]
+
+
 def test_pearson_needs_infant_numbers():
     group = {a: {"far": {"mean": m}} for a, m in ((14, 0.0), (16, 0.2), (18, 0.5), (20, 0.9))}
     assert analysis.pearson_against(group, None) is None

@@ -70,7 +70,9 @@ def tooluse_skill_optimisers(config):
     costs (lower is better), ``mean`` (its current estimate, D) and ``samples``. ``theta`` is
     the start (the exploratory action that produced the event, or the kept skill), ``sigma``
     per-parameter exploration noise (``learning.search``), ``rng`` a random stream of its own
-    (the motor noise has another, so two optimisers meet the same noise). Free play's loop
-    (`tooluse_cli.phases.free_play.search`) runs ``learning.search.updates`` ask/tell rounds, then
-    keeps the cheapest of the best evaluated and ``mean`` on fresh runs.
+    (the motor noise has another, so two optimisers meet the same noise). The first vector of
+    every ask is to be its mean (the incumbent). Free play's loop
+    (`tooluse_cli.phases.free_play.search`) runs up to ``learning.search.updates`` ask/tell
+    rounds and checks what the optimiser answers (NaN or a wrong shape is one error line naming
+    it and its plugin: `tooluse_cli.plugins.CheckedOptimiser`).
     """

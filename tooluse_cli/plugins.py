@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from importlib.metadata import distributions
 
+import numpy as np
 import pluggy
 
 from tooluse_cli import hookspecs
@@ -176,6 +177,51 @@ class Guarded:
 
     def __repr__(self) -> str:
         return f"Guarded({self._item!r})"
+
+
+class CheckedOptimiser:
+    """A skill optimiser whose answers are checked before the search uses them: `ask()` must
+    give `samples` finite vectors of the start's size and `mean` a finite one. One that does
+    not, or raises, ends the command with one line naming it and its plugin, before its skill
+    (or anything after it) is stored. The values pass through unchanged."""
+
+    def __init__(self, optimiser, factory, dims: int, samples: int):
+        name, plugin = getattr(factory, "name", "?"), vars(factory).get("_plugin", "?")
+        self._opt, self._dims, self.samples = optimiser, dims, samples
+        self._who = f"skill optimiser {name!r} of plugin {plugin!r}"
+
+    def _call(self, what: str, fn, *args):
+        try:
+            return fn(*args)
+        except UserError:
+            raise
+        except Exception as exc:
+            if debug():
+                raise
+            raise PluginError(f"{self._who} raised in {what}: {_reason(exc)}") from None
+
+    def _checked(self, what: str, value, shape: tuple[int, ...]):
+        try:
+            array = np.asarray(value, float)
+        except (TypeError, ValueError):
+            raise PluginError(f"{self._who}: {what} gave {type(value).__name__}, not numbers")
+        if array.shape != shape:
+            raise PluginError(f"{self._who}: {what} gave shape {array.shape}, not {shape}")
+        if not np.isfinite(array).all():
+            raise PluginError(f"{self._who}: {what} gave NaN or infinity")
+        return array
+
+    def ask(self) -> np.ndarray:
+        asked = self._call("ask()", self._opt.ask)
+        return self._checked("ask()", asked, (self.samples, self._dims))
+
+    def tell(self, costs) -> None:
+        self._call("tell()", self._opt.tell, costs)
+
+    @property
+    def mean(self) -> np.ndarray:
+        mean = self._call("mean", lambda: self._opt.mean)
+        return self._checked("mean", mean, (self._dims,))
 
 
 def _problem(items, methods: tuple[str, ...]) -> str:

@@ -104,6 +104,10 @@ def json_number(x: float) -> float | None:
     return None if x is None or not np.isfinite(x) else round(float(x), 4)
 
 
+# The designs the paper's claims are judged on (other designs are listed beside them).
+PAPER_DESIGNS = ("h1-planning", "h2-planning")
+
+
 def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -> dict[str, dict]:
     """The paper's claims as tests on the results, with the thresholds of `cfg.claims`:
     {name: {verdict, holds, because}}. The verdict is "holds", "fails" or "cannot judge": a
@@ -138,6 +142,9 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
 
     hyps = [d for d in cross if d.endswith("-planning")]
     lows = {d: lowest_close(cross[d], ages) for d in hyps}  # (age, mean)
+    # The paper's claims are about its hypotheses; a plugin's (h3) is listed beside them.
+    paper = [d for d in hyps if d in PAPER_DESIGNS] or hyps
+    beside = [d for d in sudden if d not in PAPER_DESIGNS and d.endswith("-planning")]
 
     def lowest(d):
         age, mean = lows[d]
@@ -152,11 +159,11 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
         return line
 
     out["close_high_at_every_age"] = verdict(
-        all(mean >= t["close"] for _, mean in lows.values()),
+        all(lows[d][1] >= t["close"] for d in paper),
         ", ".join(lowest(d) for d in lows) + f" (need >= {t['close']})",
     )
     out["far_rises_with_age"] = verdict(
-        all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in hyps),
+        all(far(d, young) <= t["far_young"] and far(d, old) >= t["far_old"] for d in paper),
         ", ".join(
             f"{d} far {far(d, young):.2f} at {young} -> {far(d, old):.2f} at {old}" for d in hyps
         )
@@ -176,7 +183,8 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
     ]
     out["h2_more_sudden_than_h1"] = verdict(
         apart,
-        f"h2 {_ci(s2)} vs h1 {_ci(s1)} (need the CIs apart, h2 above)",
+        f"h2 {_ci(s2)} vs h1 {_ci(s1)} (need the CIs apart, h2 above)"
+        + "".join(f"; beside: {d} {_ci(sudden[d])}" for d in beside),
         (
             ", ".join(few)
             + f" by {cfg.study.min_rise} (need at least {c.min_rising_share:.0%} of the infants, "

@@ -19,7 +19,7 @@ def _ages(summary) -> list[int]:
 def group_figure(cross: dict, ages, title: str, path: Path, designs=None) -> list[Path]:
     """Success (mean +- s.e.) against age, close and far, for one or more designs."""
     fig, ax = plt.subplots(figsize=(4.6, 3.4))
-    styles = ["-o", "--s", ":^"]
+    styles = ["-o", "--s", ":^", "-.D", "-x", "--v"]
     for k, design in enumerate(designs or list(cross)):
         for cond in ("close", "far"):
             m = [cross[design][str(a)][cond]["mean"] for a in ages]
@@ -29,7 +29,7 @@ def group_figure(cross: dict, ages, title: str, path: Path, designs=None) -> lis
                 ages,
                 m,
                 yerr=se,
-                fmt=styles[k % 3],
+                fmt=styles[k % len(styles)],
                 color=COLOURS[cond],
                 capsize=3,
                 label=f"{design}, {cond}" if len(designs or cross) > 1 else cond,
@@ -179,6 +179,8 @@ def compare_figures(summary: dict, out: Path) -> list[Path]:
             out / "fig9_h2_planning_vs_te",
             ["h2-planning", "h2-trial-and-error"],
         )
+    if set(cross) - {"h1-planning", "h2-planning", "h2-trial-and-error"}:  # a plugin's design
+        files += group_figure(cross, ages, "Every design", out / "fig8_designs", list(cross))
     for letter, d in zip("abcdefgh", summary["longitudinal"]):
         files += individual_figure(
             summary["longitudinal"][d],

@@ -13,6 +13,7 @@ from tooluse_cli.motor.blade import scale_at_blade
 from tooluse_cli.motor.subspace import shape_basis, subspace_sigma
 from tooluse_cli.phases.free_play.search import Checks, Discovery, Plan, search_skill
 from tooluse_cli.phases.rollouts import dmp_of, name_code, param_sigma
+from tooluse_cli.plugins import CheckedOptimiser
 
 if TYPE_CHECKING:
     from tooluse_cli.phases.free_play.practice import Practice
@@ -59,8 +60,9 @@ def learn(
             task, thetas, conds, noise, part, curve, expand=not own, hits=hits if own else None
         )
 
-    def make_optimiser(x0, s):
-        return factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg)
+    def make_optimiser(x0, s):  # its answers checked: a plugin's NaN is one error line
+        opt = factory.create(x0, s, play.stream(0x5EA, *key), k, play.cfg)
+        return CheckedOptimiser(opt, factory, len(x0), k)
 
     basis = None
     if own and S.shape_directions:
