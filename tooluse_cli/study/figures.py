@@ -18,9 +18,11 @@ def _ages(summary) -> list[int]:
 
 def group_figure(cross: dict, ages, title: str, path: Path, designs=None) -> list[Path]:
     """Success (mean +- s.e.) against age, close and far, for one or more designs."""
-    fig, ax = plt.subplots(figsize=(4.6, 3.4))
+    designs = designs or list(cross)
+    many = len(designs) > 2  # the legend beside the axes, not over the lines
+    fig, ax = plt.subplots(figsize=(6.8, 3.4) if many else (4.6, 3.4))
     styles = ["-o", "--s", ":^", "-.D", "-x", "--v"]
-    for k, design in enumerate(designs or list(cross)):
+    for k, design in enumerate(designs):
         for cond in ("close", "far"):
             m = [cross[design][str(a)][cond]["mean"] for a in ages]
             se = [cross[design][str(a)][cond]["se"] or 0.0 for a in ages]
@@ -32,12 +34,16 @@ def group_figure(cross: dict, ages, title: str, path: Path, designs=None) -> lis
                 fmt=styles[k % len(styles)],
                 color=COLOURS[cond],
                 capsize=3,
-                label=f"{design}, {cond}" if len(designs or cross) > 1 else cond,
+                label=f"{design}, {cond}" if len(designs) > 1 else cond,
             )
     ax.set(
         xlabel="age (months)", ylabel="success rate", ylim=(-0.05, 1.05), xticks=ages, title=title
     )
-    ax.legend(fontsize=7, loc="best")
+    if many:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+        fig.tight_layout()
+    else:
+        ax.legend(fontsize=7, loc="best")
     return save_figure(fig, path)
 
 
