@@ -3,9 +3,13 @@ event skill of each stored infant run from one condition (`--condition`, default
 posture) on `--runs` noisy runs, then R from where it ended, as the lab chains them. Per run:
 did the event fire, how far the toy moved, where the blade's centre ended relative to the toy
 (along the push and across it), the nearest of R's practice starts to the arm's end posture
-(joint space: the one whose primitive the gate runs) and whether R then retrieved.
+(joint space: the one whose primitive the gate runs), the tool's gap to the toy (the blade's
+footprint, `Rollout.tool_gap`) and whether R then retrieved. `--condition all` runs every
+condition and adds `at_tip`: per skill and condition, the share of ends within each gap of
+`--tips` and R's success from them and from the rest (what a test of "the toy at the tool tip"
+would keep as R's practice starts).
 
-    python benchmarks/hook_ends.py --seeds 0-9 [--condition far_side] [--skills S,W] [--runs 10]
+    python benchmarks/hook_ends.py --seeds 0-9 [--condition far_side|all] [--skills S,W] [--runs 10]
 
 The infants come from the run store (learned first where absent, as the route probe does).
 Writes benchmarks/results/hook_ends_<profile>_<condition>.json.
@@ -74,6 +78,7 @@ def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
                 "blade_from_toy_xy_m": np.round(blade, 4).tolist(),
                 "nearest_start": near,
                 "nearest_rad": round(gaps[near], 3),
+                "tool_gap_m": round(float(r.tool_gap), 4),
                 "then_R": bool(tasks["R"].success(r2)),
             }
         )
@@ -88,37 +93,68 @@ def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
     }
 
 
+def at_tip(per_seed: dict, tips: list[float]) -> dict:
+    """{skill: {condition: {gap: [share of ends within it, R from those, R from the rest, n]}}}
+    over every infant's runs (`ends` rows, by condition)."""
+    out: dict = {}
+    for by_condition in per_seed.values():
+        for c, by_skill in by_condition.items():
+            for n, v in by_skill.items():
+                out.setdefault(n, {}).setdefault(c, []).extend(v["runs"])
+    table: dict = {}
+    for n, by_c in out.items():
+        for c, rows in by_c.items():
+            cell = table.setdefault(n, {}).setdefault(c, {})
+            for tip in tips:
+                inside = [r["then_R"] for r in rows if r["tool_gap_m"] <= tip]
+                rest = [r["then_R"] for r in rows if r["tool_gap_m"] > tip]
+                cell[str(tip)] = [
+                    round(len(inside) / len(rows), 3),
+                    round(float(np.mean(inside)), 3) if inside else None,
+                    round(float(np.mean(rest)), 3) if rest else None,
+                    len(rows),
+                ]
+    return table
+
+
 def main() -> None:
     def extra(ap):
         ap.add_argument("--condition", default=None, help="default: the lab's far condition")
         ap.add_argument("--skills", default="S,W,N,E")
         ap.add_argument("--runs", type=int, default=10)
+        ap.add_argument("--tips", default="0.005,0.015,0.03", help="gaps (m) for `at_tip`")
 
     args, seeds = study_args(__doc__, extra)
     cfg = config(args)
     condition = args.condition or cfg.lab_far_condition
+    conditions = list(cfg.conditions) if condition == "all" else [condition]
     t0, per_seed = time.perf_counter(), {}
     libraries = infants(cfg, args, seeds)
     with executor(cfg, args)() as ex:
         for seed, lib in libraries.items():
-            per_seed[str(seed)] = {
-                n: ends(cfg, lib, n, condition, args.runs, ex)
-                for n in args.skills.split(",")
-                if n in lib.skills
+            per_seed[str(seed)] = by_condition = {
+                c: {
+                    n: ends(cfg, lib, n, c, args.runs, ex)
+                    for n in args.skills.split(",")
+                    if n in lib.skills
+                }
+                for c in conditions
             }
-            print(
-                seed,
-                {
+            for c, by_skill in by_condition.items():
+                summary = {
                     n: (v["event"], v["then_R"], v["median_abs_across_m"], v["median_nearest_rad"])
-                    for n, v in per_seed[str(seed)].items()
-                },
-                flush=True,
-            )
+                    for n, v in by_skill.items()
+                }
+                print(seed, c, summary, flush=True)
+            if condition != "all":  # one condition: its skills at the top, as before
+                per_seed[str(seed)] = by_condition[condition]
     reads = (
         "per skill: (event share, then R share, median |blade across the push|, "
         "median joint distance to R's nearest practice start)"
     )
     fields = {"condition": condition, "runs": args.runs, "reads": reads, "per_seed": per_seed}
+    if condition == "all":
+        fields["at_tip"] = at_tip(per_seed, [float(t) for t in args.tips.split(",")])
     finish(args, cfg, "hook_ends", t0, "condition", fields, f"_{condition}")
 
 
