@@ -5,6 +5,7 @@ needs it fails with one line naming it."""
 
 import json
 import os
+import re
 import subprocess
 import sys
 import textwrap
@@ -87,10 +88,12 @@ def test_each_broken_plugin_is_named_and_skipped_and_the_builtins_work(tmp_path)
     out = tooluse(path, "longitudinal", "--hypothesis", "h9")
     assert out.returncode == 2
     lines = out.stderr.strip().splitlines()
-    assert (
-        lines[-1] == "error: unknown hypothesis 'h9' (installed: h1, h2; skipped as broken: "
-        "exits_on_import, import_error, misspelt_hook, wrong_argument)"
-    )
+    # (h1, h2 and whatever else this environment has installed, e.g. examples/tooluse-h3)
+    assert re.fullmatch(
+        r"error: unknown hypothesis 'h9' \(installed: h1, h2(, \w+)*; skipped as broken: "
+        r"exits_on_import, import_error, misspelt_hook, wrong_argument\)",
+        lines[-1],
+    ), lines[-1]
     for name, problem in (
         ("hook_raises", "raised RuntimeError: boom"),
         ("not_a_list", "returned int, not a list"),
@@ -220,8 +223,6 @@ def test_an_optimiser_that_returns_nan_the_wrong_shape_or_raises_is_one_error(
     """A third-party skill optimiser's answers are checked (plugins.CheckedOptimiser): NaN, a
     wrong shape or an exception ends `explore` with one line naming it and its plugin, and no
     library is stored (broken, the check removed: a traceback, or NaN skills stored)."""
-    import re
-
     from tests.settings import TINY
 
     source = OPTIMISER.replace("{ask}", ask).replace("{tell}", tell)

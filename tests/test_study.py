@@ -437,7 +437,7 @@ def test_dask_local_cluster_gives_the_same_numbers(study, tmp_path):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["longitudinal", "--hypothesis", "h9"], "unknown hypothesis 'h9' (installed: h1, h2)"),
+        (["longitudinal", "--hypothesis", "h9"], "unknown hypothesis 'h9' (installed: h1, h2"),
         (["longitudinal", "--strategy", "psychic"], "unknown lab strategy 'psychic'"),
         (["compare", "--executor", "dask"], "--executor dask needs --scheduler"),
         (["compare", "--executor", "slurm"], "unknown executor 'slurm'"),
