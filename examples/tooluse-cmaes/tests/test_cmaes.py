@@ -62,8 +62,8 @@ def test_sigma_is_per_parameter():
 def test_too_few_samples_is_one_error_naming_the_plugin():
     from tooluse_cli.plugins import PluginError
 
-    with pytest.raises(PluginError, match=r"'cmaes' of plugin 'cmaes' raised in create\(\).*>= 3"):
-        _factory().create(np.zeros(3), 0.5, np.random.default_rng(0), 2, load_config())
+    with pytest.raises(PluginError, match=r"'cmaes' of plugin 'cmaes' raised in create\(\).*>= 5"):
+        _factory().create(np.zeros(3), 0.5, np.random.default_rng(0), 4, load_config())
 
 
 def test_free_play_learns_the_same_skill_with_cmaes_twice():
@@ -74,7 +74,7 @@ def test_free_play_learns_the_same_skill_with_cmaes_twice():
     from tooluse_cli.phases.free_play.learn import learn
 
     tiny = [
-        "learning.search.samples=4",
+        "learning.search.samples=5",
         "learning.search.check_every=1",
         "learning.search.check_runs=2",
         "learning.search.discover_updates=1",

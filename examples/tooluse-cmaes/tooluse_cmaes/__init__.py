@@ -7,7 +7,7 @@ Install with `pip install -e examples/tooluse-cmaes`; `tooluse plugins` lists it
 The optimiser contract (tooluse_cli/motor/optimisers.py) and how CMA-ES meets it:
 - `ask()` returns `samples` vectors, the first of them the current mean (the incumbent the
   loop counts as the mean's run); the other `samples - 1` are CMA-ES's population, so CMA-ES
-  needs `learning.search.samples` >= 3.
+  needs `learning.search.samples` >= 5 (below a population of 4 its rank-mu rate is zero).
 - `tell(costs)` gives CMA-ES its population's costs (the mean's run is the loop's, not
   CMA-ES's: it keeps its own update rule).
 - `sigma` (per parameter) becomes CMA-ES's step size and its initial covariance: step size
@@ -30,9 +30,9 @@ class CmaEs:
     """CMA-ES behind the optimiser contract (ask/tell, `mean`, `samples`)."""
 
     def __init__(self, theta, sigma, rng: np.random.Generator, samples: int):
-        if samples < 3:
+        if samples < 5:  # below a population of 4 the library's rank-mu rate is 0 (it warns)
             raise ValueError(
-                f"cmaes needs learning.search.samples >= 3 (the mean and a population of two "
+                f"cmaes needs learning.search.samples >= 5 (the mean and a population of four "
                 f"or more), got {samples}"
             )
         theta = np.asarray(theta, float)
