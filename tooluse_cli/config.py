@@ -759,6 +759,13 @@ def _describe(err: ValidationError) -> str:
     """One line for the first schema violation: the dotted key and what is allowed."""
     e = err.errors()[0]
     loc = ".".join(str(p) for p in e["loc"])
+    # An unknown key that was retired, or a removed section of retired keys (`learning.retrieve`)
+    retired = loc in RETIRED or any(key.startswith(f"{loc}.") for key in RETIRED)
+    if e["type"] == "extra_forbidden" and retired:
+        return (
+            f"config: `{loc}` was retired with the variants it switched: today's model is "
+            f"the one the paper profile ran (CHANGELOG.md, the model is the defaults)"
+        )
     if e["type"] == "extra_forbidden":
         section: Any = Config
         for part in e["loc"][:-1]:
@@ -770,11 +777,6 @@ def _describe(err: ValidationError) -> str:
             else []
         )
         hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
-        if loc in RETIRED or loc == "learning.retrieve":
-            return (
-                f"config: `{loc}` was retired with the variants it switched: today's model is "
-                f"the one the paper profile ran (CHANGELOG.md, the model is the defaults)"
-            )
         return f"config: unknown key `{loc}`{hint}"
     msg = e["msg"].removeprefix("Value error, ")
     got = e.get("input")

@@ -256,7 +256,7 @@ def choose(
 ) -> np.ndarray:
     """The skill kept. Each evaluated theta was run once per condition with motor noise, so
     the cheapest of them is partly the luckiest; the `candidates` cheapest, the optimiser's
-    mean and `others` (the start, with an incumbent) are run `repeats` more times and the
+    mean and `others` (R's and P's start) are run `repeats` more times and the
     cheapest on these fresh runs is kept (0 candidates: the cheapest evaluated, unchecked).
     Each repeat is one evaluation of every candidate, so with common noise the candidates of a
     repeat meet the same draws."""
