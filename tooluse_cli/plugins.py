@@ -140,6 +140,19 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
     return sorted(infos, key=lambda i: i.name)
 
 
+def _plugin_call(who: str, what: str, fn, *args, **kwargs):
+    """fn(*args, **kwargs), a plugin's code: an exception from it ends the command with one line
+    naming `who` (the item and its plugin) and `what` raised (TOOLUSE_DEBUG=1: re-raised)."""
+    try:
+        return fn(*args, **kwargs)
+    except UserError:
+        raise
+    except Exception as exc:
+        if debug():
+            raise
+        raise PluginError(f"{who} raised in {what}: {_reason(exc)}") from None
+
+
 class Guarded:
     """A plugin's item (detector, strategy, hypothesis) whose calls name the plugin when they
     raise: the error says whose code failed, in one line."""
@@ -155,17 +168,8 @@ class Guarded:
             return value
 
         def call(*args, **kwargs):
-            try:
-                return value(*args, **kwargs)
-            except UserError:
-                raise
-            except Exception as exc:
-                if debug():
-                    raise
-                raise PluginError(
-                    f"{self._kind} {self._item.name!r} of plugin {self._plugin!r} "
-                    f"raised in {attr}(): {_reason(exc)}"
-                ) from None
+            who = f"{self._kind} {self._item.name!r} of plugin {self._plugin!r}"
+            return _plugin_call(who, f"{attr}()", value, *args, **kwargs)
 
         return call
 
@@ -190,16 +194,6 @@ class CheckedOptimiser:
         self._opt, self._dims, self.samples = optimiser, dims, samples
         self._who = f"skill optimiser {name!r} of plugin {plugin!r}"
 
-    def _call(self, what: str, fn, *args):
-        try:
-            return fn(*args)
-        except UserError:
-            raise
-        except Exception as exc:
-            if debug():
-                raise
-            raise PluginError(f"{self._who} raised in {what}: {_reason(exc)}") from None
-
     def _checked(self, what: str, value, shape: tuple[int, ...]):
         try:
             array = np.asarray(value, float)
@@ -212,15 +206,15 @@ class CheckedOptimiser:
         return array
 
     def ask(self) -> np.ndarray:
-        asked = self._call("ask()", self._opt.ask)
+        asked = _plugin_call(self._who, "ask()", self._opt.ask)
         return self._checked("ask()", asked, (self.samples, self._dims))
 
     def tell(self, costs) -> None:
-        self._call("tell()", self._opt.tell, costs)
+        _plugin_call(self._who, "tell()", self._opt.tell, costs)
 
     @property
     def mean(self) -> np.ndarray:
-        mean = self._call("mean", lambda: self._opt.mean)
+        mean = _plugin_call(self._who, "mean", lambda: self._opt.mean)
         return self._checked("mean", mean, (self._dims,))
 
 
