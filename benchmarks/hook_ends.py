@@ -54,10 +54,11 @@ def ends(cfg, lib, name: str, condition: str, runs: int, ex) -> dict:
             for k in range(runs)
         ],
     )
+    R = lib.skills["R"].parameters  # R after `name`, as the lab runs it
     then = ex.map(
         run_dmp,
         [
-            skill_job("R", lib.skills["R"].parameters, r.end, start.posture, rng(1, k), L)
+            skill_job("R", R, r.end, start.posture, rng(1, k), L, after=name)
             for k, r in enumerate(first)
         ],
     )

@@ -26,7 +26,7 @@ def test_the_defaults_are_the_paper_profile_and_quick_only_shrinks_budgets():
             return [k for key in a for k in changed(a[key], b[key], f"{at}{key}.")]
         return [at[:-1]] if a != b else []
 
-    budgets = {"trials", "samples", "updates", "check_runs", "discover_updates"}
+    budgets = {"trials", "samples", "updates", "after_updates", "check_runs", "discover_updates"}
     budgets |= {"check_patience", "stale", "single_condition_repeats", "runs", "repeats"}
     budgets |= {"infants"}
     moved = changed(quick, full)

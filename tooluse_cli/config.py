@@ -406,6 +406,15 @@ class ExtrinsicConfig(_Section):
     samples: Optional[Annotated[int, Field(ge=2, le=256)]] = None
     # PI^BB starts from the best of this many of the best exploratory actions under its cost.
     starts: Count = 5
+    # R after each event skill X: learned as an event primitive from R's hooked primitive, on
+    # the ends of X's kept primitives' competence checks that leave the toy at the tool tip
+    # (the tip behind the toy along R's pull, north of it, within `tip_span` across and
+    # `tip_gap` of it, m), `after_runs` of them drawn for every sample of an update, for at
+    # most `after_updates` updates (0: R's base alone runs after every skill; docs/model.md).
+    after_updates: Annotated[int, Field(ge=0, le=500)] = 20
+    after_runs: Annotated[int, Field(ge=1, le=100)] = 3
+    tip_gap: Annotated[float, Field(gt=0, le=0.2)] = 0.015
+    tip_span: Annotated[float, Field(gt=0, le=0.2)] = 0.03
 
 
 class PracticeConfig(_Section):

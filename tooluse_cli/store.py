@@ -26,7 +26,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from tooluse_cli import __version__
-from tooluse_cli.config import RETIRED, Config
+from tooluse_cli.config import Config
 from tooluse_cli.errors import UserError
 from tooluse_cli.mind.library import SCHEMA as LIBRARY_SCHEMA
 from tooluse_cli.mind.library import SkillLibrary
@@ -65,31 +65,9 @@ def _library_key(config_data: dict, seed: int, detectors) -> str:
         "detectors": sorted(detectors),
         "schema": LIBRARY_SCHEMA,
         "version": __version__,
-        **_schema_5_layout({k: config_data[k] for k in LIBRARY_SECTIONS}),
+        **_without_unset({k: config_data[k] for k in LIBRARY_SECTIONS}),
     }
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:20]
-
-
-# Settings that were unset in library schema 5's keys and are now written out at the value the
-# model read for them then.
-_IMPLIED_THEN = {"learning.search.discover_share": 0.2}
-
-
-def _schema_5_layout(sections: dict) -> dict:
-    """The settings as library schema 5's keys laid them out: the retired settings at the value
-    the model kept (config.RETIRED), the settings then unset left out; so the libraries learned
-    before the retirement keep their keys, and the next schema change drops this."""
-    data = json.loads(json.dumps(sections))
-    for dotted, value in [*RETIRED.items(), *_IMPLIED_THEN.items()]:
-        *path, leaf = dotted.split(".")
-        node = data
-        for part in path:
-            node = node.setdefault(part, {})
-        if dotted in _IMPLIED_THEN and node.get(leaf) == value:
-            node.pop(leaf)
-        elif dotted in RETIRED:
-            node[leaf] = value
-    return _without_unset(data)
 
 
 def content_digest(directory: Path) -> str:

@@ -23,7 +23,7 @@ from tooluse_cli.motor.gated import GatedPrimitives
 
 # The library format and the config layout its key is made of (CHANGELOG.md says what each
 # bump changed); a library of another schema is not reused.
-SCHEMA = "tooluse.skill_library/5"
+SCHEMA = "tooluse.skill_library/6"
 
 
 @dataclass
@@ -42,8 +42,9 @@ class Skill:
     # Event skills: the best condition's rate on the check that kept it (competence-based
     # inhibition, phases/free_play/focus.py); None when no check was run.
     competence: float | None = None
-    # R: one DMP per kind of practice start, run by the start (motor/gated.py); theta is then
-    # the first primitive's (from `close`). None: theta alone.
+    # R: one DMP per kind of practice start, run by the start, and one after each skill whose
+    # ends it practised from (motor/gated.py); theta is then the first primitive's (from
+    # `close`). None: theta alone.
     gate: GatedPrimitives | None = None
 
     @property
@@ -57,8 +58,13 @@ class Skill:
 
 
 def _gate(arrays: dict, name: str) -> GatedPrimitives:
-    """A skill's stored gated primitives."""
-    return GatedPrimitives(arrays[f"gate/{name}/postures"], arrays[f"gate/{name}/thetas"])
+    """A skill's stored gated primitives (R's primitives after skills among them)."""
+    after = f"gate/{name}/after/"
+    return GatedPrimitives(
+        arrays[f"gate/{name}/postures"],
+        arrays[f"gate/{name}/thetas"],
+        {k[len(after) :]: v for k, v in sorted(arrays.items()) if k.startswith(after)},
+    )
 
 
 @dataclass
@@ -89,7 +95,8 @@ class SkillLibrary:
     def restricted(self, skills) -> "SkillLibrary":
         """This infant as if it had only `skills`: the same parameters, affordances and forward
         models learned only from the executions those skills produced (free play is separable
-        by event class, phases/free_play), detectors reduced to the kept event skills'."""
+        by event class, phases/free_play), R's primitives after the skills it keeps, detectors
+        reduced to the kept event skills'."""
         keep = set(skills)
         unknown = sorted(keep - set(self.skills))
         if unknown:
@@ -104,6 +111,7 @@ class SkillLibrary:
             aff, fm = s.affordance, s.forward_model
             out[name] = dataclasses.replace(
                 s,
+                gate=s.gate.restricted(keep) if s.gate is not None else None,
                 success=dict(s.success),
                 afforded={},
                 affordance=KernelRegressor(aff.inputs[rows], aff.targets[rows], aff.bandwidth),
@@ -162,6 +170,8 @@ class SkillLibrary:
             if s.gate is not None:
                 arrays[f"gate/{name}/postures"] = s.gate.postures
                 arrays[f"gate/{name}/thetas"] = s.gate.thetas
+                for x, theta in s.gate.after.items():
+                    arrays[f"gate/{name}/after/{x}"] = theta
             for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
@@ -305,6 +315,10 @@ class SkillLibrary:
                     and s.gate.thetas.shape[1] == s.theta.size,
                     f"gate of {name} (shapes)",
                 )
+                for x, theta in s.gate.after.items():
+                    finite(theta, f"gate of {name} after {x}", 1)
+                    check(theta.size == s.theta.size, f"gate of {name} after {x} (size)")
+                    check(x in self.skills and x != name, f"gate of {name} after {x} (no skill)")
             check(
                 set(s.success) == conds
                 and all(

@@ -110,6 +110,16 @@ class EventTask:
         return min(0.0, -(shaping + BONUS * self.success(r))) + gap + self.push_penalty * overshoot
 
 
+def toy_at_tip(cfg: Config, r) -> bool:
+    """Did run `r` end with the toy at the tool tip, where R can retrieve it: the blade's centre
+    behind the toy along R's pull (north of it), within `learning.extrinsic.tip_span` across and
+    the tool's gap to the toy within `tip_gap` (the test R's practice ends after a skill pass;
+    measured on the paper infants' ends: R followed 0.60 of those, 0.07 of the rest)."""
+    X = cfg.learning.extrinsic
+    blade = np.asarray(r.tip_end[:2]) - np.asarray(r.end.toy.xyz[:2])
+    return bool(blade[0] > 0.0 and abs(blade[1]) <= X.tip_span and r.tool_gap <= X.tip_gap)
+
+
 @dataclass(frozen=True)
 class RetrieveTask:
     """R: the toy's centre brought into the retrieval area."""

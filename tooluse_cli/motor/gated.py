@@ -7,11 +7,14 @@ start, so one parameter vector serves distant starts badly. R practises from two
 the other; an event skill must produce its event from four initial postures (the paper's Fig. 5
 shows "four sets of trajectories related to different initial postures"). So such a skill keeps
 one DMP per kind of start, and an execution runs the one whose practice start posture is nearest
-the arm's current posture. The lab, the store and the plugins still see one skill."""
+the arm's current posture. R also keeps a primitive after each event skill X whose ends leave
+the toy at the tool tip (`after`, practised from those ends): it runs when X left the state, the
+posture gate otherwise (docs/model.md, R and P). The lab, the store and the plugins still see one
+skill."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,13 +22,18 @@ import numpy as np
 @dataclass(frozen=True)
 class GatedPrimitives:
     """postures (m, 7): the practice starts; thetas (m, P): the DMP each start practised (a row
-    per start: starts that practised one DMP repeat it)."""
+    per start: starts that practised one DMP repeat it); after {skill X: (P,)}: the DMP that
+    runs when X left the state (R after X)."""
 
     postures: np.ndarray
     thetas: np.ndarray
+    after: dict[str, np.ndarray] = field(default_factory=dict)
 
-    def at(self, posture) -> np.ndarray:
-        """The parameters for a start (the primitive of practice start `index`)."""
+    def at(self, posture, after: str | None = None) -> np.ndarray:
+        """The parameters for a start left by skill `after` (None: an initial condition): the
+        primitive after it, where there is one, else that of practice start `index`."""
+        if after in self.after:
+            return self.after[after]
         return self.thetas[self.index(posture)]
 
     def index(self, posture) -> int:
@@ -35,19 +43,29 @@ class GatedPrimitives:
         return int(np.argmin(d))
 
     @classmethod
-    def of(cls, practised: list[tuple]) -> "GatedPrimitives":
-        """From (practice start posture, the DMP it practised) pairs, one a practice start."""
+    def of(cls, practised: list[tuple], after: dict | None = None) -> "GatedPrimitives":
+        """From (practice start posture, the DMP it practised) pairs, one a practice start, and
+        the primitives after skills."""
         return cls(
             np.array([np.asarray(posture, float) for posture, _ in practised]),
             np.array([np.asarray(theta, float) for _, theta in practised]),
+            {x: np.asarray(theta, float) for x, theta in sorted((after or {}).items())},
         )
+
+    def restricted(self, skills) -> "GatedPrimitives":
+        """The gate of an infant with only `skills`: the primitives after the others dropped."""
+        keep = set(skills)
+        after = {x: theta for x, theta in self.after.items() if x in keep}
+        return GatedPrimitives(self.postures, self.thetas, after)
 
     @property
     def primitives(self) -> int:
         return len(np.unique(self.thetas, axis=0))
 
 
-def parameters_at(parameters, posture) -> np.ndarray:
-    """A skill's DMP parameters for a start: `parameters` itself, or for gated primitives the
-    one the gate picks by posture."""
-    return parameters.at(posture) if isinstance(parameters, GatedPrimitives) else parameters
+def parameters_at(parameters, posture, after: str | None = None) -> np.ndarray:
+    """A skill's DMP parameters for a start left by skill `after` (None: an initial condition):
+    `parameters` itself, or for gated primitives the one the gate picks."""
+    if isinstance(parameters, GatedPrimitives):
+        return parameters.at(posture, after)
+    return parameters

@@ -152,9 +152,11 @@ class Lab:
         skills: list[str],
         condition: str,
         rng: np.random.Generator | None = None,
+        after: list[str | None] | None = None,
     ) -> list:
-        """Run skills for real from their start states (one batch on the executor), the motor
-        noise drawn from `rng` (default: the lab's stream)."""
+        """Run skills for real from their start states (one batch on the executor), each start
+        left by the skill in `after` (None or absent: the condition itself; R after X runs its
+        primitive after X), the motor noise drawn from `rng` (default: the lab's stream)."""
         home = condition_state(self.cfg, condition).posture
         jobs = [
             skill_job(
@@ -165,8 +167,9 @@ class Lab:
                 rng or self.rng,
                 self.cfg.learning,
                 noise=self.L.motor_noise,
+                after=previous,
             )
-            for st, a in zip(starts, skills)
+            for st, a, previous in zip(starts, skills, after or [None] * len(starts))
         ]
         return self.ex.map(run_dmp, jobs)
 
@@ -195,7 +198,11 @@ class Lab:
             for t in range(self.max_actions):
                 picks = {i: self.choose(images[i], q, rng=rng) for i in active}
                 rollouts = self.execute(
-                    [states[i] for i in active], [picks[i][0] for i in active], condition, rng
+                    [states[i] for i in active],
+                    [picks[i][0] for i in active],
+                    condition,
+                    rng,
+                    [steps[i][-1].chosen if steps[i] else None for i in active],
                 )
                 for i, r in zip(list(active), rollouts):
                     skill, cands, probs = picks[i]

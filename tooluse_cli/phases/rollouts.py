@@ -74,12 +74,14 @@ def skill_job(
     rng: np.random.Generator,
     learning,
     noise: bool = True,
+    after: str | None = None,
 ) -> tuple:
-    """The run_dmp job of one execution of skill `name` from `start` with the infant's motor
-    noise (none with noise=False); after P and R the arm returns to `home` (the condition's
-    posture), as in the lab. `parameters`: a theta, or gated primitives (the one for `start`)."""
+    """The run_dmp job of one execution of skill `name` from `start`, a state skill `after` left
+    (None: an initial condition), with the infant's motor noise (none with noise=False); after P
+    and R the arm returns to `home` (the condition's posture), as in the lab. `parameters`: a
+    theta, or gated primitives (the one for `start` and `after`)."""
     back = home if name in EXTRINSIC else None
-    theta = parameters_at(parameters, start.posture)
+    theta = parameters_at(parameters, start.posture, after)
     theta = with_motor_noise(theta, rng, learning) if noise else theta
     return theta, start, back
 

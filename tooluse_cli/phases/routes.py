@@ -56,15 +56,16 @@ def route_rates(
     skills: list[str] | None = None,
 ) -> Routes:
     """Each of `skills` (default: all the infant's) alone from `condition`, and each other of
-    them followed by R (when the infant has R); each run with its own noise stream, so rates do not
-    depend on the workers. After the first step of a pair the toy may already be in the area: that
-    run counts as retrieved (the lab's sequence would end there)."""
+    them followed by R (when the infant has R: R after it, as the lab runs it); each run with its
+    own noise stream, so rates do not depend on the workers. After the first step of a pair the
+    toy may already be in the area: that run counts as retrieved (the lab's sequence would end
+    there)."""
     start = condition_state(cfg, condition)
     home = start.posture
     skills = sorted(library.skills if skills is None else skills)
     L = cfg.learning
 
-    def jobs(name: str, starts: list, step: int) -> list:
+    def jobs(name: str, starts: list, step: int, after: str | None = None) -> list:
         parameters = library.skills[name].parameters
         return [
             skill_job(
@@ -76,6 +77,7 @@ def route_rates(
                     [library.seed, 0x2007E, name_code(condition), name_code(name), step, k]
                 ),
                 L,
+                after=after,
             )
             for k, st in enumerate(starts)
         ]
@@ -87,7 +89,7 @@ def route_rates(
     then_r: dict[str, float] = {}
     if "R" in library.skills:
         hooks = [n for n in skills if n != "R"]
-        second = {h: jobs("R", [r.end for r in done[h]], name_code(h)) for h in hooks}
+        second = {h: jobs("R", [r.end for r in done[h]], name_code(h), h) for h in hooks}
         flat = executor.map(run_dmp, [j for js in second.values() for j in js])
         for i, h in enumerate(hooks):
             after = flat[i * runs : (i + 1) * runs]

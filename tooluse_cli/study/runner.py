@@ -215,10 +215,14 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     samples = L.extrinsic.samples or L.search.samples
     starts = L.practice.single_condition_repeats + len(cfg.hooked_starts) + conds - 1
     extrinsic = L.extrinsic.updates * samples * starts
+    # R after each event skill: a primitive on its ends, stopping at about half its updates.
+    X = L.extrinsic
+    after = X.after_updates / 2 * (S.samples * X.after_runs + S.check_runs / S.check_every)
     return int(
         L.explore.trials
         + events_ * focus
         + extrinsic
+        + events_ * after
         + (events_ + 2) * conds * L.affordance.repeats * (1 + events_)
     )
 

@@ -43,10 +43,12 @@ def affordance_data(play: Practice, thetas: dict[str, np.ndarray]):
 
 def run_skills(play: Practice, items, thetas) -> list:
     """Run (skill, source, start, condition, repeat) items, each with its own motor-noise
-    stream; P and R return the arm to the condition's posture, as in the lab."""
+    stream; P and R return the arm to the condition's posture, as in the lab, and R after a
+    source skill runs its primitive after it."""
     conds = list(play.states)
     jobs = []
     for name, source, start, c, k in items:
         rng = play.stream(0xAFF, name_code(name), name_code(source), conds.index(c), k)
-        jobs.append(skill_job(name, thetas[name], start, play.states[c].posture, rng, play.L))
+        home = play.states[c].posture
+        jobs.append(skill_job(name, thetas[name], start, home, rng, play.L, after=source or None))
     return play.map(jobs, "affordances")

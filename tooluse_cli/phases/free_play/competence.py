@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from tooluse_cli.mind.tasks import toy_at_tip
 from tooluse_cli.phases.rollouts import name_code, repeated_jobs
 
 if TYPE_CHECKING:
@@ -15,19 +16,30 @@ if TYPE_CHECKING:
 
 
 def competence(
-    play: Practice, task, theta, attempt: int, conditions: list[str] | None = None
+    play: Practice,
+    task,
+    theta,
+    attempt: int,
+    conditions: list[str] | None = None,
+    tips: dict[str, list] | None = None,
 ) -> dict[str, float]:
     """A skill's success rate from each condition over `learning.competence.runs` runs with
     motor noise (own streams per attempt). In `learning.competence.rounds` rounds, a condition
     stops once the threshold is settled for it (too many failures to reach it, or enough
     successes): the decision to inhibit is the full check's, a rate below the threshold is then
-    measured on fewer runs."""
-    hits = check_hits(play, task, theta, attempt, conditions)
+    measured on fewer runs. `tips`, if given, gets by condition the end states of the runs that
+    left the toy at the tool tip (`tasks.toy_at_tip`: where R after the skill practises)."""
+    hits = check_hits(play, task, theta, attempt, conditions, tips)
     return {c: float(np.mean(h)) for c, h in hits.items()}
 
 
 def check_hits(
-    play: Practice, task, theta, attempt: int, conditions: list[str] | None = None
+    play: Practice,
+    task,
+    theta,
+    attempt: int,
+    conditions: list[str] | None = None,
+    tips: dict[str, list] | None = None,
 ) -> dict[str, list[bool]]:
     """The competence check's outcomes, run by run, per condition (see `competence`), of every
     condition or those named (a refocus of some of a skill's gated primitives)."""
@@ -54,7 +66,11 @@ def check_hits(
             )
         )
         for c, runs in which.items():
-            hits[c] += [bool(task.success(next(rollouts))) for _ in runs]
+            for _ in runs:
+                r = next(rollouts)
+                hits[c].append(bool(task.success(r)))
+                if tips is not None and toy_at_tip(play.cfg, r):
+                    tips.setdefault(c, []).append(r.end)
     return hits
 
 

@@ -1,6 +1,6 @@
 """The extrinsic skills, learned after exploration from rewards the experimenter gives: R,
 retrieving the toy at the tool tip, and P, pulling the tool in; R's primitives gated by the start
-(docs/model.md, Free play)."""
+and by the skill that left it (docs/model.md, Free play)."""
 
 from __future__ import annotations
 
@@ -31,22 +31,47 @@ def learn_extrinsic(play: Practice, explored, name: str):
     play.progress(events.Focus(name, explored.explored, play.trials))
     L = play.L
     if name == "R":
-        return learn_retrieve(play, starts)
+        return learn_retrieve(play, starts, explored.ends)
     far = [c for c in play.states if c != "close"]
     return learn(
         play, play.tasks[name], starts, far, L.extrinsic.updates, samples=L.extrinsic.samples
     )
 
 
-def learn_retrieve(play: Practice, starts: list[np.ndarray]) -> GatedPrimitives:
-    """R's parameters: one DMP practised from `close`, one from the hooked starts (each on its
-    own stream, attempt 0 and 1), gated by the start's posture (motor/gated.py)."""
+AFTER = 2  # R after a skill: the attempt its streams are keyed by, beside the skill's name
+
+
+def learn_retrieve(
+    play: Practice, starts: list[np.ndarray], ends: dict[str, dict[str, list]] | None = None
+) -> GatedPrimitives:
+    """R's parameters: its base, one DMP practised from `close` and one from the hooked starts
+    (each on its own stream, attempt 0 and 1), gated by the start's posture (motor/gated.py);
+    then R after each event skill X with `ends` (X's kept primitives' check ends with the toy at
+    the tool tip, by condition), learned from them (`learn_after`)."""
     task, L = play.tasks["R"], play.L
     kinds = {"close": ["close"], "hooked": list(play.cfg.hooked_starts)}
-    practised = []
+    practised, hooked = [], None
     for attempt, fixed in enumerate(kinds.values()):
-        theta = learn(
+        hooked = learn(
             play, task, starts, fixed, L.extrinsic.updates, attempt, samples=L.extrinsic.samples
         )
-        practised += [(play.practice_states[c].posture, theta) for c in fixed]
-    return GatedPrimitives.of(practised)
+        practised += [(play.practice_states[c].posture, hooked) for c in fixed]
+    after = {}
+    for x, by_condition in sorted((ends or {}).items()):
+        states = [st for c in play.states for st in by_condition.get(c, [])]
+        if states and L.extrinsic.after_updates:
+            after[x] = learn_after(play, hooked, x, states)
+    return GatedPrimitives.of(practised, after)
+
+
+def learn_after(play: Practice, start: np.ndarray, x: str, states: list) -> np.ndarray:
+    """R after skill X: learned as an event primitive is (learn.learn with `primitive`: the
+    incumbent, samples moving the blade, its mean checked on fresh runs) from `start` (R's
+    hooked primitive), practised from X's `states`, `learning.extrinsic.after_runs` of them
+    drawn for every sample of an update, on streams keyed by X's name (never by an index: an
+    infant with fewer skills learns the same R after X)."""
+    place = f"after {x}"
+    play.add_pool(place, states)
+    X = play.L.extrinsic
+    runs = [place] * X.after_runs
+    return learn(play, play.tasks["R"], [start], runs, X.after_updates, AFTER, primitive=place)

@@ -34,7 +34,9 @@ class EventFocus:
     What it keeps: `learned` {event: (the gated primitives, trial first seen, competence or
     None)}, `producers` {event: [(trial, theta, condition)]}, `inhibited`, `focuses` (each
     focus's check rates by condition), `primitives` {event: {condition: (theta, its check
-    rate)}}, `tries` (each primitive's focuses so far) and `settled` {event: conditions}."""
+    rate)}}, `tries` (each primitive's focuses so far), `settled` {event: conditions} and
+    `ends` {event: {condition: the end states of the kept primitive's check with the toy at the
+    tool tip}} (where R after the skill practises, extrinsic.py)."""
 
     def __init__(self, play: Practice):
         self.play, self.L = play, play.L
@@ -45,6 +47,7 @@ class EventFocus:
         self.primitives: dict[str, dict[str, tuple[np.ndarray, float]]] = {}
         self.tries: dict[str, dict[str, int]] = {}
         self.settled: dict[str, set[str]] = {}
+        self.ends: dict[str, dict[str, list]] = {}
 
     def novel(self, name: str, c: str) -> bool:
         """Is event `name`, produced from condition `c`, novel (does it make the infant focus)?
@@ -95,9 +98,11 @@ class EventFocus:
             settled.add(c)
         else:
             gate = self.kept_gate({**kept, c: (theta, 0.0)})
-            rate = competence(play, task, gate, attempt, [c])[c]
+            tips: dict[str, list] = {}
+            rate = competence(play, task, gate, attempt, [c], tips)[c]
             if c not in kept or rate > kept[c][1]:
                 kept[c] = (theta, rate)
+                self.ends.setdefault(name, {})[c] = tips.get(c, [])
             limit, threshold = L.competence.refocus_limit, L.competence.threshold
             if kept[c][1] >= threshold or tries[c] > limit or not own:
                 settled.add(c)

@@ -35,7 +35,8 @@ def learn(
     `learning.search.optimiser`. Each skill and attempt (a refocus is a new one) has its own
     streams, apart from other skills': the motor noise, the optimiser's, so two optimisers meet
     the same noise.
-    primitive: the condition of an event skill's primitive, learned as PI^BB's authors run it
+    primitive: the condition of an event skill's primitive (or the practice pool of R after a
+    skill, Practice.add_pool), learned as PI^BB's authors run it
     (docs/model.md, Motor skills): on streams of its own, in `learning.search.shape_directions`'
     subspace, a sample moving the blade `learning.search.blade_cm`, with discovery where the
     chosen start's runs have not produced the event (first `demos`, the demonstrations) and the
@@ -113,7 +114,7 @@ def blade_sigma(play: Practice, sigma: np.ndarray, primitive: str, basis, key):
     from the start's path at the primitive's posture (motor/blade.py; its own stream)."""
     dmp = dmp_of(play.cfg)
     target = play.L.search.blade_cm / 100.0
-    posture = play.practice_states[primitive].posture
+    posture = play.posture_of(primitive)
 
     def at(start: np.ndarray) -> np.ndarray:
         rng = play.stream(0xB1ADE, *key)

@@ -38,6 +38,9 @@ class Practice:
             **self.states,
             **{h: condition_state(cfg, h) for h in [*cfg.hooked_starts, *cfg.moved_starts]},
         }
+        # Practice places that are sets of states (R after a skill: that skill's ends): a run
+        # "from" one is from one of its states, drawn as `evaluate` says (`add_pool`).
+        self.pools: dict[str, list[str]] = {}
         self.diverged = 0
         # Each search's learning curve, by skill: the share of its practice runs that
         # succeeded before the updates (`start_share`) and at each update, with the samples'
@@ -71,6 +74,31 @@ class Practice:
             [(th, st, st.posture if return_arm else None) for th, st in thetas_and_states], part
         )
 
+    def add_pool(self, name: str, states: list) -> None:
+        """A practice place `name` made of `states` (WorldState), each a practice start of its
+        own ("<name> #<i>", keyed by the place's name, not by an enumerated place)."""
+        self.pools[name] = [f"{name} #{i}" for i in range(len(states))]
+        self.practice_states.update(zip(self.pools[name], states))
+
+    def posture_of(self, place: str) -> np.ndarray:
+        """Where a practice place starts the arm (a pool: at its first state)."""
+        return self.practice_states[self.pools.get(place, [place])[0]].posture
+
+    def drawn(self, conditions: list[str], rng: np.random.Generator) -> list[str]:
+        """`conditions` with each pool's entries replaced by its states, a permutation of them
+        from `rng` (distinct while there are enough), the same for every theta of one
+        evaluation: the samples of an update meet the same starts."""
+        out = list(conditions)
+        for name, members in self.pools.items():
+            at = [i for i, c in enumerate(out) if c == name]
+            if at:
+                order = np.concatenate(
+                    [rng.permutation(len(members)) for _ in range(-(-len(at) // len(members)))]
+                )
+                for i, k in zip(at, order):
+                    out[i] = members[k]
+        return out
+
     def random_action(self, rng: np.random.Generator) -> tuple[np.ndarray, str]:
         """A random DMP from a random condition: its goal about that condition's posture."""
         names = list(self.states)
@@ -96,9 +124,12 @@ class Practice:
         the runs that succeeded (a learning curve's point), `hits` that share per theta. A
         single condition is run `learning.practice.single_condition_repeats` times, unless
         `expand` is false (an event primitive, whose focus spends the runs of one condition of
-        the ungated focus)."""
+        the ungated focus). A pool's entries run from its states, drawn first from `rng`
+        (`drawn`)."""
         if len(conditions) == 1 and expand:
             conditions = conditions * self.L.practice.single_condition_repeats
+        if self.pools:
+            conditions = self.drawn(conditions, rng)
         thetas = np.asarray(thetas, float)
         n, runs, dims = len(thetas), len(conditions), thetas.shape[1]
         if not self.L.practice.noise:
