@@ -70,19 +70,19 @@ def probe_task(args) -> dict:
     after, at_tip, learned = {}, {}, {}
     for x in sorted(events):
         ends, at_tip[x] = tip_ends(cfg, library, x, runs, ex)
-        states = [st for c in play.states for st in ends[c]]
-        if states:
+        after[x] = []
+        for c in (c for c in play.states if ends[c]):
             t0 = play.trials
-            after[x] = learn_after(play, hooked, x, states)
+            after[x].append(learn_after(play, hooked, x, c, ends[c]))
             record = play.searches["R"][-1]
-            learned[x] = {
-                "ends": len(states),
+            learned[f"{x} from {c}"] = {
+                "ends": len(ends[c]),
                 "trials": play.trials - t0,
                 "stopped": record["stopped"],
                 "discovered": record["discovered"],
                 "mean_curve": record["mean_curve"],
             }
-    gate = GatedPrimitives(R.gate.postures, R.gate.thetas, after)
+    gate = GatedPrimitives.of(list(zip(R.gate.postures, R.gate.thetas)), after)
     spliced = dataclasses.replace(
         library, skills={**library.skills, "R": dataclasses.replace(R, gate=gate)}
     )

@@ -96,11 +96,15 @@ def test_an_infant_with_one_skill_keeps_the_fuller_infants_R_after_it(cfg, full,
     young, derived = free_play(cfg, [only]), full.for_detectors([only])
     a, b = young.skills["R"], derived.skills["R"]
     assert set(a.gate.after) == set(b.gate.after) == {only}
-    assert not np.array_equal(full.skills["R"].gate.after[only], a.gate.thetas[-1]), (
+    hooked = a.gate.thetas[-1]
+    assert any(not np.array_equal(t, hooked) for t in full.skills["R"].gate.after[only].thetas), (
         "R after the skill kept its start: the test cannot see its streams"
     )
     for x in a.gate.after:
-        np.testing.assert_array_equal(a.gate.after[x], b.gate.after[x])
+        for part in ("postures", "thetas"):
+            np.testing.assert_array_equal(
+                getattr(a.gate.after[x], part), getattr(b.gate.after[x], part)
+            )
     np.testing.assert_array_equal(a.gate.thetas, b.gate.thetas)
     assert a.sources == b.sources
     np.testing.assert_array_equal(a.affordance.targets, b.affordance.targets)
@@ -109,19 +113,20 @@ def test_an_infant_with_one_skill_keeps_the_fuller_infants_R_after_it(cfg, full,
 
 
 def test_R_after_a_skill_runs_where_that_skill_left_the_state_and_the_base_elsewhere(cfg):
-    """The gate: after X, R's primitive after X; from a condition or after a skill without one
-    (one the infant lacks, or P), the primitive of the nearest practice start (R's base)."""
-    close, hooked = condition_state(cfg, "close"), next(iter(cfg.hooked_starts))
-    base = np.zeros((2, 77)), np.ones((1, 77))
-    gate = GatedPrimitives.of(
-        [(close.posture, base[0][0]), (condition_state(cfg, hooked).posture, base[1][0])],
-        {"S": np.full(77, 2.0)},
-    )
-    np.testing.assert_array_equal(parameters_at(gate, close.posture, "S"), np.full(77, 2.0))
-    for after in (None, "E", "P"):
-        np.testing.assert_array_equal(parameters_at(gate, close.posture, after), base[0][0])
-    theta, *_ = skill_job("R", gate, close, close.posture, None, cfg.learning, False, "S")
-    np.testing.assert_array_equal(theta, np.full(77, 2.0))
+    """The gate: after X, R's primitive after X for the nearest of X's ends (each condition's
+    own); from a condition or after a skill without one (one the infant lacks, or P), the
+    primitive of the nearest practice start (R's base)."""
+    close, far = condition_state(cfg, "close"), condition_state(cfg, "far_side")
+    hooked = condition_state(cfg, next(iter(cfg.hooked_starts)))
+    theta = {k: np.full(77, float(k)) for k in range(4)}
+    after = {"S": [(close.posture, theta[2]), (far.posture, theta[3])]}
+    gate = GatedPrimitives.of([(close.posture, theta[0]), (hooked.posture, theta[1])], after)
+    np.testing.assert_array_equal(parameters_at(gate, close.posture + 0.01, "S"), theta[2])
+    np.testing.assert_array_equal(parameters_at(gate, far.posture, "S"), theta[3])
+    for previous in (None, "E", "P"):
+        np.testing.assert_array_equal(parameters_at(gate, close.posture, previous), theta[0])
+    job, *_ = skill_job("R", gate, far, close.posture, None, cfg.learning, False, "S")
+    np.testing.assert_array_equal(job, theta[3])
     assert gate.restricted(["E"]).after == {} and set(gate.restricted(["S"]).after) == {"S"}
 
 
@@ -136,8 +141,8 @@ def test_the_lab_runs_R_after_the_skill_that_left_the_state(full):
         start = condition_state(quiet, "close")
         moved = lab.execute([start], ["S"], "close")[0].end
         gate = full.skills["R"].gate
-        for after, theta in (("S", gate.after["S"]), ("P", gate.at(moved.posture))):
+        for after, theta in (("S", gate.at(moved.posture, "S")), ("P", gate.at(moved.posture))):
             (r,) = lab.execute([moved], ["R"], "close", after=[after])
             (alone,) = ex.map(run_dmp, [(theta, moved, start.posture)])
             np.testing.assert_array_equal(r.tip_path, alone.tip_path)
-        assert not np.array_equal(gate.after["S"], gate.at(moved.posture))
+        assert not np.array_equal(gate.at(moved.posture, "S"), gate.at(moved.posture))

@@ -258,7 +258,7 @@ def test_an_infant_with_fewer_detectors_is_the_fuller_infant_restricted(
         if a.gate is not None:  # R after the skills it has, and after no other (test_after.py)
             assert set(a.gate.after) == set(b.gate.after) <= {only}
             for x in a.gate.after:
-                np.testing.assert_array_equal(a.gate.after[x], b.gate.after[x])
+                np.testing.assert_array_equal(a.gate.after[x].thetas, b.gate.after[x].thetas)
         assert a.competence == b.competence
         assert (a.success, a.afforded, a.sources) == (b.success, b.afforded, b.sources)
         np.testing.assert_array_equal(a.affordance.targets, b.affordance.targets)

@@ -198,6 +198,8 @@ def explore_summary(library) -> dict:
                 "competence": s.competence,
                 "success": s.success,
                 "afforded": s.afforded,
+                # R: the skills it has a primitive after (practised from their ends)
+                **({"after": sorted(s.gate.after)} if s.gate is not None else {}),
             }
             for name, s in library.skills.items()
         },
@@ -258,6 +260,12 @@ def explore_tables(
         f"{f' (in parentheses: on {reliability_runs} fresh runs)' if reliability_runs else ''}"
         "; * = afforded there",
     ]
+    after = summary["skills"].get("R", {}).get("after")
+    if after is not None:
+        out.append(
+            "R after a skill (practised from its ends with the toy at the tool tip): "
+            + (", ".join(after) or "none (R's base runs after every skill)")
+        )
     spent = trials_by_kind(library)
     if spent:
         out.append("trials: " + ", ".join(f"{k} {v}" for k, v in spent.items()))

@@ -60,11 +60,20 @@ class Skill:
 def _gate(arrays: dict, name: str) -> GatedPrimitives:
     """A skill's stored gated primitives (R's primitives after skills among them)."""
     after = f"gate/{name}/after/"
+    skills = sorted({k[len(after) :].split("/")[0] for k in arrays if k.startswith(after)})
     return GatedPrimitives(
         arrays[f"gate/{name}/postures"],
         arrays[f"gate/{name}/thetas"],
-        {k[len(after) :]: v for k, v in sorted(arrays.items()) if k.startswith(after)},
+        {x: _gate(arrays, f"{name}/after/{x}") for x in skills},
     )
+
+
+def _gate_arrays(gate: GatedPrimitives, at: str) -> dict[str, np.ndarray]:
+    """A gate's arrays under `at` ("gate/<skill>"), the gates after skills under it."""
+    arrays = {f"{at}/postures": gate.postures, f"{at}/thetas": gate.thetas}
+    for x, after in gate.after.items():
+        arrays |= _gate_arrays(after, f"{at}/after/{x}")
+    return arrays
 
 
 @dataclass
@@ -168,10 +177,7 @@ class SkillLibrary:
         for name, s in self.skills.items():
             arrays[f"theta/{name}"] = s.theta
             if s.gate is not None:
-                arrays[f"gate/{name}/postures"] = s.gate.postures
-                arrays[f"gate/{name}/thetas"] = s.gate.thetas
-                for x, theta in s.gate.after.items():
-                    arrays[f"gate/{name}/after/{x}"] = theta
+                arrays |= _gate_arrays(s.gate, f"gate/{name}")
             for kind, model in (("affordance", s.affordance), ("forward_model", s.forward_model)):
                 if model is not None:
                     arrays[f"{kind}/{name}/inputs"] = model.inputs
@@ -306,19 +312,19 @@ class SkillLibrary:
                 f"theta of {name} (7 goals + 7 x basis weights)",
             )
             check(s.origin in ("event", "extrinsic"), f"origin of {name}")
-            if s.gate is not None:
-                finite(s.gate.postures, f"gate postures of {name}", 2)
-                finite(s.gate.thetas, f"gate thetas of {name}", 2)
+            gates = [(name, s.gate)] if s.gate is not None else []
+            gates += [(f"{name} after {x}", g) for x, g in (s.gate.after if gates else {}).items()]
+            for what, gate in gates:
+                finite(gate.postures, f"gate postures of {what}", 2)
+                finite(gate.thetas, f"gate thetas of {what}", 2)
                 check(
-                    s.gate.postures.shape[1] == 7
-                    and len(s.gate.postures) == len(s.gate.thetas)
-                    and s.gate.thetas.shape[1] == s.theta.size,
-                    f"gate of {name} (shapes)",
+                    gate.postures.shape[1] == 7
+                    and len(gate.postures) == len(gate.thetas)
+                    and gate.thetas.shape[1] == s.theta.size,
+                    f"gate of {what} (shapes)",
                 )
-                for x, theta in s.gate.after.items():
-                    finite(theta, f"gate of {name} after {x}", 1)
-                    check(theta.size == s.theta.size, f"gate of {name} after {x} (size)")
-                    check(x in self.skills and x != name, f"gate of {name} after {x} (no skill)")
+            for x in s.gate.after if gates else ():
+                check(x in self.skills and x != name, f"gate of {name} after {x} (no skill)")
             check(
                 set(s.success) == conds
                 and all(

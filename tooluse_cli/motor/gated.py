@@ -22,19 +22,19 @@ import numpy as np
 @dataclass(frozen=True)
 class GatedPrimitives:
     """postures (m, 7): the practice starts; thetas (m, P): the DMP each start practised (a row
-    per start: starts that practised one DMP repeat it); after {skill X: (P,)}: the DMP that
-    runs when X left the state (R after X)."""
+    per start: starts that practised one DMP repeat it); after {skill X: gated primitives}: what
+    runs when X left the state (R after X: a DMP for X's ends from each condition, gated by
+    where they leave the arm)."""
 
     postures: np.ndarray
     thetas: np.ndarray
-    after: dict[str, np.ndarray] = field(default_factory=dict)
+    after: dict[str, "GatedPrimitives"] = field(default_factory=dict)
 
     def at(self, posture, after: str | None = None) -> np.ndarray:
         """The parameters for a start left by skill `after` (None: an initial condition): the
-        primitive after it, where there is one, else that of practice start `index`."""
-        if after in self.after:
-            return self.after[after]
-        return self.thetas[self.index(posture)]
+        primitives after it, where there are some, else these, each gated by `index`."""
+        gate = self.after.get(after, self) if after is not None else self
+        return gate.thetas[gate.index(posture)]
 
     def index(self, posture) -> int:
         """The practice start whose primitive runs from a start: the one whose posture is
@@ -45,17 +45,17 @@ class GatedPrimitives:
     @classmethod
     def of(cls, practised: list[tuple], after: dict | None = None) -> "GatedPrimitives":
         """From (practice start posture, the DMP it practised) pairs, one a practice start, and
-        the primitives after skills."""
+        {skill: such pairs} after skills."""
         return cls(
             np.array([np.asarray(posture, float) for posture, _ in practised]),
             np.array([np.asarray(theta, float) for _, theta in practised]),
-            {x: np.asarray(theta, float) for x, theta in sorted((after or {}).items())},
+            {x: cls.of(pairs) for x, pairs in sorted((after or {}).items()) if pairs},
         )
 
     def restricted(self, skills) -> "GatedPrimitives":
         """The gate of an infant with only `skills`: the primitives after the others dropped."""
         keep = set(skills)
-        after = {x: theta for x, theta in self.after.items() if x in keep}
+        after = {x: gate for x, gate in self.after.items() if x in keep}
         return GatedPrimitives(self.postures, self.thetas, after)
 
     @property

@@ -47,7 +47,8 @@ def learn_retrieve(
     """R's parameters: its base, one DMP practised from `close` and one from the hooked starts
     (each on its own stream, attempt 0 and 1), gated by the start's posture (motor/gated.py);
     then R after each event skill X with `ends` (X's kept primitives' check ends with the toy at
-    the tool tip, by condition), learned from them (`learn_after`)."""
+    the tool tip, by condition), a primitive for each condition's, learned from them
+    (`learn_after`)."""
     task, L = play.tasks["R"], play.L
     kinds = {"close": ["close"], "hooked": list(play.cfg.hooked_starts)}
     practised, hooked = [], None
@@ -58,20 +59,25 @@ def learn_retrieve(
         practised += [(play.practice_states[c].posture, hooked) for c in fixed]
     after = {}
     for x, by_condition in sorted((ends or {}).items()):
-        states = [st for c in play.states for st in by_condition.get(c, [])]
-        if states and L.extrinsic.after_updates:
-            after[x] = learn_after(play, hooked, x, states)
+        after[x] = [
+            learn_after(play, hooked, x, c, by_condition[c])
+            for c in play.states
+            if by_condition.get(c) and L.extrinsic.after_updates
+        ]
     return GatedPrimitives.of(practised, after)
 
 
-def learn_after(play: Practice, start: np.ndarray, x: str, states: list) -> np.ndarray:
-    """R after skill X: learned as an event primitive is (learn.learn with `primitive`: the
-    incumbent, samples moving the blade, its mean checked on fresh runs) from `start` (R's
-    hooked primitive), practised from X's `states`, `learning.extrinsic.after_runs` of them
-    drawn for every sample of an update, on streams keyed by X's name (never by an index: an
-    infant with fewer skills learns the same R after X)."""
-    place = f"after {x}"
+def learn_after(play: Practice, start: np.ndarray, x: str, c: str, states: list) -> tuple:
+    """R after skill X from condition c: learned as an event primitive is (learn.learn with
+    `primitive`: the incumbent, samples moving the blade, its mean checked on fresh runs) from
+    `start` (R's hooked primitive), practised from X's ends from c (`states`),
+    `learning.extrinsic.after_runs` of them drawn for every sample of an update, on streams keyed
+    by X's and c's names (never by an index: an infant with fewer skills learns the same R
+    after X). One DMP serves distant starts badly (motor/gated.py), so each condition's ends
+    have their own. -> (their mean posture, the primitive): a row of R's gate after X."""
+    place = f"after {x} from {c}"
     play.add_pool(place, states)
     X = play.L.extrinsic
     runs = [place] * X.after_runs
-    return learn(play, play.tasks["R"], [start], runs, X.after_updates, AFTER, primitive=place)
+    theta = learn(play, play.tasks["R"], [start], runs, X.after_updates, AFTER, primitive=place)
+    return np.mean([st.posture for st in states], axis=0), theta
