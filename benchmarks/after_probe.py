@@ -73,7 +73,7 @@ def probe_task(args) -> dict:
         after[x] = []
         for c in (c for c in play.states if ends[c]):
             t0 = play.trials
-            after[x].append(learn_after(play, hooked, x, c, ends[c]))
+            after[x] += learn_after(play, hooked, x, c, ends[c])
             record = play.searches["R"][-1]
             learned[f"{x} from {c}"] = {
                 "ends": len(ends[c]),

@@ -23,8 +23,8 @@ import numpy as np
 class GatedPrimitives:
     """postures (m, 7): the practice starts; thetas (m, P): the DMP each start practised (a row
     per start: starts that practised one DMP repeat it); after {skill X: gated primitives}: what
-    runs when X left the state (R after X: a DMP for X's ends from each condition, gated by
-    where they leave the arm)."""
+    runs when X left the state (R after X: a DMP for X's ends from each condition, a row for
+    each end, so the one whose practice end is nearest the arm's posture runs)."""
 
     postures: np.ndarray
     thetas: np.ndarray

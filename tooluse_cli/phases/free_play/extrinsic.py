@@ -60,9 +60,10 @@ def learn_retrieve(
     after = {}
     for x, by_condition in sorted((ends or {}).items()):
         after[x] = [
-            learn_after(play, hooked, x, c, by_condition[c])
+            row
             for c in play.states
             if by_condition.get(c) and L.extrinsic.after_updates
+            for row in learn_after(play, hooked, x, c, by_condition[c])
         ]
     return GatedPrimitives.of(practised, after)
 
@@ -74,10 +75,11 @@ def learn_after(play: Practice, start: np.ndarray, x: str, c: str, states: list)
     `learning.extrinsic.after_runs` of them drawn for every sample of an update, on streams keyed
     by X's and c's names (never by an index: an infant with fewer skills learns the same R
     after X). One DMP serves distant starts badly (motor/gated.py), so each condition's ends
-    have their own. -> (their mean posture, the primitive): a row of R's gate after X."""
+    have their own. -> [(an end's posture, the primitive)] for each end: rows of R's gate after
+    X, so that R after X runs the primitive whose practice end is nearest the arm's posture."""
     place = f"after {x} from {c}"
     play.add_pool(place, states)
     X = play.L.extrinsic
     runs = [place] * X.after_runs
     theta = learn(play, play.tasks["R"], [start], runs, X.after_updates, AFTER, primitive=place)
-    return np.mean([st.posture for st in states], axis=0), theta
+    return [(st.posture, theta) for st in states]
