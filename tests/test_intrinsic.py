@@ -433,7 +433,7 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
     """Exploration is its budget, the affordance runs are every skill from every condition
     plus every skill after each event skill's first run, every skill has its search part, an
     event skill its checks of the mean and competence (kept by its checks, no final choice), R
-    and P their final choice, and the kinds the explore command prints cover every part. (That
+    and P their final choice (R also the checks of its primitives after skills), and the kinds the explore command prints cover every part. (That
     the parts sum to the trials is their definition, FreePlay.trials; that a void trial is
     counted in its part is test_physics' void-trial test.)"""
     from tooluse_cli.report import trials_by_kind
@@ -449,7 +449,9 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
         assert parts[f"{name}/search"] > 0
         assert (f"{name}/final" in parts) == (name not in events)
         assert (f"{name}/competence" in parts) == (name in events)
-        assert (parts.get(f"{name}/check", 0) > 0) == (name in events)
+        # R checks its primitives after skills (extrinsic.learn_after), where it has some
+        checked = name in events or (name == "R" and bool(lib.skills["R"].gate.after))
+        assert (parts.get(f"{name}/check", 0) > 0) == checked
     assert sum(trials_by_kind(lib).values()) == lib.trials
 
 
