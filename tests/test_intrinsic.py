@@ -433,9 +433,10 @@ def test_every_trial_is_accounted_to_a_part_of_free_play(tiny_library, tiny_cfg)
     """Exploration is its budget, the affordance runs are every skill from every condition
     plus every skill after each event skill's first run, every skill has its search part, an
     event skill its checks of the mean and competence (kept by its checks, no final choice), R
-    and P their final choice (R also the checks of its primitives after skills), and the kinds the explore command prints cover every part. (That
-    the parts sum to the trials is their definition, FreePlay.trials; that a void trial is
-    counted in its part is test_physics' void-trial test.)"""
+    and P their final choice (R also the checks of its primitives after skills), and the kinds
+    the explore command prints cover every part. (That the parts sum to the trials is their
+    definition, FreePlay.trials; that a void trial is counted in its part is test_physics'
+    void-trial test.)"""
     from tooluse_cli.report import trials_by_kind
 
     lib, L, conds = tiny_library, tiny_cfg.learning, len(tiny_cfg.conditions)

@@ -440,3 +440,23 @@ def test_a_primitive_starts_from_the_actions_that_produced_the_event_and_discove
             if (name, i) in discovering and shown.get((name, i)):  # tried first, and alone
                 assert discovering[(name, i)] == len(shown[(name, i)])
     assert any(shown.values()), "the tiny infant's discovery is shown a working primitive"
+
+
+def test_a_practice_pool_runs_distinct_states_while_there_are_enough():
+    """A pool's entries (R after a skill: that skill's ends) become its states, a permutation
+    of them from the stream: distinct while the pool has enough, every state before any
+    repeats, the same draw from the same stream (the checks compare), other entries kept."""
+    from tooluse_cli.phases.free_play.practice import Practice
+    from tooluse_cli.plugins import resolve_detectors
+
+    cfg = load_config(overrides=TINY)
+    play = Practice(cfg, TINY_SEED, resolve_detectors(cfg, TINY_DETECTORS), None)
+    ends = [play.states[c] for c in play.states]  # four states stand in for a skill's ends
+    play.add_pool("after S from close", ends)
+    runs = ["close", *["after S from close"] * 6]
+    drawn = play.drawn(runs, np.random.default_rng(1))
+    assert drawn[0] == "close" and len(drawn) == 7
+    members = drawn[1:]
+    assert len(set(members[:4])) == 4 and set(members) <= set(play.pools["after S from close"])
+    assert drawn == play.drawn(runs, np.random.default_rng(1))
+    np.testing.assert_array_equal(play.posture_of("after S from close"), ends[0].posture)
