@@ -68,7 +68,7 @@ def learn_retrieve(
     return GatedPrimitives.of(practised, after)
 
 
-def learn_after(play: Practice, start: np.ndarray, x: str, c: str, states: list) -> tuple:
+def learn_after(play: Practice, start: np.ndarray, x: str, c: str, states: list) -> list:
     """R after skill X from condition c: learned as an event primitive is (learn.learn with
     `primitive`: the incumbent, samples moving the blade, its mean checked on fresh runs) from
     `start` (R's hooked primitive), practised from X's ends from c (`states`),

@@ -7,6 +7,8 @@ every trial by the part of free play that spent it (`spent`)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tooluse_cli import events
@@ -91,10 +93,9 @@ class Practice:
         out = list(conditions)
         for name, members in self.pools.items():
             at = [i for i, c in enumerate(out) if c == name]
-            if at:
-                order = np.concatenate(
-                    [rng.permutation(len(members)) for _ in range(-(-len(at) // len(members)))]
-                )
+            if at:  # as many permutations as the entries need, drawn in turn
+                rounds = math.ceil(len(at) / len(members))
+                order = np.concatenate([rng.permutation(len(members)) for _ in range(rounds)])
                 for i, k in zip(at, order):
                     out[i] = members[k]
         return out
