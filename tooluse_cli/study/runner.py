@@ -208,7 +208,7 @@ def free_play_trials(cfg: Config, events_: int) -> int:
     # A primitive a posture, each update its samples and the mean (one run each, more where
     # the posture produced the event: about half of them) and a share of a check; it stops once
     # competent, flat or silent, at about half its updates, refocuses included (the paper
-    # infants: 11,232 trials an infant against this estimate's 12,089).
+    # infants: 12,390 trials an infant against this estimate's 13,539).
     update = (S.samples + 1) * (1 + L.focus.repeats / 2) + S.check_runs / S.check_every
     focus = conds * S.updates / 2 * update + check
     # R from `close` (one start, repeated) and the hooked starts; P from the far conditions.
