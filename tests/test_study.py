@@ -17,7 +17,7 @@ from tests.settings import TINY
 from tests.test_cli import tooluse
 from tooluse_cli.config import load_config
 from tooluse_cli.plugins import hypotheses
-from tooluse_cli.study import analysis
+from tooluse_cli.study import analysis, measures
 from tooluse_cli.study.designs import Design, cells, cross_section_seeds
 
 EVENTS = ["E", "N", "S", "T", "W"]
@@ -116,6 +116,49 @@ def test_claims_hold_and_fail_on_the_numbers():
     assert not analysis.claims(cfg, _cross(0.1, 0.8), overlap)["h2_more_sudden_than_h1"]["holds"]
     undefined = {**sudden, "h2-planning": {"mean": None, "ci_low": None, "ci_high": None}}
     assert not analysis.claims(cfg, _cross(0.1, 0.8), undefined)["h2_more_sudden_than_h1"]["holds"]
+
+
+def test_route_targets_count_the_infants_meeting_each_bound():
+    """Ten infants, each meeting every route target but one: the counts, and the verdicts
+    against the shares of `claims.route_*` (8 of 10 for hook then R, 7 for the rest but the
+    singles and R from `close`, 9)."""
+    cfg = load_config()
+    good = {
+        "best_single": 0.1,
+        "best_hook": "S",
+        "best_hook_then_R": 0.7,
+        "close_R": 0.9,
+        "close_afforded_then_R_min": 0.8,
+        "far_affords_hook_not_R": True,
+        "far_afforded": {c: ["P", "S", "T", "W"] for c in cfg.conditions if c != "close"},
+    }
+    misses = [
+        ("best_single", 0.15),
+        ("best_hook_then_R", 0.65),
+        ("close_R", 0.85),
+        ("close_afforded_then_R_min", 0.75),
+        ("far_affords_hook_not_R", False),
+        ("far_afforded", {c: ["S", "W", "P"] for c in good["far_afforded"]}),
+    ]
+    per_seed = {s: dict(good) for s in range(10)}
+    for s, (key, value) in enumerate(misses):
+        per_seed[s][key] = value
+    t = measures.route_targets(cfg, per_seed)
+    assert set(t["meeting"].values()) == {9}
+    assert t["needed"] == {
+        "single_from_far_le": 9,
+        "hook_then_R_ge": 8,
+        "R_from_close_ge": 9,
+        "far_affords_hook_not_R": 7,
+        "close_afforded_then_R_ge": 7,
+        "far_side_affords_ge": 7,
+    }
+    assert all(t["claims"].values())
+    for s in (6, 7):  # two more below the pair bound: 7 of 10, short of 8
+        per_seed[s]["best_hook_then_R"] = 0.5
+    t = measures.route_targets(cfg, per_seed)
+    assert not t["claims"]["hook_then_R_ge"] and sum(t["claims"].values()) == 5
+    assert sorted(t["hooks"]) == [str(s) for s in (0, 2, 3, 4, 5, 8, 9)]
 
 
 def test_a_plugin_s_design_is_listed_beside_the_paper_s_and_judged_apart():

@@ -638,18 +638,21 @@ class ClaimsConfig(_Section):
     # every single skill retrieves in at most route_single_max of runs, in at least
     # route_single_infants of the infants; some skill then R in at least route_pair_min, in
     # route_pair_infants; R from close in route_close_R_min, in route_close_R_infants; every far
-    # condition affords W or S and none R, in route_afford_infants.
+    # condition affords W or S and none R, in route_afford_infants; the lab's far posture affords
+    # at least route_side_skills skills, in route_side_infants.
     route_single_max: Fraction = 0.1
     route_single_infants: Fraction = 0.9
     route_pair_min: Fraction = 0.7
-    route_pair_infants: Fraction = 0.7
+    route_pair_infants: Fraction = 0.8
     route_close_R_min: Fraction = 0.9
     route_close_R_infants: Fraction = 0.9
     # ... and from close every other skill close affords then R in route_close_pair_min, in
     # route_close_pair_infants (what affordances alone do at close keeps the toy retrievable).
     route_close_pair_min: Fraction = 0.8
-    route_close_pair_infants: Fraction = 0.8
-    route_afford_infants: Fraction = 0.8
+    route_close_pair_infants: Fraction = 0.7
+    route_afford_infants: Fraction = 0.7
+    route_side_skills: Annotated[int, Field(ge=1, le=7)] = 4
+    route_side_infants: Fraction = 0.7
 
 
 class TrialConfig(_Section):

@@ -74,6 +74,10 @@ def route_targets(cfg: Config, per_seed: dict) -> dict:
         "close_afforded_then_R_ge": sum(
             v["close_afforded_then_R_min"] >= t.route_close_pair_min for v in per_seed.values()
         ),
+        "far_side_affords_ge": sum(
+            len(v["far_afforded"][cfg.lab_far_condition]) >= t.route_side_skills
+            for v in per_seed.values()
+        ),
     }
     shares = {
         "single_from_far_le": t.route_single_infants,
@@ -81,6 +85,7 @@ def route_targets(cfg: Config, per_seed: dict) -> dict:
         "R_from_close_ge": t.route_close_R_infants,
         "far_affords_hook_not_R": t.route_afford_infants,
         "close_afforded_then_R_ge": t.route_close_pair_infants,
+        "far_side_affords_ge": t.route_side_infants,
     }
     holds = {k: counts[k] >= np.ceil(shares[k] * n - 1e-9) for k in counts}
     return {
