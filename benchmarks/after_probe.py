@@ -8,9 +8,11 @@ measures them (study/measures.infant_routes), beside the infant's own.
     python benchmarks/after_probe.py --seeds 0-9 [--runs 20] [--libraries DIR]
         [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
 
-The infants come from the run store (learned first where absent), or from `--libraries`, a
-directory of saved skill libraries (one per seed). `--set` makes the variant whose R after X is
-learned. Writes benchmarks/results/after_probe_<profile>.json.
+The infants come from the run store at the profile's defaults (learned first where absent), or
+from `--libraries`, a directory of saved skill libraries (one per seed). `--set` makes only the
+variant whose R after X is learned: the infants' free play stays the defaults' (a `--set` key
+free play depends on would otherwise key, and learn, other infants). Writes
+benchmarks/results/after_probe_<profile>.json.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from common import config, finish, infants, study_args
+from tooluse_cli.config import load_config
 from tooluse_cli.executors import LocalExecutor
 from tooluse_cli.mind.library import SkillLibrary
 from tooluse_cli.mind.tasks import toy_at_tip
@@ -118,7 +121,7 @@ def main() -> None:
     if args.libraries is not None:
         libraries = load_libraries(args.libraries, seeds)
     else:
-        libraries = infants(cfg, args, seeds)
+        libraries = infants(load_config(args.profile), args, seeds)
     data = cfg.model_dump(mode="json")
     with LocalExecutor(cfg, args.workers) as ex:
         tasks = [(data, libraries[s], args.runs) for s in seeds]

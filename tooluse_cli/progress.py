@@ -19,9 +19,10 @@ from rich.progress import (
 
 from tooluse_cli import events
 
-# A paper infant's free play on a 2-core host, two side by side (benchmarks/README.md: the
-# ten shipped infants in 67 min on the AMD host).
-MIN_AN_INFANT = 7
+# A paper infant's free play on a 2-core host, two side by side (the AMD host: the ten shipped
+# infants, 12,390 trials an infant, in 1 h 42 min with a test run beside them for 25 min; a
+# variant of 14,668 trials an infant in 1 h 42 min alone).
+MIN_AN_INFANT = 9
 LINE_EVERY_S = 30.0  # without a terminal: at most one line this often, besides milestones
 HEARTBEAT_S = 60.0  # ... and at least one this often, while the work goes on between events
 
