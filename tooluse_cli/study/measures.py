@@ -64,35 +64,39 @@ def route_targets(cfg: Config, per_seed: dict) -> dict:
     """The two-step structure's targets over the infants (docs/model.md, the two-step
     structure): how many meet each, and whether that is enough."""
     t, n = cfg.claims, len(per_seed)
+    # Each target: what an infant must show, and the share of the infants that must show it.
+    targets = {
+        "single_from_far_le": (
+            lambda v: v["best_single"] <= t.route_single_max,
+            t.route_single_infants,
+        ),
+        "hook_then_R_ge": (
+            lambda v: v["best_hook_then_R"] >= t.route_pair_min,
+            t.route_pair_infants,
+        ),
+        "R_from_close_ge": (lambda v: v["close_R"] >= t.route_close_R_min, t.route_close_R_infants),
+        "far_affords_hook_not_R": (
+            lambda v: bool(v["far_affords_hook_not_R"]),
+            t.route_afford_infants,
+        ),
+        "close_afforded_then_R_ge": (
+            lambda v: v["close_afforded_then_R_min"] >= t.route_close_pair_min,
+            t.route_close_pair_infants,
+        ),
+        "far_side_affords_ge": (
+            lambda v: len(v["far_afforded"][cfg.lab_far_condition]) >= t.route_side_skills,
+            t.route_side_infants,
+        ),
+    }
     counts = {
-        "single_from_far_le": sum(
-            v["best_single"] <= t.route_single_max for v in per_seed.values()
-        ),
-        "hook_then_R_ge": sum(v["best_hook_then_R"] >= t.route_pair_min for v in per_seed.values()),
-        "R_from_close_ge": sum(v["close_R"] >= t.route_close_R_min for v in per_seed.values()),
-        "far_affords_hook_not_R": sum(bool(v["far_affords_hook_not_R"]) for v in per_seed.values()),
-        "close_afforded_then_R_ge": sum(
-            v["close_afforded_then_R_min"] >= t.route_close_pair_min for v in per_seed.values()
-        ),
-        "far_side_affords_ge": sum(
-            len(v["far_afforded"][cfg.lab_far_condition]) >= t.route_side_skills
-            for v in per_seed.values()
-        ),
+        k: sum(bool(meets(v)) for v in per_seed.values()) for k, (meets, _) in targets.items()
     }
-    shares = {
-        "single_from_far_le": t.route_single_infants,
-        "hook_then_R_ge": t.route_pair_infants,
-        "R_from_close_ge": t.route_close_R_infants,
-        "far_affords_hook_not_R": t.route_afford_infants,
-        "close_afforded_then_R_ge": t.route_close_pair_infants,
-        "far_side_affords_ge": t.route_side_infants,
-    }
-    holds = {k: counts[k] >= np.ceil(shares[k] * n - 1e-9) for k in counts}
+    needed = {k: int(np.ceil(share * n - 1e-9)) for k, (_, share) in targets.items()}
     return {
         "infants": n,
         "meeting": counts,
-        "needed": {k: int(np.ceil(shares[k] * n - 1e-9)) for k in shares},
-        "claims": {k: bool(v) for k, v in holds.items()},
+        "needed": needed,
+        "claims": {k: counts[k] >= needed[k] for k in targets},
         "hooks": {
             str(s): v["best_hook"]
             for s, v in per_seed.items()
