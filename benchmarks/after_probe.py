@@ -5,8 +5,11 @@ kept, R after X learned from them as free play learns it (`extrinsic.learn_after
 infant's hooked primitive), spliced into the infant, and the routes measured as the route probe
 measures them (study/measures.infant_routes), beside the infant's own.
 
-    python benchmarks/after_probe.py --seeds 0-9 [--runs 20] [--libraries DIR]
+    python benchmarks/after_probe.py --seeds 0-9 [--runs 20] [--libraries DIR] [--tips-only]
         [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
+
+`--tips-only` measures only which skills hook (each skill's share of ends at the tip, by
+condition: the table of docs/results.md), without learning R after them.
 
 The infants come from the run store at the profile's defaults (learned first where absent), or
 from `--libraries`, a directory of saved skill libraries (one per seed). `--set` makes only the
@@ -53,6 +56,19 @@ def tip_ends(cfg, library, name: str, runs: int, ex) -> dict[str, list]:
     return ends, shares
 
 
+def tip_shares(rows: list[dict]) -> dict:
+    """{skill: {condition: [the mean share of its ends at the tip over the infants with the
+    skill, how many of them have any]}}: the table of which skills hook."""
+    table = {}
+    for x in sorted({x for r in rows for x in r["at_tip"]}):
+        had = [r["at_tip"][x] for r in rows if x in r["at_tip"]]
+        table[x] = {
+            c: [round(float(np.mean([h[c] for h in had])), 2), sum(h[c] > 0 for h in had)]
+            for c in had[0]
+        }
+    return table
+
+
 def probe_task(args) -> dict:
     """In a worker: one infant's R after each of its event skills, spliced in, and its routes
     with and without it."""
@@ -63,10 +79,15 @@ def probe_task(args) -> dict:
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.study.measures import infant_routes
 
-    cfg_data, library, runs = args
+    cfg_data, library, runs, tips_only = args
     cfg = ensure_world(cfg_data).cfg
     ex = InWorker()
     events = [n for n, s in library.skills.items() if s.origin == "event"]
+    if tips_only:
+        return {
+            "seed": library.seed,
+            "at_tip": {x: tip_ends(cfg, library, x, runs, ex)[1] for x in sorted(events)},
+        }
     play = Practice(cfg, library.seed, resolve_detectors(cfg, events), ex)
     R = library.skills["R"]
     hooked = R.gate.thetas[-1]  # the hooked starts' primitive (extrinsic.learn_retrieve)
@@ -114,6 +135,7 @@ def main() -> None:
     def extra(ap):
         ap.add_argument("--runs", type=int, default=20)
         ap.add_argument("--libraries", type=Path, default=None)
+        ap.add_argument("--tips-only", action="store_true")
 
     args, seeds = study_args(__doc__, extra)
     cfg = config(args)
@@ -124,10 +146,13 @@ def main() -> None:
         libraries = infants(load_config(args.profile), args, seeds)
     data = cfg.model_dump(mode="json")
     with LocalExecutor(cfg, args.workers) as ex:
-        tasks = [(data, libraries[s], args.runs) for s in seeds]
+        tasks = [(data, libraries[s], args.runs, args.tips_only) for s in seeds]
         done = sorted(ex.imap_unordered(probe_task, tasks), key=lambda r: r["seed"])
     per_seed = {str(r.pop("seed")): r for r in done}
     rows = list(per_seed.values())
+    if args.tips_only:
+        fields = {"runs": args.runs, "summary": tip_shares(rows), "per_seed": per_seed}
+        return finish(args, cfg, "after_probe", t0, "summary", fields, "_tips")
 
     def count(key, bound, of=None, above=True):
         values = [(r if of is None else r[of])[key] for r in rows]
