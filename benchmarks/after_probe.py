@@ -5,9 +5,11 @@ kept, R after X learned from them as free play learns it (`extrinsic.learn_after
 infant's hooked primitive), spliced into the infant, and the routes measured as the route probe
 measures them (study/measures.infant_routes), beside the infant's own.
 
-    python benchmarks/after_probe.py --seeds 0-9 [--runs 20] [--libraries DIR] [--tips-only]
-        [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
+    python benchmarks/after_probe.py --seeds 0-9 [--runs 20] [--end-runs N] [--tips-only]
+        [--libraries DIR] [--set KEY=VALUE ...] [--workers 2] [--store DIR] [--out FILE]
 
+`--end-runs N` collects R after X's practice ends from N runs of each skill from each condition
+(default: `--runs`; free play keeps those of the competence check's at most 20 runs).
 `--tips-only` measures only which skills hook (each skill's share of ends at the tip, by
 condition: the table of docs/results.md), without learning R after them.
 
@@ -79,7 +81,7 @@ def probe_task(args) -> dict:
     from tooluse_cli.plugins import resolve_detectors
     from tooluse_cli.study.measures import infant_routes
 
-    cfg_data, library, runs, tips_only = args
+    cfg_data, library, runs, end_runs, tips_only = args
     cfg = ensure_world(cfg_data).cfg
     ex = InWorker()
     events = [n for n, s in library.skills.items() if s.origin == "event"]
@@ -93,7 +95,7 @@ def probe_task(args) -> dict:
     hooked = R.gate.thetas[-1]  # the hooked starts' primitive (extrinsic.learn_retrieve)
     after, at_tip, learned = {}, {}, {}
     for x in sorted(events):
-        ends, at_tip[x] = tip_ends(cfg, library, x, runs, ex)
+        ends, at_tip[x] = tip_ends(cfg, library, x, end_runs, ex)
         after[x] = []
         for c in (c for c in play.states if ends[c]):
             t0 = play.trials
@@ -135,6 +137,7 @@ def main() -> None:
     def extra(ap):
         ap.add_argument("--runs", type=int, default=20)
         ap.add_argument("--libraries", type=Path, default=None)
+        ap.add_argument("--end-runs", type=int, default=None)
         ap.add_argument("--tips-only", action="store_true")
 
     args, seeds = study_args(__doc__, extra)
@@ -146,7 +149,8 @@ def main() -> None:
         libraries = infants(load_config(args.profile), args, seeds)
     data = cfg.model_dump(mode="json")
     with LocalExecutor(cfg, args.workers) as ex:
-        tasks = [(data, libraries[s], args.runs, args.tips_only) for s in seeds]
+        end_runs = args.end_runs or args.runs
+        tasks = [(data, libraries[s], args.runs, end_runs, args.tips_only) for s in seeds]
         done = sorted(ex.imap_unordered(probe_task, tasks), key=lambda r: r["seed"])
     per_seed = {str(r.pop("seed")): r for r in done}
     rows = list(per_seed.values())
@@ -176,7 +180,7 @@ def main() -> None:
         ],
         "trials_mean": round(float(np.mean([r["trials"] for r in rows])), 1),
     }
-    fields = {"runs": args.runs, "summary": summary, "per_seed": per_seed}
+    fields = {"runs": args.runs, "end_runs": end_runs, "summary": summary, "per_seed": per_seed}
     finish(args, cfg, "after_probe", t0, "summary", fields)
 
 

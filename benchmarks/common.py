@@ -25,13 +25,15 @@ def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
     if extra is not None:
         extra(ap)
     ap.add_argument("--profile", default="paper")
-    ap.add_argument("--seeds", default="0-9", help="a range, e.g. 0-9")
+    ap.add_argument("--seeds", default="0-9", help="a range or a list, e.g. 0-9, 0,4,8")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--store", type=Path, default=Path("tooluse-runs"))
     add_variant_args(ap)
     args = ap.parse_args()
-    lo, _, hi = args.seeds.partition("-")
-    args.seed_list = list(range(int(lo), int(hi or lo) + 1))
+    args.seed_list = []
+    for part in args.seeds.split(","):
+        lo, _, hi = part.partition("-")
+        args.seed_list += range(int(lo), int(hi or lo) + 1)
     return args, args.seed_list
 
 
