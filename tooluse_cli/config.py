@@ -418,6 +418,9 @@ class ExtrinsicConfig(_Section):
     after_threshold: Optional[Annotated[float, Field(gt=0, le=1)]] = None
     tip_gap: Annotated[float, Field(gt=0, le=0.2)] = 0.015
     tip_span: Annotated[float, Field(gt=0, le=0.2)] = 0.03
+    # A variant of the tip test: the toy moved at least this far by the skill (m) instead of
+    # the tool's gap (unset: the gap).
+    tip_moved: Optional[Annotated[float, Field(gt=0, le=0.2)]] = None
 
 
 class PracticeConfig(_Section):
