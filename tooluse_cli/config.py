@@ -413,14 +413,8 @@ class ExtrinsicConfig(_Section):
     # most `after_updates` updates (0: R's base alone runs after every skill; docs/model.md).
     after_updates: Annotated[int, Field(ge=0, le=500)] = 20
     after_runs: Annotated[int, Field(ge=1, le=100)] = 3
-    # The check of R after X's mean stops its search at this share (unset: the event
-    # primitives' `learning.competence.threshold`).
-    after_threshold: Optional[Annotated[float, Field(gt=0, le=1)]] = None
     tip_gap: Annotated[float, Field(gt=0, le=0.2)] = 0.015
     tip_span: Annotated[float, Field(gt=0, le=0.2)] = 0.03
-    # A variant of the tip test: the toy moved at least this far by the skill (m) instead of
-    # the tool's gap (unset: the gap).
-    tip_moved: Optional[Annotated[float, Field(gt=0, le=0.2)]] = None
 
 
 class PracticeConfig(_Section):

@@ -117,11 +117,7 @@ def toy_at_tip(cfg: Config, r) -> bool:
     measured on the paper infants' ends: R followed 0.60 of those, 0.07 of the rest)."""
     X = cfg.learning.extrinsic
     blade = np.asarray(r.tip_end[:2]) - np.asarray(r.end.toy.xyz[:2])
-    if X.tip_moved is not None:
-        near = float(np.linalg.norm(r.toy_displacement[:2])) >= X.tip_moved
-    else:
-        near = r.tool_gap <= X.tip_gap
-    return bool(blade[0] > 0.0 and abs(blade[1]) <= X.tip_span and near)
+    return bool(blade[0] > 0.0 and abs(blade[1]) <= X.tip_span and r.tool_gap <= X.tip_gap)
 
 
 @dataclass(frozen=True)

@@ -81,14 +81,5 @@ def learn_after(play: Practice, start: np.ndarray, x: str, c: str, states: list)
     play.add_pool(place, states)
     X = play.L.extrinsic
     runs = [place] * X.after_runs
-    theta = learn(
-        play,
-        play.tasks["R"],
-        [start],
-        runs,
-        X.after_updates,
-        AFTER,
-        primitive=place,
-        threshold=X.after_threshold,
-    )
+    theta = learn(play, play.tasks["R"], [start], runs, X.after_updates, AFTER, primitive=place)
     return [(st.posture, theta) for st in states]

@@ -29,7 +29,6 @@ def learn(
     samples: int | None = None,
     primitive: str | None = None,
     demos: list[np.ndarray] = (),
-    threshold: float | None = None,
 ) -> np.ndarray:
     """Search `task`'s parameters from the best of `starts` (`search_skill`), practised from
     `conditions` (as given, one entry a run of each sample), with the optimiser
@@ -86,7 +85,7 @@ def learn(
         evaluate,
         L.final,
         discovery=discovery,
-        checks=mean_checks(play, task, primitive, key, t0, spent, threshold) if own else None,
+        checks=mean_checks(play, task, primitive, key, t0, spent) if own else None,
         on_update=lambda u: play.progress(
             events.SearchUpdate(task.name, u + 1, updates, play.trials)
         ),
@@ -126,9 +125,7 @@ def blade_sigma(play: Practice, sigma: np.ndarray, primitive: str, basis, key):
     return at
 
 
-def mean_checks(
-    play: Practice, task, primitive: str, key, t0: int, spent: list, threshold: float | None
-) -> Checks:
+def mean_checks(play: Practice, task, primitive: str, key, t0: int, spent: list) -> Checks:
     """The checks of a primitive's mean: `learning.search.check_runs` runs from its condition on
     fresh noise (its own stream, the same draws at every check, so that checks compare), every
     `check_every` updates, a check that reaches the threshold confirmed on as many runs again (a
@@ -152,5 +149,5 @@ def mean_checks(
         spent.append(play.trials - t0)
         return first(theta)
 
-    threshold = threshold or play.L.competence.threshold
+    threshold = play.L.competence.threshold
     return Checks(S.check_every, run, threshold, block(0xC4ECD), S.check_patience, S.stale)
