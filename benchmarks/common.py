@@ -33,6 +33,8 @@ def study_args(doc: str, extra=None) -> tuple[argparse.Namespace, list[int]]:
     args.seed_list = []
     for part in args.seeds.split(","):
         lo, _, hi = part.partition("-")
+        if not (lo.isdigit() and (hi or lo).isdigit()):
+            ap.error(f"--seeds {args.seeds!r}: give a range or a list, e.g. 0-9 or 0,4,8")
         args.seed_list += range(int(lo), int(hi or lo) + 1)
     return args, args.seed_list
 
