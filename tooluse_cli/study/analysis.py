@@ -8,7 +8,7 @@ import numpy as np
 
 from tooluse_cli.config import Config
 from tooluse_cli.study.designs import Cell
-from tooluse_cli.study.statistics import bootstrap_ci, mean_se, pearson_r, suddenness
+from tooluse_cli.study.statistics import at_least, bootstrap_ci, mean_se, pearson_r, suddenness
 
 
 def curves(cells: list[Cell], results: dict) -> dict[str, dict[int, dict[int, dict[str, float]]]]:
@@ -178,8 +178,7 @@ def claims(cfg: Config, cross: dict, sudden: dict, firsts: dict | None = None) -
     few = [
         f"{d} {s.get('infants_rising', 0)} of {s.get('infants', 0)} infants rising"
         for d, s in (("h2", s2), ("h1", s1))
-        if s.get("infants_rising", 0)
-        < max(2, np.ceil(c.min_rising_share * s.get("infants", 0) - 1e-9))
+        if s.get("infants_rising", 0) < max(2, at_least(c.min_rising_share, s.get("infants", 0)))
     ]
     out["h2_more_sudden_than_h1"] = verdict(
         apart,

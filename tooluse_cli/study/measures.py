@@ -9,6 +9,7 @@ import numpy as np
 
 from tooluse_cli.config import Config
 from tooluse_cli.study.designs import Cell, LabJob
+from tooluse_cli.study.statistics import at_least
 
 PLANNING_LEVELS = (0, 10, 20, 30, 40, 50)
 HOOKS = ("W", "S")
@@ -91,7 +92,7 @@ def route_targets(cfg: Config, per_seed: dict) -> dict:
     counts = {
         k: sum(bool(meets(v)) for v in per_seed.values()) for k, (meets, _) in targets.items()
     }
-    needed = {k: int(np.ceil(share * n - 1e-9)) for k, (_, share) in targets.items()}
+    needed = {k: at_least(share, n) for k, (_, share) in targets.items()}
     return {
         "infants": n,
         "meeting": counts,

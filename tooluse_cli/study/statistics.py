@@ -5,6 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 
+def at_least(share: float, n: int) -> int:
+    """How many of `n` infants a share of them asks for: 0.8 of 10 is 8 (the epsilon keeps a
+    share given as a decimal from rounding up to 9)."""
+    return int(np.ceil(share * n - 1e-9))
+
+
 def mean_se(values) -> tuple[float, float]:
     """Mean and standard error (sample s.d. / sqrt(n)) of the finite values."""
     v = np.asarray(values, float)
